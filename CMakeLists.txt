@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.25)
+project(volscene VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(VOLSCENE_WERROR "Treat compiler warnings as errors" OFF)
+option(VOLSCENE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VOLSCENE_TESTS "Build the tests" ON)
+option(VOLSCENE_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VOLSCENE_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+set(VOLSCENE_CORPUS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/corpus"
+    CACHE PATH "The shared test corpus of worlds and volumes")
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+find_package(glm REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+# Compiler flags are carried by INTERFACE targets, so every target gets the same ones.
+add_library(volscene_warnings INTERFACE)
+target_compile_options(volscene_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion
+                       -Wno-missing-field-initializers)  # tables omit trailing members
+if(VOLSCENE_WERROR)
+  target_compile_options(volscene_warnings INTERFACE -Werror)
+endif()
+add_library(volscene_sanitizers INTERFACE)
+if(VOLSCENE_SANITIZE)
+  target_compile_options(volscene_sanitizers INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(volscene_sanitizers INTERFACE -fsanitize=address,undefined)
+endif()
+
+# One library from the four source folders; sources are found by glob so that adding a
+# file needs no edit here.
+file(GLOB_RECURSE VOLSCENE_SOURCES CONFIGURE_DEPENDS
+     parser/*.cpp nodes/*.cpp runtime/*.cpp render/*.cpp)
+add_library(volscene STATIC ${VOLSCENE_SOURCES})
+add_library(volscene::volscene ALIAS volscene)
+target_include_directories(volscene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Vectors start at zero and matrices at the identity, as the field defaults assume.
+target_compile_definitions(volscene PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
+target_link_libraries(volscene PUBLIC glm::glm ZLIB::ZLIB Threads::Threads
+                      PRIVATE volscene_warnings)
+target_link_libraries(volscene PUBLIC volscene_sanitizers)
+
+file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
+if(VOLSCENE_TOOL_SOURCES)
+  add_executable(volscene_cli ${VOLSCENE_TOOL_SOURCES})
+  set_target_properties(volscene_cli PROPERTIES OUTPUT_NAME volscene)
+  target_link_libraries(volscene_cli PRIVATE volscene volscene_warnings)
+endif()
+
+if(VOLSCENE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VOLSCENE_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(VOLSCENE_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

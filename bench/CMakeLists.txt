@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB VOLSCENE_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
+foreach(source ${VOLSCENE_BENCH_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(bench_${name} ${source})
+  target_link_libraries(bench_${name} PRIVATE volscene volscene_warnings benchmark::benchmark)
+  target_compile_definitions(bench_${name} PRIVATE VOLSCENE_CORPUS_DIR="${VOLSCENE_CORPUS_DIR}")
+endforeach()

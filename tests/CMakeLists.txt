@@ -1,0 +1,11 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB VOLSCENE_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
+add_executable(volscene_tests ${VOLSCENE_TEST_SOURCES})
+target_link_libraries(volscene_tests PRIVATE volscene volscene_warnings GTest::gtest_main)
+target_compile_definitions(volscene_tests PRIVATE
+  VOLSCENE_CORPUS_DIR="${VOLSCENE_CORPUS_DIR}"
+  VOLSCENE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VOLSCENE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(volscene_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
