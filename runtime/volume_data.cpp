@@ -33,6 +33,17 @@ std::string_view voxelTypeName(VoxelType type) {
 }
 
 namespace {
+
+class OwnedVoxels final : public VoxelBuffer {
+public:
+  explicit OwnedVoxels(std::vector<std::byte> bytes) : bytes_(std::move(bytes)) {}
+  const std::byte* data() const override { return bytes_.data(); }
+  size_t size() const override { return bytes_.size(); }
+
+private:
+  std::vector<std::byte> bytes_;
+};
+
 template <class T>
 double load(const std::byte* at) {
   T v;
@@ -40,6 +51,10 @@ double load(const std::byte* at) {
   return static_cast<double>(v);
 }
 }  // namespace
+
+std::shared_ptr<const VoxelBuffer> makeOwnedVoxels(std::vector<std::byte> bytes) {
+  return std::make_shared<OwnedVoxels>(std::move(bytes));
+}
 
 double VolumeData::value(int i, int j, int k) const {
   size_t index = (static_cast<size_t>(k) * static_cast<size_t>(dims.y) + static_cast<size_t>(j)) *

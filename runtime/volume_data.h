@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -26,6 +27,9 @@ public:
   virtual const std::byte* data() const = 0;
   virtual size_t size() const = 0;
 };
+
+/// Voxel bytes held in memory (decompressed data, generated volumes, tests).
+std::shared_ptr<const VoxelBuffer> makeOwnedVoxels(std::vector<std::byte> bytes);
 
 /// One volume as read from a file: dims (x fastest), native voxel type and little-endian
 /// host-order values, spacing, orientation and value range.
