@@ -27,7 +27,10 @@ find_package(glm REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(BZip2 REQUIRED)
-find_package(OpenImageIO CONFIG REQUIRED)
+# Debian 12's OpenImageIO CMake config names /usr/include/opencv4, which only exists with
+# OpenCV installed; its pkg-config file has no such dependency.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 # Compiler flags are carried by INTERFACE targets, so every target gets the same ones.
 add_library(volscene_warnings INTERFACE)
@@ -54,7 +57,7 @@ target_include_directories(volscene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Vectors start at zero and matrices at the identity, as the field defaults assume.
 target_compile_definitions(volscene PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(volscene PUBLIC glm::glm Threads::Threads
-                      PRIVATE ZLIB::ZLIB BZip2::BZip2 OpenImageIO::OpenImageIO volscene_warnings)
+                      PRIVATE ZLIB::ZLIB BZip2::BZip2 PkgConfig::OpenImageIO volscene_warnings)
 target_link_libraries(volscene PUBLIC volscene_sanitizers)
 
 file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
