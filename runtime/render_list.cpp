@@ -45,4 +45,22 @@ glm::vec4 TransferFunction::evaluate(float v) const {
   return glm::mix(glm::vec4(color[lo], opacity[lo]), glm::vec4(color[hi], opacity[hi]), f);
 }
 
+Bounds RenderList::bounds() const {
+  Bounds box;
+  for (const SurfaceBatch& batch : surfaces)
+    if (batch.mesh)
+      for (const glm::vec3& p : batch.mesh->positions)
+        box.extend(glm::vec3(batch.modelMatrix * glm::vec4(p, 1.0f)));
+  for (const VolumeInstance& volume : volumes) {
+    if (!volume.data) continue;
+    glm::vec3 last = glm::vec3(volume.data->dims) - 0.5f;
+    for (int corner = 0; corner < 8; ++corner) {
+      glm::vec3 index((corner & 1) ? last.x : -0.5f, (corner & 2) ? last.y : -0.5f,
+                      (corner & 4) ? last.z : -0.5f);
+      box.extend(glm::vec3(volume.indexToWorld * glm::vec4(index, 1.0f)));
+    }
+  }
+  return box;
+}
+
 }  // namespace volscene

@@ -34,7 +34,7 @@ struct Camera {
 };
 
 /// A light source; `global` lights light everything, scoped DirectionalLights only the
-/// batches that list them.
+/// batches and volumes that list them in `scopedLights`.
 struct Light {
   enum class Kind : uint8_t { directional, point, spot };
   Kind kind = Kind::directional;
@@ -49,6 +49,8 @@ struct Light {
   float cutOffAngle = 0.785398f;
   /// True for the NavigationInfo headlight.
   bool headlight = false;
+  /// False for a DirectionalLight that lights only its siblings (VRML97 §4.6.6).
+  bool global = true;
 };
 
 /// The VRML97 Material, or `lit == false` when the Appearance has none (unlit: the
@@ -166,6 +168,18 @@ struct Fog {
   float visibilityRange = 0.0f;
 };
 
+/// An axis-aligned box in world space; empty when min > max.
+struct Bounds {
+  glm::vec3 min{1e30f};
+  glm::vec3 max{-1e30f};
+  bool empty() const { return min.x > max.x; }
+  void extend(glm::vec3 p) {
+    min = glm::min(min, p);
+    max = glm::max(max, p);
+  }
+  glm::vec3 centre() const { return (min + max) * 0.5f; }
+};
+
 /// Everything one frame draws.
 struct RenderList {
   Camera camera;
@@ -175,6 +189,9 @@ struct RenderList {
   std::vector<SurfaceBatch> surfaces;
   std::vector<VolumeInstance> volumes;
   std::vector<ClipRegion> clipRegions;
+
+  /// The box around every surface and volume (clip regions ignored).
+  Bounds bounds() const;
 };
 
 }  // namespace volscene
