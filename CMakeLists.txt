@@ -67,6 +67,35 @@ if(VOLSCENE_TOOL_SOURCES)
   target_link_libraries(volscene_cli PRIVATE volscene volscene_warnings)
 endif()
 
+# The example worlds are copied into the build folder beside the volumes generated for them
+# (example data is made, not shipped): build/worlds/NAME.wrl reads build/worlds/data/*.nrrd.
+if(TARGET volscene_cli)
+  set(VOLSCENE_WORLDS_DIR ${PROJECT_BINARY_DIR}/worlds)
+  file(GLOB VOLSCENE_WORLD_FILES CONFIGURE_DEPENDS worlds/*.wrl worlds/*.x3dv)
+  foreach(world ${VOLSCENE_WORLD_FILES})
+    get_filename_component(name ${world} NAME)
+    configure_file(${world} ${VOLSCENE_WORLDS_DIR}/${name} COPYONLY)
+  endforeach()
+  # name kind dims
+  set(VOLSCENE_WORLD_VOLUMES
+      "engine-block engine-block 128" "shepp-logan shepp-logan 128" "blobs blobs 128"
+      "marschner-lobb marschner-lobb 64")
+  set(generated)
+  foreach(entry ${VOLSCENE_WORLD_VOLUMES})
+    separate_arguments(entry)
+    list(GET entry 0 name)
+    list(GET entry 1 kind)
+    list(GET entry 2 dims)
+    set(out ${VOLSCENE_WORLDS_DIR}/data/${name}.nrrd)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${VOLSCENE_WORLDS_DIR}/data
+      COMMAND volscene_cli generate ${kind} ${out} --dims ${dims}
+      DEPENDS volscene_cli COMMENT "Generating ${name}.nrrd")
+    list(APPEND generated ${out})
+  endforeach()
+  add_custom_target(worlds ALL DEPENDS ${generated})
+endif()
+
 if(VOLSCENE_TESTS)
   enable_testing()
   add_subdirectory(tests)

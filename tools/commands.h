@@ -1,0 +1,8 @@
+#pragma once
+
+// The subcommands of the `volscene` executable; each takes the arguments after its name.
+namespace volscene {
+
+int runGenerate(int argc, char** argv);
+
+}  // namespace volscene

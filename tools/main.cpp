@@ -1,0 +1,30 @@
+// The `volscene` executable: a thin dispatcher over the library's subcommands.
+#include <cstdio>
+#include <string_view>
+
+#include "tools/commands.h"
+
+namespace {
+
+struct Command {
+  std::string_view name;
+  int (*run)(int, char**);
+  std::string_view help;
+};
+
+constexpr Command commands[] = {
+    {"generate", volscene::runGenerate, "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]"},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc >= 2)
+    for (const Command& command : commands)
+      if (command.name == argv[1]) return command.run(argc - 2, argv + 2);
+  std::fprintf(stderr, "usage:\n");
+  for (const Command& command : commands)
+    std::fprintf(stderr, "  volscene %.*s %.*s\n", int(command.name.size()), command.name.data(),
+                 int(command.help.size()), command.help.data());
+  return 2;
+}
