@@ -53,12 +53,12 @@ struct Rotation {
 
 /// SFImage: width, height, components (0..4) and width*height pixels, each packing its
 /// components as the file writes them (0xRRGGBBAA for four components).
-struct Image {
+struct PixelImage {
   int32_t width = 0;
   int32_t height = 0;
   int32_t components = 0;
   std::vector<uint32_t> pixels;
-  bool operator==(const Image&) const = default;
+  bool operator==(const PixelImage&) const = default;
 };
 
 /// The stored value of a field. Types with the same C++ representation share an
@@ -68,11 +68,11 @@ struct Image {
 using FieldValue = std::variant<
     bool, int32_t, float, double, std::string,
     glm::vec2, glm::dvec2, glm::vec3, glm::dvec3, glm::vec4, glm::dvec4,
-    Rotation, Image, glm::mat3, glm::dmat3, glm::mat4, glm::dmat4, Node*,
+    Rotation, PixelImage, glm::mat3, glm::dmat3, glm::mat4, glm::dmat4, Node*,
     std::vector<bool>, std::vector<int32_t>, std::vector<float>, std::vector<double>,
     std::vector<std::string>, std::vector<glm::vec2>, std::vector<glm::dvec2>,
     std::vector<glm::vec3>, std::vector<glm::dvec3>, std::vector<glm::vec4>,
-    std::vector<glm::dvec4>, std::vector<Rotation>, std::vector<Image>,
+    std::vector<glm::dvec4>, std::vector<Rotation>, std::vector<PixelImage>,
     std::vector<glm::mat3>, std::vector<glm::dmat3>, std::vector<glm::mat4>,
     std::vector<glm::dmat4>, std::vector<Node*>>;
 
