@@ -48,6 +48,8 @@ struct FieldDecl {
   FieldAccess access = FieldAccess::field;
   FieldValue defaultValue;
   NodeRole accepts = NodeRole::none;
+  /// For a VRML97 node type: a field that X3D added to it (a VRML97 file may not use it).
+  bool x3dOnly = false;
 };
 
 /// Which standard first defined a node type.
