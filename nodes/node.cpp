@@ -31,6 +31,12 @@ Node::Node(std::shared_ptr<const NodeType> type, SourceLocation location)
   for (const FieldDecl& decl : type_->fields) values_.push_back(decl.defaultValue);
 }
 
+void Node::extendType(std::shared_ptr<const NodeType> extended) {
+  type_ = std::move(extended);
+  for (size_t i = values_.size(); i < type_->fields.size(); ++i)
+    values_.push_back(type_->fields[i].defaultValue);
+}
+
 size_t Node::checkedIndex(std::string_view name) const {
   int i = type_->findExactField(name);
   if (i < 0) throw std::out_of_range(type_->name + " has no field " + std::string(name));

@@ -11,6 +11,16 @@
 
 namespace volscene {
 
+struct ProtoDefinition;
+class Node;
+
+/// One IS binding of a PROTO body: field `field` of body node `node` stands for field
+/// `protoField` of the PROTO's interface (VRML97 §4.8.3).
+struct IsBinding {
+  Node* node = nullptr;
+  int field = -1;
+  int protoField = -1;
+};
 
 /// What a node may stand for where a field of type SFNode/MFNode expects one
 /// (VRML97 §4.6.5's node categories; X3D's containerField defaults come from these).
@@ -111,6 +121,16 @@ public:
   /// For a PROTO instance: the nodes of its expanded body; the first is the one that
   /// renders (VRML97 §4.8.3). Empty for built-in nodes.
   std::vector<Node*> protoBody;
+  /// For a PROTO instance: the definition it was expanded from (null for an unresolved
+  /// EXTERNPROTO, whose instance renders nothing).
+  const ProtoDefinition* proto = nullptr;
+  /// For a PROTO instance: which fields of its own body copies are IS'd to which of its
+  /// fields, so the runtime can forward events both ways.
+  std::vector<IsBinding> isBindings;
+
+  /// Replaces the type by one that extends it with fields appended (a Script's declared
+  /// interface, read after the node was DEF'd); existing values keep their indices.
+  void extendType(std::shared_ptr<const NodeType> extended);
 
 private:
   size_t checkedIndex(std::string_view name) const;
