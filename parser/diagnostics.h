@@ -22,7 +22,7 @@ struct Diagnostic {
 
 /// Collects warnings and errors in the order they were found; never throws or exits.
 class Diagnostics {
-public:
+ public:
   void error(const SourceLocation& where, std::string message);
   void warning(const SourceLocation& where, std::string message);
   /// Adds a warning only the first time `key` is seen (one warning per node type, say).
@@ -36,7 +36,7 @@ public:
   /// Every diagnostic, one per line.
   std::string str() const;
 
-private:
+ private:
   std::vector<Diagnostic> items_;
   std::vector<std::string> onceKeys_;
   size_t errors_ = 0;
