@@ -83,6 +83,12 @@ std::string describe(const Token& t) {
   }
 }
 
+// "an eventIn", "a field".
+std::string article(std::string_view word) {
+  const bool vowel = std::string_view("aeiou").find(word[0]) != std::string_view::npos;
+  return (vowel ? "an " : "a ") + std::string(word);
+}
+
 std::string roleNames(NodeRole roles) {
   static constexpr std::array<std::string_view, 16> names = {"child",
                                                              "geometry",
@@ -265,7 +271,8 @@ class Parser {
   bool readSingle(FieldValue& out, Read read);
 
   // Recovery.
-  void skipBalanced();
+  /// Skips a {…} or […] group; DEF names inside go to `defNames` when given.
+  void skipBalanced(std::unordered_set<std::string>* defNames = nullptr);
   void skipValue();
   void resync(const NodeType& type);
 
@@ -442,7 +449,7 @@ Parser::NodeResult Parser::parseNode(const std::string& where, NodeRole accepts)
   if (first.kind == TokenKind::identifier && first.text == "USE") {
     NodeResult r = parseUse(first);
     if (r.node && accepts != NodeRole::none && !hasRole(r.node->type().roles, accepts)) {
-      error(first, where + ": expected a " + roleNames(accepts) + " node, got " +
+      error(first, where + ": expected " + article(roleNames(accepts)) + " node, got " +
                        inQuotes(r.node->type().name));
       r.node = nullptr;
     }
@@ -501,7 +508,7 @@ Parser::NodeResult Parser::parseNode(const std::string& where, NodeRole accepts)
       error(typeToken, message);
     else
       warning(typeToken, message);
-    skipBalanced();
+    skipBalanced(&scope_->skippedNames);
     if (!defName.text.empty()) scope_->skippedNames.insert(std::string(defName.text));
     return {nullptr, true};
   }
@@ -531,8 +538,8 @@ Parser::NodeResult Parser::parseNode(const std::string& where, NodeRole accepts)
     }
   }
   if (accepts != NodeRole::none && !hasRole(type->roles, accepts)) {
-    error(typeToken,
-          where + ": expected a " + roleNames(accepts) + " node, got " + inQuotes(typeToken.text));
+    error(typeToken, where + ": expected " + article(roleNames(accepts)) + " node, got " +
+                         inQuotes(typeToken.text));
     return {nullptr, true};
   }
   return {node, true};
@@ -597,8 +604,8 @@ void Parser::parseNodeBody(Node* node, const std::shared_ptr<NodeType>& scriptTy
     const FieldDecl& decl = type.fields[static_cast<size_t>(index)];
     FieldAccess access = effectiveAccess(type, index, t.text);
     if (access == FieldAccess::eventIn || access == FieldAccess::eventOut) {
-      error(t, typeName + "." + std::string(t.text) + ": an " +
-                   std::string(fieldAccessName(access)) + " cannot be given a value");
+      error(t, typeName + "." + std::string(t.text) + ": " + article(fieldAccessName(access)) +
+                   " cannot be given a value");
       skipValue();
       continue;
     }
@@ -625,6 +632,14 @@ void Parser::parseScriptDeclaration(Node* node, const std::shared_ptr<NodeType>&
     return resync(node->type());
   }
   FieldDecl decl{std::string(name.text), *type, access, defaultValueOf(*type)};
+  if (int same = scriptType->findExactField(decl.name);
+      same >= 0 && peekIs("IS") && scriptType->fields[static_cast<size_t>(same)].type == *type &&
+      scriptType->fields[static_cast<size_t>(same)].access == access) {
+    // Declaring a field again only to add another IS binds it twice, as X3D browsers allow.
+    tokens_.next();
+    parseIs(node, same, name);
+    return;
+  }
   if (!addDeclaration(*scriptType, decl, name, "Script")) {
     if (peekIs("IS")) {
       tokens_.next();
@@ -674,9 +689,8 @@ void Parser::parseIs(Node* node, int field, const Token& fieldToken) {
   }
   FieldAccess bodyAccess = effectiveAccess(type, field, fieldToken.text);
   if (!isCompatible(bodyAccess, protoDecl.access)) {
-    error(name, where + ": an " + std::string(fieldAccessName(bodyAccess)) +
-                    " cannot be IS'd to the " + std::string(fieldAccessName(protoDecl.access)) +
-                    " " + inQuotes(name.text));
+    error(name, where + ": " + article(fieldAccessName(bodyAccess)) + " cannot be IS'd to the " +
+                    std::string(fieldAccessName(protoDecl.access)) + " " + inQuotes(name.text));
     return;
   }
   def->bindings.push_back({node, field, protoField});
@@ -714,9 +728,9 @@ bool Parser::parseStatement(std::vector<Node*>* rootNodes) {
   const Token& t = tokens_.peek();
   if (t.kind == TokenKind::identifier) {
     std::string_view k = t.text;
-    if (k == "PROTO" || k == "EXTERNPROTO" || k == "ROUTE" ||
-        (x3d_ && (k == "IMPORT" || k == "EXPORT" || k == "PROFILE" || k == "COMPONENT" ||
-                  k == "UNIT" || k == "META"))) {
+    // VRML97 files written by X3D tools carry X3D statements too; they are read alike.
+    if (k == "PROTO" || k == "EXTERNPROTO" || k == "ROUTE" || k == "IMPORT" || k == "EXPORT" ||
+        k == "PROFILE" || k == "COMPONENT" || k == "UNIT" || k == "META") {
       Token keyword = tokens_.next();
       if (k == "PROTO")
         parseProto(keyword);
@@ -754,10 +768,34 @@ void Parser::parseHeaderStatement(const Token& keyword) {
       warning(name, "unknown profile " + inQuotes(name.text));
   } else if (keyword.text == "COMPONENT") {
     Token name;
-    if (!expectIdentifier(name, "a component name after COMPONENT") ||
-        !expectKind(TokenKind::colon, ":", "COMPONENT " + std::string(name.text)))
-      return;
-    Token levelToken = tokens_.next();
+    if (!expectIdentifier(name, "a component name after COMPONENT")) return;
+    Token levelToken;
+    if (auto colon = name.text.find(':'); colon != std::string_view::npos) {
+      // In VRML97 ':' is an identifier character, so "Grouping:2" is one token.
+      levelToken = name;
+      levelToken.kind = TokenKind::number;
+      levelToken.text = name.text.substr(colon + 1);
+      levelToken.column += static_cast<uint32_t>(colon + 1);
+      name.text = name.text.substr(0, colon);
+    } else {
+      Token separator = tokens_.next();
+      // VRML97 reads a spaced-out ":" (or ":2") as an identifier.
+      const bool spelled =
+          separator.kind == TokenKind::identifier && separator.text.starts_with(':');
+      if (separator.kind != TokenKind::colon && !spelled) {
+        error(separator, "COMPONENT " + std::string(name.text) + ": expected \":\", got " +
+                             describe(separator));
+        return;
+      }
+      if (spelled && separator.text.size() > 1) {
+        levelToken = separator;
+        levelToken.kind = TokenKind::number;
+        levelToken.text = separator.text.substr(1);
+        ++levelToken.column;
+      } else {
+        levelToken = tokens_.next();
+      }
+    }
     int level = 0;
     auto [end, ec] = std::from_chars(levelToken.text.data(),
                                      levelToken.text.data() + levelToken.text.size(), level);
@@ -1006,6 +1044,10 @@ void Parser::parseImport(const Token& keyword) {
   scene_.imports.push_back({std::string(inlineName.text), std::string(exported.text),
                             std::string(local.text), at(keyword)});
   auto it = scope_->names->find(inlineName.text);
+  if (it == scope_->names->end() && scope_->skippedNames.count(std::string(inlineName.text))) {
+    scope_->skippedNames.insert(std::string(local.text));
+    return;
+  }
   if (it == scope_->names->end() || it->second->type().name != "Inline") {
     error(inlineName, "IMPORT: no Inline is DEF'd as " + inQuotes(inlineName.text));
     return;
@@ -1035,7 +1077,7 @@ void Parser::parseExport(const Token& keyword) {
     tokens_.next();
     if (!expectIdentifier(exported, "EXPORT: a name after AS")) return;
   }
-  if (!scope_->names->count(local.text)) {
+  if (!scope_->names->count(local.text) && !scope_->skippedNames.count(std::string(local.text))) {
     error(local, "EXPORT: no node is DEF'd as " + inQuotes(local.text));
     return;
   }
@@ -1173,11 +1215,14 @@ bool Parser::readNodeValue(Node*& out, NodeRole accepts, const std::string& wher
   return r.ok;
 }
 
-void Parser::skipBalanced() {
+void Parser::skipBalanced(std::unordered_set<std::string>* defNames) {
   int level = 0;
   do {
     Token t = tokens_.next();
     if (t.kind == TokenKind::end) return;
+    if (defNames && t.kind == TokenKind::identifier && t.text == "DEF" &&
+        peekKind(TokenKind::identifier))
+      defNames->insert(std::string(tokens_.peek().text));
     if (t.kind == TokenKind::leftBrace || t.kind == TokenKind::leftBracket) ++level;
     if (t.kind == TokenKind::rightBrace || t.kind == TokenKind::rightBracket) --level;
   } while (level > 0);
