@@ -13,7 +13,8 @@ struct Command {
 };
 
 constexpr Command commands[] = {
-    {"generate", volscene::runGenerate, "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]"},
+    {"check", volscene::runCheck, "WORLD...            parse and validate; exit 1 on errors"},
+    {"generate", volscene::runGenerate, "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]   write a procedural volume"},
 };
 
 }  // namespace
