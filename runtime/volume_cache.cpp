@@ -1,0 +1,85 @@
+#include "runtime/volume_cache.h"
+
+#include <filesystem>
+
+namespace volscene {
+namespace {
+
+std::string resolvedKey(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::path p =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
+  return ec ? path : p.string();
+}
+
+}  // namespace
+
+template <class Read>
+VolumeReadResult VolumeCache::lookup(const std::string& key, Read read) {
+  {
+    std::lock_guard lock(mutex_);
+    auto it = index_.find(key);
+    if (it != index_.end()) {
+      lru_.splice(lru_.begin(), lru_, it->second);
+      VolumeReadResult hit;
+      hit.volume = it->second->volume;
+      return hit;
+    }
+  }
+  // Read outside the lock so that other files load meanwhile; two threads asking for the same
+  // new file may both read it, and the first one's volume is kept.
+  VolumeReadResult result = read();
+  std::lock_guard lock(mutex_);
+  ++reads_;
+  if (!result) return result;
+  auto it = index_.find(key);
+  if (it != index_.end()) {
+    result.volume = it->second->volume;
+    return result;
+  }
+  size_t bytes = result.volume->voxels ? result.volume->voxels->size() : 0;
+  lru_.push_front({key, result.volume, bytes});
+  index_[key] = lru_.begin();
+  held_ += bytes;
+  evict();
+  return result;
+}
+
+void VolumeCache::evict() {
+  for (auto it = lru_.end(); held_ > budget_ && it != lru_.begin();) {
+    --it;
+    if (it->volume.use_count() > 1) continue;  // someone else still holds it
+    held_ -= it->bytes;
+    index_.erase(it->key);
+    it = lru_.erase(it);
+  }
+}
+
+VolumeReadResult VolumeCache::get(const std::string& path, const VolumeReadOptions& options) {
+  return lookup(resolvedKey(path), [&] { return readVolume(path, options); });
+}
+
+VolumeReadResult VolumeCache::getRaw(const std::string& path, glm::ivec3 dims, VoxelType type,
+                                     const VolumeReadOptions& options) {
+  std::string key = resolvedKey(path) + "#" + std::to_string(dims.x) + "x" +
+                    std::to_string(dims.y) + "x" + std::to_string(dims.z) + "_" +
+                    std::string(voxelTypeName(type));
+  return lookup(key, [&] { return readRawVolume(path, dims, type, options); });
+}
+
+size_t VolumeCache::readCount() const {
+  std::lock_guard lock(mutex_);
+  return reads_;
+}
+
+size_t VolumeCache::bytesHeld() const {
+  std::lock_guard lock(mutex_);
+  return held_;
+}
+
+size_t VolumeCache::size() const {
+  std::lock_guard lock(mutex_);
+  return lru_.size();
+}
+
+}  // namespace volscene
