@@ -324,10 +324,13 @@ std::optional<Diagnostic> decodePiece(const Source& src, size_t start, const Vol
       offset = available - pieceBytes;
     } else {
       offset = static_cast<uint64_t>(layout.byteSkip);
-      if (offset > available || available - offset < pieceBytes)
-        return located("holds " + std::to_string(available) + " data bytes after " +
-                       std::to_string(pos) + " header bytes, but " + claim + " need " +
-                       std::to_string(pieceBytes) + " after a skip of " + std::to_string(offset));
+      if (offset > available)
+        return located("ends at byte " + std::to_string(end) + ", before its data at byte " +
+                       std::to_string(pos + offset));
+      if (available - offset < pieceBytes)
+        return located("holds " + std::to_string(available - offset) + " data bytes after byte " +
+                       std::to_string(pos + offset) + ", but " + claim + " need " +
+                       std::to_string(pieceBytes));
     }
     piece.data = src.data + pos + offset;
     piece.size = static_cast<size_t>(want);
