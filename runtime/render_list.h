@@ -5,13 +5,12 @@
 // inspect. Everything is in world space unless a member says otherwise. No GL types.
 
 #include <cstdint>
+#include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
-#include <glm/gtc/quaternion.hpp>
 
 #include "runtime/mesh.h"
 #include "runtime/volume_data.h"
@@ -49,6 +48,9 @@ struct Light {
   float cutOffAngle = 0.785398f;
   /// True for the NavigationInfo headlight.
   bool headlight = false;
+  /// False for a scoped light (VRML97 DirectionalLight): it lights only the batches and
+  /// volumes whose scopedLights list it.
+  bool global = true;
 };
 
 /// The VRML97 Material, or `lit == false` when the Appearance has none (unlit: the
@@ -110,9 +112,9 @@ struct ClipShape {
   Kind kind = Kind::box;
   /// World to the shape's frame (the shape's transform, inverted).
   glm::mat4 worldToShape{1.0f};
-  glm::vec3 size{2.0f};      ///< box
-  float radius = 1.0f;       ///< sphere, cylinder; cone: bottomRadius
-  float height = 2.0f;       ///< cylinder, cone
+  glm::vec3 size{2.0f};  ///< box
+  float radius = 1.0f;   ///< sphere, cylinder; cone: bottomRadius
+  float height = 2.0f;   ///< cylinder, cone
   /// halfSpace: kept where dot(plane.xyz, p) + plane.w >= 0 in the shape frame.
   glm::vec4 plane{0.0f, 1.0f, 0.0f, 0.0f};
   /// mesh: a closed triangle mesh in the shape frame.

@@ -1,0 +1,560 @@
+#include "render/cpu/reference.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "render/cpu/bvh.h"
+#include "render/cpu/clip.h"
+#include "render/cpu/shading.h"
+
+namespace volscene {
+
+namespace {
+
+// Opacity is clamped to 1 − 2⁻²⁰ before σ = −ln(1 − α)/u, so σ stays finite (at most
+// 13.9/u): a sample that reaches "opacity 1" lets 1e-6 through per unitDistance.
+constexpr double kMaxOpacity = 1.0 - 1.0 / 1048576.0;
+// Below this transmittance nothing behind can change a pixel by 1/255 (or by 1e-5).
+constexpr double kOpaqueTransmittance = 1e-6;
+// At most this many steps in one interval between events, however small the spacing.
+constexpr double kMaxStepsPerInterval = 1 << 22;
+constexpr int kTileSize = 16;
+
+struct PreparedBatch {
+  const SurfaceBatch* batch = nullptr;
+  glm::dmat3 normalMatrix{1.0};
+  /// A mirroring model matrix turns counter-clockwise local faces clockwise in world space.
+  bool mirrored = false;
+  std::vector<ShadingLight> lights;
+};
+
+struct PreparedVolume {
+  const VolumeInstance* instance = nullptr;
+  const VolumeData* data = nullptr;
+  glm::dmat4 worldToIndex{1.0};
+  /// Index-space gradient to world-space gradient: the inverse transpose of indexToWorld.
+  glm::dmat3 gradientToWorld{1.0};
+  glm::dvec3 centre{0.0};
+  double step = 1.0;  ///< world units, before the step factor
+  double unitDistance = 1.0;
+  double extinctionScale = 1.0;  ///< 1 − Material.transparency
+  double sliceThickness = 1.0;   ///< world spacing along sliceAxis
+  double valueLo = 0.0, valueScale = 0.0;
+  int rank = 0;  ///< order within its sorted group, nearest box centre first
+  std::vector<ShadingLight> lights;
+};
+
+/// One volume along one pixel's ray: world point = worldA + t·worldB (the pixel ray itself,
+/// or for `perspective FALSE` the parallel ray at equal eye depth), its index-space image,
+/// and the part [t0, t1] of the ray inside the box.
+struct VolumeSpan {
+  const PreparedVolume* volume = nullptr;
+  glm::dvec3 worldA{0.0}, worldB{0.0}, indexA{0.0}, indexB{0.0};
+  double t0 = 0.0, t1 = 0.0;
+  double pathScale = 1.0;  ///< |worldB|: path length per unit t
+  bool parallel = false;
+  int layer = 0;
+};
+
+struct Fragment {
+  double t = 0.0;
+  glm::dvec3 color{0.0};
+  double alpha = 0.0;
+  uint64_t order = 0;  ///< ties at equal t: batch and triangle, slices after surfaces
+};
+
+struct Scratch {
+  std::vector<BvhHit> hits;
+  std::vector<Fragment> fragments;
+  std::vector<VolumeSpan> spans;
+  std::vector<double> bounds;
+  std::vector<VolumeSpan*> active;
+};
+
+struct Frame {
+  const RenderList* list = nullptr;
+  int width = 0, height = 0;
+  glm::dmat4 clipToWorld{1.0};
+  glm::dvec3 eye{0.0}, forward{0.0, 0.0, -1.0};
+  double stepFactor = 1.0;
+  TriangleBvh bvh;
+  std::vector<PreparedBatch> batches;
+  std::vector<PreparedVolume> volumes;  ///< integrated along the ray
+  std::vector<PreparedVolume> slices;   ///< `slice k`: one rectangle each
+  std::vector<PreparedClipRegion> clips;
+};
+
+bool finite(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!std::isfinite(m[c][r])) return false;
+  return true;
+}
+
+bool keptByClips(const Frame& frame, const std::vector<uint32_t>& regions, const glm::dvec3& p) {
+  for (uint32_t r : regions)
+    if (r < frame.clips.size() && !frame.clips[r].keeps(p)) return false;
+  return true;
+}
+
+glm::dvec3 applyFog(const Frame& frame, const glm::dvec3& color, const glm::dvec3& point) {
+  const Fog& fog = frame.list->fog;
+  if (fog.visibilityRange <= 0.0f) return color;
+  double f0 = fogFactor(fog, glm::length(point - frame.eye));
+  return glm::mix(glm::dvec3(fog.color), color, f0);
+}
+
+/// The volume is usable only when its voxels are all present and its placement invertible.
+bool prepareVolume(const RenderList& list, const VolumeInstance& instance, PreparedVolume& out) {
+  const VolumeData* data = instance.data.get();
+  if (!data || !data->voxels) return false;
+  glm::ivec3 dims = data->dims;
+  if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) return false;
+  double count = static_cast<double>(dims.x) * dims.y * dims.z;
+  if (count * static_cast<double>(voxelSize(data->type)) >
+      static_cast<double>(data->voxels->size()))
+    return false;
+  glm::dmat4 indexToWorld(instance.indexToWorld);
+  glm::dmat3 linear(indexToWorld);
+  double det = glm::determinant(linear);
+  if (!finite(indexToWorld) || det == 0.0 || !std::isfinite(det)) return false;
+  out.instance = &instance;
+  out.data = data;
+  out.worldToIndex = glm::inverse(indexToWorld);
+  out.gradientToWorld = glm::transpose(glm::inverse(linear));
+  out.centre = glm::dvec3(indexToWorld * glm::dvec4(glm::dvec3(dims) * 0.5 - 0.5, 1.0));
+  double spacing =
+      std::min({glm::length(linear[0]), glm::length(linear[1]), glm::length(linear[2])});
+  if (!(spacing > 0.0) || !std::isfinite(spacing)) return false;
+  out.step = spacing / 8.0;
+  int axis = std::clamp(instance.sliceAxis, 0, 2);
+  out.sliceThickness = glm::length(linear[axis]);
+  out.unitDistance = instance.unitDistanceWorld > 0.0f && std::isfinite(instance.unitDistanceWorld)
+                         ? static_cast<double>(instance.unitDistanceWorld)
+                         : spacing;
+  out.extinctionScale =
+      instance.material
+          ? std::clamp(1.0 - static_cast<double>(instance.material->transparency), 0.0, 1.0)
+          : 1.0;
+  double lo = instance.valueRange.x, hi = instance.valueRange.y;
+  out.valueLo = lo;
+  // A degenerate range maps every value to 0.
+  out.valueScale = hi > lo ? 1.0 / (hi - lo) : 0.0;
+  out.lights = lightsFor(list, instance.scopedLights);
+  return true;
+}
+
+Frame prepareFrame(const RenderList& list, int width, int height, const ReferenceOptions& options) {
+  Frame frame;
+  frame.list = &list;
+  frame.width = width;
+  frame.height = height;
+  const Camera& camera = list.camera;
+  frame.clipToWorld = glm::inverse(glm::dmat4(camera.projectionMatrix(width, height)) *
+                                   glm::dmat4(camera.viewMatrix()));
+  frame.eye = glm::dvec3(camera.position);
+  frame.forward =
+      glm::normalize(glm::dvec3(glm::mat3_cast(camera.orientation) * glm::vec3(0, 0, -1)));
+  frame.stepFactor = options.step > 0.0f && std::isfinite(options.step) ? options.step : 1.0;
+
+  for (const ClipRegion& region : list.clipRegions) frame.clips.emplace_back(region);
+
+  std::vector<BvhTriangle> triangles;
+  for (const SurfaceBatch& batch : list.surfaces) {
+    if (!batch.mesh || batch.mesh->primitive != Primitive::triangles) continue;
+    glm::dmat4 model(batch.modelMatrix);
+    glm::dmat3 linear(model);
+    double det = glm::determinant(linear);
+    if (!finite(model) || det == 0.0 || !std::isfinite(det)) continue;
+    uint32_t index = static_cast<uint32_t>(frame.batches.size());
+    frame.batches.push_back({&batch, glm::transpose(glm::inverse(linear)), det < 0.0,
+                             lightsFor(list, batch.scopedLights)});
+    const Mesh& mesh = *batch.mesh;
+    std::vector<glm::dvec3> world(mesh.positions.size());
+    for (size_t i = 0; i < world.size(); ++i)
+      world[i] = glm::dvec3(model * glm::dvec4(glm::dvec3(mesh.positions[i]), 1.0));
+    for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+      uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
+      if (a >= world.size() || b >= world.size() || c >= world.size()) continue;
+      triangles.push_back({world[a], world[b], world[c], index, static_cast<uint32_t>(i / 3)});
+    }
+  }
+  frame.bvh = TriangleBvh(std::move(triangles));
+
+  for (const VolumeInstance& instance : list.volumes) {
+    PreparedVolume volume;
+    if (!prepareVolume(list, instance, volume)) continue;
+    if (instance.slice >= 0)
+      frame.slices.push_back(std::move(volume));
+    else
+      frame.volumes.push_back(std::move(volume));
+  }
+  // Ranks within each sorted group: nearest box centre first; ties by list order.
+  for (PreparedVolume& v : frame.volumes) {
+    if (v.instance->sortedGroup < 0) continue;
+    double dv = glm::length(v.centre - frame.eye);
+    for (const PreparedVolume& w : frame.volumes) {
+      if (&w == &v || w.instance->sortedGroup != v.instance->sortedGroup) continue;
+      double dw = glm::length(w.centre - frame.eye);
+      if (dw < dv || (dw == dv && &w < &v)) ++v.rank;
+    }
+  }
+  return frame;
+}
+
+/// Trilinear interpolation at a continuous index (voxel centres at integers), clamped to
+/// the edge voxels.
+double sampleVolume(const VolumeData& data, const glm::dvec3& index) {
+  int i0[3], i1[3];
+  double f[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    int n = data.dims[axis];
+    double x = std::clamp(index[axis], 0.0, static_cast<double>(n - 1));
+    int lo = static_cast<int>(std::floor(x));
+    if (lo >= n - 1) {
+      lo = n - 1;
+      x = lo;
+    }
+    i0[axis] = lo;
+    i1[axis] = std::min(lo + 1, n - 1);
+    f[axis] = x - lo;
+  }
+  auto at = [&](int a, int b, int c) { return data.value(a, b, c); };
+  double c00 = glm::mix(at(i0[0], i0[1], i0[2]), at(i1[0], i0[1], i0[2]), f[0]);
+  double c10 = glm::mix(at(i0[0], i1[1], i0[2]), at(i1[0], i1[1], i0[2]), f[0]);
+  double c01 = glm::mix(at(i0[0], i0[1], i1[2]), at(i1[0], i0[1], i1[2]), f[0]);
+  double c11 = glm::mix(at(i0[0], i1[1], i1[2]), at(i1[0], i1[1], i1[2]), f[0]);
+  return glm::mix(glm::mix(c00, c10, f[1]), glm::mix(c01, c11, f[1]), f[2]);
+}
+
+/// Classified colour (lit where the volume has a Material, fogged) and opacity at a point.
+glm::dvec4 classify(const Frame& frame, const PreparedVolume& v, const glm::dvec3& index,
+                    const glm::dvec3& world, const glm::dvec3& toViewer) {
+  double value = (sampleVolume(*v.data, index) - v.valueLo) * v.valueScale;
+  glm::dvec4 classified(v.instance->transfer.evaluate(static_cast<float>(value)));
+  glm::dvec3 color = glm::dvec3(classified);
+  if (v.instance->material) {
+    glm::dvec3 g(0.0);
+    for (int axis = 0; axis < 3; ++axis) {
+      glm::dvec3 e(0.0);
+      e[axis] = 1.0;
+      g[axis] = 0.5 * (sampleVolume(*v.data, index + e) - sampleVolume(*v.data, index - e));
+    }
+    g = v.gradientToWorld * g;
+    double len = glm::length(g);
+    // No gradient, no normal: the sample keeps its classified colour.
+    if (len > 0.0) {
+      glm::dvec3 normal = g / len;
+      if (glm::dot(normal, toViewer) < 0.0) normal = -normal;  // two-sided
+      color = glm::clamp(
+          vrmlLighting(v.lights, *v.instance->material, color, world, normal, toViewer), 0.0, 1.0);
+    }
+  }
+  return glm::dvec4(applyFog(frame, color, world), classified.a);
+}
+
+/// Colour and opacity of a surface hit, by the VRML97 lit and unlit colour tables.
+Fragment shadeSurface(const Frame& frame, const Ray& ray, const BvhHit& hit) {
+  const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
+  const PreparedBatch& prepared = frame.batches[tri.batch];
+  const SurfaceBatch& batch = *prepared.batch;
+  const Mesh& mesh = *batch.mesh;
+  const SurfaceMaterial& material = batch.material;
+  size_t first = static_cast<size_t>(tri.index) * 3;
+  uint32_t ia = mesh.indices[first], ib = mesh.indices[first + 1], ic = mesh.indices[first + 2];
+  glm::dvec3 w = hit.barycentric;
+  glm::dvec3 point = ray.origin + hit.t * ray.direction;
+
+  glm::dvec3 geometric = glm::cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
+  if (prepared.mirrored) geometric = -geometric;
+  bool front = glm::dot(geometric, ray.direction) < 0.0;
+  glm::dvec3 normal = geometric;
+  size_t n = mesh.positions.size();
+  if (mesh.normals.size() == n)
+    normal = prepared.normalMatrix *
+             (w.x * glm::dvec3(mesh.normals[ia]) + w.y * glm::dvec3(mesh.normals[ib]) +
+              w.z * glm::dvec3(mesh.normals[ic]));
+  double len = glm::length(normal);
+  normal = len > 0.0 ? normal / len : -ray.direction;
+  if (!front) normal = -normal;  // the back of a non-solid face is lit as its front
+
+  bool hasColor = mesh.colors.size() == n;
+  glm::dvec4 vertexColor(1.0);
+  if (hasColor)
+    vertexColor = w.x * glm::dvec4(mesh.colors[ia]) + w.y * glm::dvec4(mesh.colors[ib]) +
+                  w.z * glm::dvec4(mesh.colors[ic]);
+  glm::dvec3 base = hasColor ? glm::dvec3(vertexColor)
+                             : (material.lit ? glm::dvec3(material.diffuseColor) : glm::dvec3(1.0));
+  double alpha =
+      (1.0 - static_cast<double>(material.transparency)) * (hasColor ? vertexColor.a : 1.0);
+  if (batch.texture && mesh.texCoords.size() == n) {
+    glm::dvec2 st = w.x * glm::dvec2(mesh.texCoords[ia]) + w.y * glm::dvec2(mesh.texCoords[ib]) +
+                    w.z * glm::dvec2(mesh.texCoords[ic]);
+    glm::dvec3 transformed = glm::dmat3(batch.textureTransform) * glm::dvec3(st, 1.0);
+    glm::dvec4 texel = sampleTexture(*batch.texture, glm::dvec2(transformed));
+    int components = batch.texture->components;
+    // Intensity textures modulate the colour; RGB textures replace it; alpha replaces 1 − T.
+    base = components <= 2 ? base * texel.r : glm::dvec3(texel);
+    if (components == 2 || components == 4) alpha = texel.a;
+  }
+  glm::dvec3 color = base;
+  if (material.lit)
+    color = vrmlLighting(prepared.lights, material, base, point, normal,
+                         glm::normalize(frame.eye - point));
+  color = applyFog(frame, glm::clamp(color, 0.0, 1.0), point);
+  return {hit.t, color, std::clamp(alpha, 0.0, 1.0),
+          (static_cast<uint64_t>(tri.batch) << 32) | tri.index};
+}
+
+/// The world line a volume is sampled along for this pixel.
+VolumeSpan spanFor(const Frame& frame, const PreparedVolume& v, const Ray& ray) {
+  VolumeSpan span;
+  span.volume = &v;
+  span.worldA = ray.origin;
+  span.worldB = ray.direction;
+  double cosTheta = glm::dot(ray.direction, frame.forward);
+  double centreDepth = glm::dot(v.centre - frame.eye, frame.forward);
+  if (!v.instance->perspective && centreDepth > 0.0 && cosTheta > 0.0) {
+    // Weak perspective: the parallel ray through the pixel ray's point at the centre's
+    // depth, parameterised so that t keeps its eye depth (t·cosθ) for depth ordering.
+    glm::dvec3 atCentre = ray.origin + ray.direction * (centreDepth / cosTheta);
+    span.worldA = atCentre - centreDepth * frame.forward;
+    span.worldB = cosTheta * frame.forward;
+    span.parallel = true;
+  }
+  span.indexA = glm::dvec3(v.worldToIndex * glm::dvec4(span.worldA, 1.0));
+  span.indexB = glm::dvec3(v.worldToIndex * glm::dvec4(span.worldB, 0.0));
+  span.pathScale = glm::length(span.worldB);
+  span.t0 = -INFINITY;
+  span.t1 = INFINITY;
+  for (int axis = 0; axis < 3; ++axis) {
+    double lo = -0.5, hi = v.data->dims[axis] - 0.5;
+    double o = span.indexA[axis], d = span.indexB[axis];
+    if (d == 0.0) {
+      if (o < lo || o > hi) span.t1 = -INFINITY;
+      continue;
+    }
+    double a = (lo - o) / d, b = (hi - o) / d;
+    span.t0 = std::max(span.t0, std::min(a, b));
+    span.t1 = std::min(span.t1, std::max(a, b));
+  }
+  return span;
+}
+
+/// Adds the `slice k` rectangles the ray crosses before tEnd as fragments.
+void addSliceFragments(const Frame& frame, const Ray& ray, double tNear, double tEnd,
+                       std::vector<Fragment>& fragments) {
+  for (size_t s = 0; s < frame.slices.size(); ++s) {
+    const PreparedVolume& v = frame.slices[s];
+    int axis = std::clamp(v.instance->sliceAxis, 0, 2);
+    if (v.instance->slice >= v.data->dims[axis]) continue;
+    glm::dvec3 o = glm::dvec3(v.worldToIndex * glm::dvec4(ray.origin, 1.0));
+    glm::dvec3 d = glm::dvec3(v.worldToIndex * glm::dvec4(ray.direction, 0.0));
+    if (d[axis] == 0.0) continue;
+    double t = (v.instance->slice - o[axis]) / d[axis];
+    if (!(t > tNear && t < tEnd)) continue;
+    glm::dvec3 index = o + t * d;
+    index[axis] = v.instance->slice;
+    bool inside = true;
+    for (int other = 0; other < 3; ++other)
+      if (other != axis && (index[other] < -0.5 || index[other] > v.data->dims[other] - 0.5))
+        inside = false;
+    glm::dvec3 world = ray.origin + t * ray.direction;
+    if (!inside || !keptByClips(frame, v.instance->clipRegions, world)) continue;
+    glm::dvec4 c = classify(frame, v, index, world, -ray.direction);
+    // The classified opacity is reached over unitDistance; the slice stands for one voxel.
+    double alpha =
+        1.0 - std::pow(1.0 - std::min(c.a, kMaxOpacity), v.sliceThickness / v.unitDistance);
+    fragments.push_back({t, glm::dvec3(c), std::clamp(alpha, 0.0, 1.0), (uint64_t{1} << 63) | s});
+  }
+}
+
+struct Radiance {
+  glm::dvec3 color{0.0};
+  double transmittance = 1.0;
+
+  void over(const glm::dvec3& c, double alpha) {
+    color += transmittance * alpha * c;
+    transmittance *= 1.0 - alpha;
+  }
+  bool done() const { return transmittance < kOpaqueTransmittance; }
+};
+
+/// Integrates the volumes over [ta, tb], an interval no event splits: constant σ and C per
+/// step are integrated exactly, C·(1 − e^(−σh)) weighted by the transmittance in front.
+void integrateInterval(const Frame& frame, double ta, double tb, Scratch& scratch,
+                       Radiance& radiance) {
+  double tm = 0.5 * (ta + tb);
+  auto& active = scratch.active;
+  active.clear();
+  double step = INFINITY;
+  for (VolumeSpan& span : scratch.spans)
+    if (span.t0 < tm && tm < span.t1) {
+      active.push_back(&span);
+      step = std::min(step, span.volume->step);
+    }
+  if (active.empty() || !(tb > ta)) return;
+  // A sorted group composites its members whole, nearest first: the k-th nearest member
+  // present here goes into layer k, integrated behind layers 0 … k−1.
+  int layers = 1;
+  for (VolumeSpan* span : active) {
+    span->layer = 0;
+    int group = span->volume->instance->sortedGroup;
+    if (group < 0) continue;
+    for (const VolumeSpan* other : active)
+      if (other->volume->instance->sortedGroup == group && other->volume->rank < span->volume->rank)
+        ++span->layer;
+    layers = std::max(layers, span->layer + 1);
+  }
+  step *= frame.stepFactor;
+  double steps = std::min(std::ceil((tb - ta) / step), kMaxStepsPerInterval);
+  int n = std::max(1, static_cast<int>(steps));
+  double h = (tb - ta) / n;
+  for (int layer = 0; layer < layers; ++layer)
+    for (int k = 0; k < n; ++k) {
+      double t = ta + (k + 0.5) * h;
+      double sigma = 0.0;
+      glm::dvec3 emission(0.0);
+      for (const VolumeSpan* span : active) {
+        if (span->layer != layer) continue;
+        const PreparedVolume& v = *span->volume;
+        glm::dvec3 world = span->worldA + t * span->worldB;
+        if (!keptByClips(frame, v.instance->clipRegions, world)) continue;
+        glm::dvec3 toViewer = span->parallel ? -frame.forward : glm::normalize(frame.eye - world);
+        glm::dvec4 c = classify(frame, v, span->indexA + t * span->indexB, world, toViewer);
+        double alpha = std::min(c.a, kMaxOpacity);
+        if (!(alpha > 0.0)) continue;
+        double s = -std::log1p(-alpha) / v.unitDistance * v.extinctionScale * span->pathScale;
+        sigma += s;
+        emission += s * glm::dvec3(c);
+      }
+      if (sigma <= 0.0) continue;
+      double extinction = std::exp(-sigma * h);
+      radiance.color += radiance.transmittance * (emission / sigma) * (1.0 - extinction);
+      radiance.transmittance *= extinction;
+      if (radiance.done()) return;
+    }
+}
+
+glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth) {
+  double ndcX = 2.0 * (x + 0.5) / frame.width - 1.0;
+  double ndcY = 1.0 - 2.0 * (y + 0.5) / frame.height;
+  auto unproject = [&](double z) {
+    glm::dvec4 p = frame.clipToWorld * glm::dvec4(ndcX, ndcY, z, 1.0);
+    return glm::dvec3(p) / p.w;
+  };
+  glm::dvec3 nearPoint = unproject(-1.0), farPoint = unproject(1.0);
+  Ray ray{frame.eye, glm::normalize(farPoint - nearPoint)};
+  // The ray runs between the near and far planes, as the GL methods clip it.
+  double tNear = glm::length(nearPoint - frame.eye), tFar = glm::length(farPoint - frame.eye);
+
+  scratch.hits.clear();
+  frame.bvh.intersectAll(ray, tNear, tFar, scratch.hits);
+  std::sort(scratch.hits.begin(), scratch.hits.end(), [&](const BvhHit& a, const BvhHit& b) {
+    if (a.t != b.t) return a.t < b.t;
+    const BvhTriangle &ta = frame.bvh.triangle(a.triangle), &tb = frame.bvh.triangle(b.triangle);
+    return std::pair(ta.batch, ta.index) < std::pair(tb.batch, tb.index);
+  });
+  auto& fragments = scratch.fragments;
+  fragments.clear();
+  double tEnd = tFar;
+  bool opaque = false;
+  for (const BvhHit& hit : scratch.hits) {
+    const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
+    const PreparedBatch& prepared = frame.batches[tri.batch];
+    glm::dvec3 geometric = glm::cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
+    if (prepared.mirrored) geometric = -geometric;
+    if (prepared.batch->mesh->solid && glm::dot(geometric, ray.direction) >= 0.0) continue;
+    if (!keptByClips(frame, prepared.batch->clipRegions, ray.origin + hit.t * ray.direction))
+      continue;
+    fragments.push_back(shadeSurface(frame, ray, hit));
+    if (fragments.back().alpha >= 1.0) {
+      tEnd = hit.t;
+      opaque = true;
+      break;
+    }
+  }
+  addSliceFragments(frame, ray, tNear, tEnd, fragments);
+  std::sort(fragments.begin(), fragments.end(), [](const Fragment& a, const Fragment& b) {
+    return a.t != b.t ? a.t < b.t : a.order < b.order;
+  });
+
+  auto& bounds = scratch.bounds;
+  bounds.assign({tNear, tEnd});
+  scratch.spans.clear();
+  for (const PreparedVolume& v : frame.volumes) {
+    VolumeSpan span = spanFor(frame, v, ray);
+    span.t0 = std::max(span.t0, tNear);
+    span.t1 = std::min(span.t1, tEnd);
+    if (!(span.t0 < span.t1)) continue;
+    bounds.push_back(span.t0);
+    bounds.push_back(span.t1);
+    Ray line{span.worldA, span.worldB};
+    for (uint32_t r : v.instance->clipRegions)
+      if (r < frame.clips.size()) frame.clips[r].crossings(line, span.t0, span.t1, bounds);
+    scratch.spans.push_back(span);
+  }
+  for (const Fragment& f : fragments) bounds.push_back(f.t);
+  std::sort(bounds.begin(), bounds.end());
+  bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
+
+  Radiance radiance;
+  size_t next = 0;
+  for (size_t i = 0; i < bounds.size() && !radiance.done(); ++i) {
+    for (; next < fragments.size() && fragments[next].t <= bounds[i]; ++next)
+      radiance.over(fragments[next].color, fragments[next].alpha);
+    if (i + 1 < bounds.size())
+      integrateInterval(frame, bounds[i], bounds[i + 1], scratch, radiance);
+  }
+  if (depth)
+    *depth = opaque ? static_cast<float>(tEnd * glm::dot(ray.direction, frame.forward))
+                    : std::numeric_limits<float>::infinity();
+  if (!radiance.done())
+    radiance.color +=
+        radiance.transmittance * backgroundColor(frame.list->background, ray.direction);
+  return radiance.color;
+}
+
+}  // namespace
+
+Image renderReference(const RenderList& list, int width, int height,
+                      const ReferenceOptions& options) {
+  if (width <= 0 || height <= 0) return {};
+  Frame frame = prepareFrame(list, width, height, options);
+  Image image(width, height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  if (options.depth) {
+    options.depth->width = width;
+    options.depth->height = height;
+    options.depth->depth.assign(image.pixels.size(), std::numeric_limits<float>::infinity());
+  }
+  int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
+  int tiles = tilesX * tilesY;
+  std::atomic<int> nextTile{0};
+  // Each pixel is computed on its own from read-only frame data, so the image is the same
+  // whichever thread renders which tile.
+  auto work = [&]() {
+    Scratch scratch;
+    for (int tile = nextTile++; tile < tiles; tile = nextTile++) {
+      int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
+      for (int y = y0; y < std::min(y0 + kTileSize, height); ++y)
+        for (int x = x0; x < std::min(x0 + kTileSize, width); ++x) {
+          float* depth = options.depth ? &options.depth->at(x, y) : nullptr;
+          image.at(x, y) = glm::vec4(glm::vec3(renderPixel(frame, x, y, scratch, depth)), 1.0f);
+        }
+    }
+  };
+  int threads = options.threads > 0
+                    ? options.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::clamp(threads, 1, std::max(1, tiles));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return image;
+}
+
+}  // namespace volscene
