@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <thread>
 
@@ -205,10 +206,24 @@ Frame prepareFrame(const RenderList& list, int width, int height, const Referenc
   return frame;
 }
 
+template <class T>
+double interpolate(const std::byte* voxels, const size_t (&at)[8], const double (&f)[3]) {
+  double v[8];
+  for (int c = 0; c < 8; ++c) {
+    T stored;
+    std::memcpy(&stored, voxels + at[c] * sizeof(T), sizeof stored);
+    v[c] = static_cast<double>(stored);
+  }
+  double c00 = v[0] + f[0] * (v[1] - v[0]), c10 = v[2] + f[0] * (v[3] - v[2]);
+  double c01 = v[4] + f[0] * (v[5] - v[4]), c11 = v[6] + f[0] * (v[7] - v[6]);
+  double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
+  return c0 + f[2] * (c1 - c0);
+}
+
 /// Trilinear interpolation at a continuous index (voxel centres at integers), clamped to
-/// the edge voxels.
+/// the edge voxels, of the scaled values (the scale is linear, so it applies afterwards).
 double sampleVolume(const VolumeData& data, const glm::dvec3& index) {
-  int i0[3], i1[3];
+  size_t i0[3], i1[3];
   double f[3];
   for (int axis = 0; axis < 3; ++axis) {
     int n = data.dims[axis];
@@ -218,16 +233,44 @@ double sampleVolume(const VolumeData& data, const glm::dvec3& index) {
       lo = n - 1;
       x = lo;
     }
-    i0[axis] = lo;
-    i1[axis] = std::min(lo + 1, n - 1);
+    i0[axis] = static_cast<size_t>(lo);
+    i1[axis] = static_cast<size_t>(std::min(lo + 1, n - 1));
     f[axis] = x - lo;
   }
-  auto at = [&](int a, int b, int c) { return data.value(a, b, c); };
-  double c00 = glm::mix(at(i0[0], i0[1], i0[2]), at(i1[0], i0[1], i0[2]), f[0]);
-  double c10 = glm::mix(at(i0[0], i1[1], i0[2]), at(i1[0], i1[1], i0[2]), f[0]);
-  double c01 = glm::mix(at(i0[0], i0[1], i1[2]), at(i1[0], i0[1], i1[2]), f[0]);
-  double c11 = glm::mix(at(i0[0], i1[1], i1[2]), at(i1[0], i1[1], i1[2]), f[0]);
-  return glm::mix(glm::mix(c00, c10, f[1]), glm::mix(c01, c11, f[1]), f[2]);
+  size_t nx = static_cast<size_t>(data.dims.x), nxy = nx * static_cast<size_t>(data.dims.y);
+  size_t at[8];
+  for (int c = 0; c < 8; ++c)
+    at[c] = ((c & 4) ? i1[2] : i0[2]) * nxy + ((c & 2) ? i1[1] : i0[1]) * nx +
+            ((c & 1) ? i1[0] : i0[0]);
+  const std::byte* voxels = data.voxels->data();
+  double stored = 0.0;
+  switch (data.type) {
+    case VoxelType::uint8:
+      stored = interpolate<uint8_t>(voxels, at, f);
+      break;
+    case VoxelType::int8:
+      stored = interpolate<int8_t>(voxels, at, f);
+      break;
+    case VoxelType::uint16:
+      stored = interpolate<uint16_t>(voxels, at, f);
+      break;
+    case VoxelType::int16:
+      stored = interpolate<int16_t>(voxels, at, f);
+      break;
+    case VoxelType::uint32:
+      stored = interpolate<uint32_t>(voxels, at, f);
+      break;
+    case VoxelType::int32:
+      stored = interpolate<int32_t>(voxels, at, f);
+      break;
+    case VoxelType::float32:
+      stored = interpolate<float>(voxels, at, f);
+      break;
+    case VoxelType::float64:
+      stored = interpolate<double>(voxels, at, f);
+      break;
+  }
+  return stored * data.valueScale + data.valueOffset;
 }
 
 /// Classified colour (lit where the volume has a Material, fogged) and opacity at a point.
