@@ -263,7 +263,7 @@ class Parser {
   bool readMatrix(glm::mat<N, N, T>& out, const Context& c);
   bool readString(std::string& out, const Context& c);
   bool readRotation(Rotation& out, const Context& c);
-  bool readImage(Image& out, const Context& c);
+  bool readImage(PixelImage& out, const Context& c);
   bool readNodeValue(Node*& out, NodeRole accepts, const std::string& where);
   template <class T, class Read>
   bool readList(FieldValue& out, Read read);
@@ -1177,7 +1177,7 @@ bool Parser::readRotation(Rotation& out, const Context& c) {
   return readVec(out.axis, c) && readReal(out.angle, c);
 }
 
-bool Parser::readImage(Image& out, const Context& c) {
+bool Parser::readImage(PixelImage& out, const Context& c) {
   const Token first = tokens_.peek();
   if (!readInt(out.width, c) || !readInt(out.height, c) || !readInt(out.components, c))
     return false;
@@ -1278,7 +1278,7 @@ bool Parser::parseValue(FieldValue& out, FieldType type, NodeRole accepts,
   auto integer = [&](int32_t& v) { return readInt(v, c); };
   auto string = [&](std::string& v) { return readString(v, c); };
   auto rotation = [&](Rotation& v) { return readRotation(v, c); };
-  auto image = [&](Image& v) { return readImage(v, c); };
+  auto image = [&](PixelImage& v) { return readImage(v, c); };
   switch (type) {
     case SFBool:
       return readSingle<bool>(out, boolean);
@@ -1308,7 +1308,7 @@ bool Parser::parseValue(FieldValue& out, FieldType type, NodeRole accepts,
     case SFRotation:
       return readSingle<Rotation>(out, rotation);
     case SFImage:
-      return readSingle<Image>(out, image);
+      return readSingle<PixelImage>(out, image);
     case SFMatrix3f:
       return readSingle<glm::mat3>(out, matrix);
     case SFMatrix3d:
@@ -1351,7 +1351,7 @@ bool Parser::parseValue(FieldValue& out, FieldType type, NodeRole accepts,
     case MFRotation:
       return readList<Rotation>(out, rotation);
     case MFImage:
-      return readList<Image>(out, image);
+      return readList<PixelImage>(out, image);
     case MFMatrix3f:
       return readList<glm::mat3>(out, matrix);
     case MFMatrix3d:

@@ -233,7 +233,7 @@ TEST(RegistryVrml97, DefaultsMatchTheStandard) {
   EXPECT_FALSE(defaultOf<bool>("Script", "directOutput"));
   EXPECT_TRUE(defaultOf<bool>("IndexedFaceSet", "convex"));
   EXPECT_FLOAT_EQ(defaultOf<float>("Text", "maxExtent"), 0.0f);
-  EXPECT_EQ(defaultOf<Image>("PixelTexture", "image"), Image{});
+  EXPECT_EQ(defaultOf<PixelImage>("PixelTexture", "image"), PixelImage{});
   EXPECT_EQ(defaultOf<Node*>("Shape", "geometry"), nullptr);
 }
 

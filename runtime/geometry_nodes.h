@@ -1,0 +1,26 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include "nodes/scene.h"
+#include "parser/diagnostics.h"
+#include "runtime/render_list.h"
+
+namespace volscene {
+
+/// Tessellates a geometry node (Box … IndexedFaceSet, Extrusion, the X3D sets) from its
+/// fields; problems with its data are warnings at the node's location. Null for a node
+/// that yields nothing to draw, with a warning once per type the engine does not draw.
+std::shared_ptr<const Mesh> tessellateNode(const Node& geometry, const Scene& scene,
+                                           Diagnostics& diagnostics);
+
+/// The clip solid a Clip's geometry node stands for, placed by `shapeToWorld`: Box,
+/// Sphere, Cylinder and Cone analytically, a closed IndexedFaceSet as a mesh.
+std::optional<ClipShape> clipShapeOf(const Node& geometry, const glm::mat4& shapeToWorld,
+                                     const Scene& scene, Diagnostics& diagnostics);
+
+/// An SFImage as a texture (rows from the bottom, as SFImage stores them); null when empty.
+std::shared_ptr<TextureImage> textureFromPixels(const PixelImage& image);
+
+}  // namespace volscene

@@ -1,0 +1,667 @@
+#include "runtime/traversal.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <unordered_map>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "runtime/geometry_nodes.h"
+
+namespace volscene {
+namespace {
+
+// The node types the traversal treats specially, looked up once per type name.
+enum class Kind {
+  other, group, transform, billboard, switchNode, lod, inlineNode, shape, directionalLight,
+  pointLight, spotLight, clip, multiVolume, segmentalReplacer, volumeLod,
+};
+
+Kind kindOf(const NodeType& type) {
+  static const std::unordered_map<std::string_view, Kind> kinds = {
+      {"Group", Kind::group},          {"StaticGroup", Kind::group},
+      {"Collision", Kind::group},      {"Anchor", Kind::group},
+      {"CADAssembly", Kind::group},    {"CADLayer", Kind::group},
+      {"CADPart", Kind::transform},    {"Transform", Kind::transform},
+      {"Billboard", Kind::billboard},  {"Switch", Kind::switchNode},
+      {"LOD", Kind::lod},              {"Inline", Kind::inlineNode},
+      {"Shape", Kind::shape},          {"DirectionalLight", Kind::directionalLight},
+      {"PointLight", Kind::pointLight}, {"SpotLight", Kind::spotLight},
+      {"Clip", Kind::clip},            {"MultiVolume", Kind::multiVolume},
+      {"SegmentalReplacer", Kind::segmentalReplacer}, {"VolumeLOD", Kind::volumeLod},
+  };
+  auto it = kinds.find(type.name);
+  return it == kinds.end() ? Kind::other : it->second;
+}
+
+template <class T>
+T fieldOr(const Node& node, std::string_view name, T fallback) {
+  const T* value = node.find<T>(name);
+  return value ? *value : fallback;
+}
+
+const std::vector<Node*>& nodesOf(const Node& node, std::string_view name) {
+  static const std::vector<Node*> none;
+  const auto* value = node.find<std::vector<Node*>>(name);
+  return value ? *value : none;
+}
+
+const Node* nodeOf(const Node& node, std::string_view name) {
+  const Node* const* value = node.find<Node*>(name);
+  return value ? renderedNode(*value) : nullptr;
+}
+
+glm::quat toQuat(const Rotation& r) {
+  float length = glm::length(r.axis);
+  if (length == 0.0f) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  return glm::angleAxis(r.angle, r.axis / length);
+}
+
+glm::mat4 transformMatrix(const Node& node) {
+  // VRML97 §6.52: T × C × R × SR × S × −SR × −C.
+  glm::vec3 center = fieldOr(node, "center", glm::vec3(0.0f));
+  glm::mat4 scaleOrientation = glm::mat4_cast(toQuat(fieldOr(node, "scaleOrientation", Rotation{})));
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), fieldOr(node, "translation", glm::vec3(0.0f)));
+  m = glm::translate(m, center);
+  m *= glm::mat4_cast(toQuat(fieldOr(node, "rotation", Rotation{})));
+  m *= scaleOrientation;
+  m = glm::scale(m, fieldOr(node, "scale", glm::vec3(1.0f)));
+  m *= glm::transpose(scaleOrientation);
+  return glm::translate(m, -center);
+}
+
+// The mean scale of a matrix, for lengths (radii, fog range, unit distances).
+float meanScale(const glm::mat4& m) {
+  return std::cbrt(std::abs(glm::determinant(glm::mat3(m))));
+}
+
+uint64_t mixHash(uint64_t seed, uint64_t value) {
+  // splitmix64 over the pair: stable and well spread for node paths.
+  uint64_t z = seed ^ (value + 0x9e3779b97f4a7c15ull + (seed << 6) + (seed >> 2));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+Camera cameraOf(const Node& viewpoint, const glm::mat4& model) {
+  Camera camera;
+  camera.position = glm::vec3(model * glm::vec4(fieldOr(viewpoint, "position", glm::vec3(0, 0, 10)), 1.0f));
+  glm::mat3 rotation(model);
+  for (int c = 0; c < 3; ++c) rotation[c] = glm::normalize(rotation[c]);
+  camera.orientation =
+      glm::normalize(glm::quat_cast(rotation) * toQuat(fieldOr(viewpoint, "orientation", Rotation{})));
+  camera.fieldOfView = fieldOr(viewpoint, "fieldOfView", 0.785398f);
+  return camera;
+}
+
+// The first pass: bindable nodes in file order, with their transforms. It visits every
+// child of every group (bindables are bound by file order, not by what a Switch shows).
+struct Bindables {
+  std::vector<ViewpointInfo> viewpoints;
+  const Node* navigationInfo = nullptr;
+  const Node* background = nullptr;
+  std::pair<const Node*, glm::mat4> fog{nullptr, glm::mat4(1.0f)};
+
+  void collect(const Node* node, const glm::mat4& model, int depth) {
+    node = renderedNode(node);
+    if (!node || depth > 256) return;
+    const std::string& type = node->type().name;
+    if (type == "Viewpoint") {
+      viewpoints.push_back({node, node->name(), fieldOr(*node, "description", std::string()),
+                            cameraOf(*node, model)});
+      return;
+    }
+    if (type == "NavigationInfo" && !navigationInfo) navigationInfo = node;
+    if (type == "Background" && !background) background = node;
+    if (type == "Fog" && !fog.first) fog = {node, model};
+    if (!hasRole(node->type().roles, NodeRole::child)) return;
+    glm::mat4 inner = kindOf(node->type()) == Kind::transform ? model * transformMatrix(*node) : model;
+    for (std::string_view field : {"children", "choice", "level"})
+      for (const Node* child : nodesOf(*node, field)) collect(child, inner, depth + 1);
+  }
+};
+
+TransferFunction transferFromTable(const Node& table) {
+  TransferFunction transfer;
+  transfer.key = fieldOr(table, "key", transfer.key);
+  transfer.color = fieldOr(table, "color", transfer.color);
+  transfer.opacity = fieldOr(table, "opacity", transfer.opacity);
+  transfer.unitDistance = fieldOr(table, "unitDistance", 0.0f);
+  return transfer;
+}
+
+// An image used as a lookup table: its middle row, left = 0, keys at the texel centres
+// (what linear filtering of that row gives). Images without alpha use luminance as opacity.
+TransferFunction transferFromImage(const TextureImage& image) {
+  TransferFunction transfer;
+  transfer.key.clear();
+  transfer.color.clear();
+  transfer.opacity.clear();
+  const int row = image.height / 2;
+  for (int x = 0; x < image.width; ++x) {
+    glm::vec4 texel = image.texels[static_cast<size_t>(row * image.width + x)];
+    transfer.key.push_back((static_cast<float>(x) + 0.5f) / static_cast<float>(image.width));
+    transfer.color.push_back(glm::vec3(texel));
+    bool hasAlpha = image.components == 2 || image.components == 4;
+    transfer.opacity.push_back(hasAlpha ? texel.a
+                                        : glm::dot(glm::vec3(texel), glm::vec3(0.2126f, 0.7152f, 0.0722f)));
+  }
+  return transfer;
+}
+
+SurfaceMaterial materialOf(const Node* material) {
+  SurfaceMaterial out;
+  if (!material) {
+    out.lit = false;
+    out.diffuseColor = glm::vec3(1.0f);
+    return out;
+  }
+  out.diffuseColor = fieldOr(*material, "diffuseColor", out.diffuseColor);
+  out.emissiveColor = fieldOr(*material, "emissiveColor", out.emissiveColor);
+  out.specularColor = fieldOr(*material, "specularColor", out.specularColor);
+  out.ambientIntensity = fieldOr(*material, "ambientIntensity", out.ambientIntensity);
+  out.shininess = fieldOr(*material, "shininess", out.shininess);
+  out.transparency = fieldOr(*material, "transparency", out.transparency);
+  if (material->type().name == "UnlitMaterial") {
+    out.lit = false;
+    out.diffuseColor = out.emissiveColor;
+  }
+  return out;
+}
+
+glm::mat3 textureTransformOf(const Node* node) {
+  if (!node) return glm::mat3(1.0f);
+  // VRML97 §6.49: Tc' = −C × S × R × C × T × Tc, in homogeneous 2D.
+  auto translate = [](glm::vec2 t) {
+    glm::mat3 m(1.0f);
+    m[2] = glm::vec3(t, 1.0f);
+    return m;
+  };
+  glm::vec2 c = fieldOr(*node, "center", glm::vec2(0.0f));
+  float angle = fieldOr(*node, "rotation", 0.0f);
+  glm::vec2 s = fieldOr(*node, "scale", glm::vec2(1.0f));
+  glm::mat3 rotate(1.0f);
+  rotate[0] = glm::vec3(std::cos(angle), std::sin(angle), 0.0f);
+  rotate[1] = glm::vec3(-std::sin(angle), std::cos(angle), 0.0f);
+  glm::mat3 scale(1.0f);
+  scale[0][0] = s.x;
+  scale[1][1] = s.y;
+  return translate(-c) * scale * rotate * translate(c) *
+         translate(fieldOr(*node, "translation", glm::vec2(0.0f)));
+}
+
+class Traverser {
+public:
+  Traverser(const Scene& scene, const TraversalOptions& options, TraversalResources& resources,
+            Diagnostics& diagnostics)
+      : root_(scene), options_(options), resources_(resources), diagnostics_(diagnostics) {}
+
+  RenderList run() {
+    Bindables bindables;
+    for (const Node* node : root_.rootNodes) bindables.collect(node, glm::mat4(1.0f), 0);
+    bindCamera(bindables);
+    bindEnvironment(bindables);
+    State state;
+    state.scene = &root_;
+    traverseChildren(root_.rootNodes, state);
+    finishCamera();
+    return std::move(list_);
+  }
+
+private:
+  struct State {
+    glm::mat4 model{1.0f};
+    std::vector<uint32_t> scopedLights;
+    std::vector<uint32_t> clipRegions;
+    int32_t sortedGroup = -1;
+    uint64_t path = 0;
+    const Scene* scene = nullptr;
+    int depth = 0;
+  };
+
+  void bindCamera(const Bindables& bindables) {
+    const ViewpointInfo* bound = bindables.viewpoints.empty() ? nullptr : &bindables.viewpoints[0];
+    if (!options_.viewpoint.empty()) {
+      bound = nullptr;
+      for (const ViewpointInfo& v : bindables.viewpoints)
+        if (v.name == options_.viewpoint || v.description == options_.viewpoint) bound = &v;
+      size_t index = 0;
+      auto [end, error] = std::from_chars(options_.viewpoint.data(),
+                                          options_.viewpoint.data() + options_.viewpoint.size(), index);
+      if (!bound && error == std::errc() && end == options_.viewpoint.data() + options_.viewpoint.size() &&
+          index < bindables.viewpoints.size())
+        bound = &bindables.viewpoints[index];
+      if (!bound)
+        diagnostics_.warning({std::make_shared<const std::string>(root_.url)},
+                             "no Viewpoint named \"" + options_.viewpoint + "\"; using the first");
+      if (!bound && !bindables.viewpoints.empty()) bound = &bindables.viewpoints[0];
+    }
+    if (bound) list_.camera = bound->camera;
+    headlight_ = true;
+    if (const Node* nav = bindables.navigationInfo) {
+      headlight_ = fieldOr(*nav, "headlight", true);
+      const auto avatar = fieldOr(*nav, "avatarSize", std::vector<float>{0.25f, 1.6f, 0.75f});
+      if (!avatar.empty() && avatar[0] > 0.0f) list_.camera.nearDistance = avatar[0] * 0.5f;
+      float limit = fieldOr(*nav, "visibilityLimit", 0.0f);
+      if (limit > 0.0f) visibilityLimit_ = limit;
+    }
+  }
+
+  void bindEnvironment(const Bindables& bindables) {
+    if (const Node* bg = bindables.background) {
+      list_.background.skyColor = fieldOr(*bg, "skyColor", list_.background.skyColor);
+      list_.background.skyAngle = fieldOr(*bg, "skyAngle", list_.background.skyAngle);
+      list_.background.groundColor = fieldOr(*bg, "groundColor", list_.background.groundColor);
+      list_.background.groundAngle = fieldOr(*bg, "groundAngle", list_.background.groundAngle);
+    }
+    if (const auto& [fog, model] = bindables.fog; fog) {
+      list_.fog.color = fieldOr(*fog, "color", list_.fog.color);
+      list_.fog.exponential = fieldOr(*fog, "fogType", std::string("LINEAR")) == "EXPONENTIAL";
+      list_.fog.visibilityRange = fieldOr(*fog, "visibilityRange", 0.0f) * meanScale(model);
+    }
+  }
+
+  // The headlight follows the camera; the far plane encloses the world (or the
+  // NavigationInfo visibilityLimit) so nothing the world holds is cut away.
+  void finishCamera() {
+    Camera& camera = list_.camera;
+    if (headlight_) {
+      Light light;
+      light.headlight = true;
+      light.direction = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+      list_.lights.push_back(light);
+    }
+    Bounds box = list_.bounds();
+    float far = 1000.0f;
+    if (!box.empty()) {
+      float reach = glm::length(box.max - box.min) + glm::length(box.centre() - camera.position);
+      far = std::max(far, reach * 1.01f);
+    }
+    camera.farDistance = visibilityLimit_ > 0.0f ? visibilityLimit_ : far;
+  }
+
+  void traverseChildren(const std::vector<Node*>& children, const State& state) {
+    State inner = state;
+    // DirectionalLights light their siblings and the siblings' descendants only.
+    for (const Node* child : children) {
+      const Node* light = renderedNode(child);
+      if (light && kindOf(light->type()) == Kind::directionalLight &&
+          !fieldOr(*light, "global", false) && addLight(*light, state.model, false))
+        inner.scopedLights.push_back(static_cast<uint32_t>(list_.lights.size() - 1));
+    }
+    for (size_t i = 0; i < children.size(); ++i) {
+      State childState = inner;
+      childState.path = mixHash(state.path, i);
+      traverse(children[i], childState);
+    }
+  }
+
+  void traverse(const Node* node, State state) {
+    node = renderedNode(node);
+    if (!node) return;
+    if (++state.depth > 512) {
+      diagnostics_.warnOnce("traversal-depth", node->location(),
+                            "the scene graph is nested more than 512 deep here; deeper nodes are not drawn");
+      return;
+    }
+    state.path = mixHash(state.path, reinterpret_cast<uintptr_t>(node));
+    switch (kindOf(node->type())) {
+      case Kind::group: traverseChildren(nodesOf(*node, "children"), state); break;
+      case Kind::transform:
+        state.model *= transformMatrix(*node);
+        traverseChildren(nodesOf(*node, "children"), state);
+        break;
+      case Kind::billboard:
+        state.model *= billboardMatrix(*node, state.model);
+        traverseChildren(nodesOf(*node, "children"), state);
+        break;
+      case Kind::switchNode: traverseSwitch(*node, state); break;
+      case Kind::lod: traverseLevel(*node, lodLevel(*node, state), state); break;
+      case Kind::volumeLod: traverseLevel(*node, volumeLodLevel(*node, state), state); break;
+      case Kind::inlineNode: traverseInline(*node, state); break;
+      case Kind::shape: addShape(*node, state); break;
+      case Kind::pointLight:
+      case Kind::spotLight: addLight(*node, state.model, true); break;
+      case Kind::directionalLight:
+        if (fieldOr(*node, "global", false)) addLight(*node, state.model, true);
+        break;
+      case Kind::clip: traverseClip(*node, state); break;
+      case Kind::multiVolume:
+        if (fieldOr(*node, "composite", std::string("interleaved")) == "sorted")
+          state.sortedGroup = nextSortedGroup_++;
+        traverseChildren(nodesOf(*node, "children"), state);
+        break;
+      case Kind::segmentalReplacer: traverseReplacer(*node, state); break;
+      case Kind::other: break;
+    }
+  }
+
+  void traverseSwitch(const Node& node, const State& state) {
+    const auto& choice = nodesOf(node, "choice").empty() ? nodesOf(node, "children")
+                                                         : nodesOf(node, "choice");
+    int which = fieldOr(node, "whichChoice", -1);
+    if (which >= 0 && static_cast<size_t>(which) < choice.size())
+      traverseChildren({choice[static_cast<size_t>(which)]}, state);
+  }
+
+  const std::vector<Node*>& levelsOf(const Node& node) const {
+    return nodesOf(node, "level").empty() ? nodesOf(node, "children") : nodesOf(node, "level");
+  }
+
+  // The level a distance selects: the number of ranges it has passed (VRML97 §6.26).
+  int lodLevel(const Node& node, const State& state) const {
+    const auto ranges = fieldOr(node, "range", std::vector<float>{});
+    if (ranges.empty()) return 0;  // the browser's choice: the most detailed
+    glm::vec3 centre = glm::vec3(state.model * glm::vec4(fieldOr(node, "center", glm::vec3(0.0f)), 1.0f));
+    float distance = glm::length(list_.camera.position - centre);
+    return static_cast<int>(std::upper_bound(ranges.begin(), ranges.end(), distance) - ranges.begin());
+  }
+
+  int volumeLodLevel(const Node& node, const State& state) const {
+    int forced = fieldOr(node, "forceLevel", -1);
+    if (forced >= 0) return forced;
+    int interaction = fieldOr(node, "interactionLevel", -1);
+    if (options_.interacting && interaction >= 0) return interaction;
+    return lodLevel(node, state);
+  }
+
+  // Past the last level, the last one shows (VRML97 §6.26).
+  void traverseLevel(const Node& node, int level, const State& state) {
+    const auto& levels = levelsOf(node);
+    if (levels.empty()) return;
+    size_t chosen = std::min(static_cast<size_t>(std::max(level, 0)), levels.size() - 1);
+    traverseChildren({levels[chosen]}, state);
+  }
+
+  glm::mat4 billboardMatrix(const Node& node, const glm::mat4& model) const {
+    // VRML97 §6.6: turn the local Z axis toward the viewer, about axisOfRotation, or
+    // fully (with local Y following the viewer's up) when the axis is 0 0 0.
+    glm::mat4 toLocal = glm::inverse(model);
+    glm::vec3 viewer = glm::vec3(toLocal * glm::vec4(list_.camera.position, 1.0f));
+    glm::vec3 axis = fieldOr(node, "axisOfRotation", glm::vec3(0.0f, 1.0f, 0.0f));
+    if (glm::length(axis) == 0.0f) {
+      glm::vec3 z = glm::normalize(viewer);
+      glm::vec3 up = glm::normalize(glm::mat3(toLocal) * (list_.camera.orientation * glm::vec3(0, 1, 0)));
+      glm::vec3 x = glm::cross(up, z);
+      if (glm::length(x) < 1e-6f) return glm::mat4(1.0f);
+      x = glm::normalize(x);
+      return glm::mat4(glm::vec4(x, 0), glm::vec4(glm::cross(z, x), 0), glm::vec4(z, 0), glm::vec4(0, 0, 0, 1));
+    }
+    axis = glm::normalize(axis);
+    glm::vec3 toViewer = viewer - glm::dot(viewer, axis) * axis;
+    if (glm::length(toViewer) < 1e-6f) return glm::mat4(1.0f);
+    toViewer = glm::normalize(toViewer);
+    glm::vec3 z = glm::vec3(0, 0, 1) - glm::dot(glm::vec3(0, 0, 1), axis) * axis;
+    if (glm::length(z) < 1e-6f) return glm::mat4(1.0f);
+    z = glm::normalize(z);
+    float angle = std::atan2(glm::dot(glm::cross(z, toViewer), axis), glm::dot(z, toViewer));
+    return glm::rotate(glm::mat4(1.0f), angle, axis);
+  }
+
+  void traverseInline(const Node& node, const State& state) {
+    auto it = state.scene->inlineScenes.find(&node);
+    if (it == state.scene->inlineScenes.end() || !it->second) return;
+    State inner = state;
+    inner.scene = it->second;
+    traverseChildren(it->second->rootNodes, inner);
+  }
+
+  bool addLight(const Node& node, const glm::mat4& model, bool global) {
+    if (!fieldOr(node, "on", true)) return false;
+    Light light;
+    light.global = global;
+    light.color = fieldOr(node, "color", light.color);
+    light.intensity = fieldOr(node, "intensity", light.intensity);
+    light.ambientIntensity = fieldOr(node, "ambientIntensity", light.ambientIntensity);
+    Kind kind = kindOf(node.type());
+    if (kind == Kind::directionalLight) {
+      light.kind = Light::Kind::directional;
+      light.direction = glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
+    } else {
+      light.kind = kind == Kind::spotLight ? Light::Kind::spot : Light::Kind::point;
+      light.position = glm::vec3(model * glm::vec4(fieldOr(node, "location", glm::vec3(0.0f)), 1.0f));
+      light.attenuation = fieldOr(node, "attenuation", light.attenuation);
+      light.radius = fieldOr(node, "radius", light.radius) * meanScale(model);
+      if (kind == Kind::spotLight) {
+        light.direction = glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
+        light.beamWidth = fieldOr(node, "beamWidth", light.beamWidth);
+        light.cutOffAngle = fieldOr(node, "cutOffAngle", light.cutOffAngle);
+      }
+    }
+    list_.lights.push_back(light);
+    return true;
+  }
+
+  // Collects the clip shapes under a clipGeometry list (Shapes, possibly inside
+  // Transforms and Groups) into one region.
+  void collectClipShapes(const std::vector<Node*>& nodes, const glm::mat4& model, uint64_t path,
+                         bool attach, const Scene& scene, ClipRegion& region, int depth) {
+    for (size_t i = 0; i < nodes.size(); ++i) {
+      const Node* node = renderedNode(nodes[i]);
+      if (!node || depth > 64) continue;
+      uint64_t childPath = mixHash(mixHash(path, i), reinterpret_cast<uintptr_t>(node));
+      Kind kind = kindOf(node->type());
+      if (kind == Kind::transform || kind == Kind::group) {
+        glm::mat4 inner = kind == Kind::transform ? model * transformMatrix(*node) : model;
+        collectClipShapes(nodesOf(*node, "children"), inner, childPath, attach, scene, region,
+                          depth + 1);
+        continue;
+      }
+      if (kind != Kind::shape) {
+        diagnostics_.warnOnce("clip-" + node->type().name, node->location(),
+                              "Clip: " + node->type().name + " is not clip geometry; it is ignored");
+        continue;
+      }
+      const Node* geometry = nodeOf(*node, "geometry");
+      if (!geometry) continue;
+      glm::mat4 shapeToWorld = model;
+      if (attach) {
+        // The kept part stays fixed in the clip geometry's frame as it was when first seen.
+        auto [it, inserted] = resources_.attachedAt.try_emplace(childPath, model);
+        (void)inserted;
+        attachMotion_ = model * glm::inverse(it->second);
+      }
+      auto shape = clipShapeOf(*geometry, shapeToWorld, scene, diagnostics_);
+      if (shape) region.shapes.push_back(*shape);
+    }
+  }
+
+  void traverseClip(const Node& node, State state) {
+    const auto& children = nodesOf(node, "children");
+    if (!fieldOr(node, "enabled", true)) {
+      traverseChildren(children, state);
+      return;
+    }
+    std::string mode = fieldOr(node, "mode", std::string("inside"));
+    ClipRegion region;
+    region.mode = mode == "outside" ? ClipRegion::Mode::outside : ClipRegion::Mode::inside;
+    if (mode != "inside" && mode != "outside" && mode != "attach")
+      diagnostics_.warnOnce("clip-mode-" + mode, node.location(),
+                            "Clip: unknown mode \"" + mode + "\"; using \"inside\"");
+    attachMotion_ = glm::mat4(1.0f);
+    collectClipShapes(nodesOf(node, "clipGeometry"), state.model, state.path, mode == "attach",
+                      *state.scene, region, 0);
+    list_.clipRegions.push_back(std::move(region));
+    state.clipRegions.push_back(static_cast<uint32_t>(list_.clipRegions.size() - 1));
+    // Attached children move with the clip geometry (the region already does).
+    state.model = attachMotion_ * state.model;
+    traverseChildren(children, state);
+  }
+
+  void traverseReplacer(const Node& node, const State& state) {
+    const Node* surface = nodeOf(node, "surface");
+    const Node* volume = nodeOf(node, "volume");
+    if (!fieldOr(node, "enabled", true)) {
+      if (surface) traverse(surface, state);
+      return;
+    }
+    for (auto mode : {ClipRegion::Mode::inside, ClipRegion::Mode::outside}) {
+      const Node* part = mode == ClipRegion::Mode::inside ? volume : surface;
+      if (!part) continue;
+      ClipRegion region;
+      region.mode = mode;
+      collectClipShapes(nodesOf(node, "region"), state.model, state.path, false, *state.scene,
+                        region, 0);
+      list_.clipRegions.push_back(std::move(region));
+      State inner = state;
+      inner.clipRegions.push_back(static_cast<uint32_t>(list_.clipRegions.size() - 1));
+      inner.path = mixHash(state.path, static_cast<uint64_t>(mode));
+      traverse(part, inner);
+    }
+  }
+
+  std::shared_ptr<const TextureImage> textureOf(const Node& texture, const Scene& scene) {
+    const std::string& type = texture.type().name;
+    if (type == "ImageTexture") {
+      for (const std::string& url : fieldOr(texture, "url", std::vector<std::string>{})) {
+        std::string path = resolveUrl(scene.url, url);
+        if (path.empty()) {
+          diagnostics_.warning(texture.location(), "ImageTexture: only local files are read; skipping \"" + url + "\"");
+          continue;
+        }
+        if (!resources_.loadTexture) return nullptr;
+        auto image = resources_.loadTexture(path, diagnostics_);
+        if (image) {
+          auto repeated = std::make_shared<TextureImage>(*image);
+          repeated->repeatS = fieldOr(texture, "repeatS", true);
+          repeated->repeatT = fieldOr(texture, "repeatT", true);
+          return repeated;
+        }
+      }
+      return nullptr;
+    }
+    if (type == "PixelTexture") {
+      auto image = textureFromPixels(fieldOr(texture, "image", PixelImage{}));
+      if (!image) return nullptr;
+      image->repeatS = fieldOr(texture, "repeatS", true);
+      image->repeatT = fieldOr(texture, "repeatT", true);
+      return image;
+    }
+    diagnostics_.warnOnce("unrendered-" + type, texture.location(),
+                          type + " is parsed but not rendered");
+    return nullptr;
+  }
+
+  void addShape(const Node& shape, const State& state) {
+    const Node* geometry = nodeOf(shape, "geometry");
+    if (!geometry) return;
+    const Node* appearance = nodeOf(shape, "appearance");
+    const Node* material = appearance ? nodeOf(*appearance, "material") : nullptr;
+    const Node* texture = appearance ? nodeOf(*appearance, "texture") : nullptr;
+    if (geometry->type().name == "Volume") {
+      addVolume(*geometry, material, texture, state);
+      return;
+    }
+    auto mesh = meshOf(*geometry, state);
+    if (!mesh || mesh->indices.empty()) return;
+    SurfaceBatch batch;
+    batch.id = state.path;
+    batch.mesh = std::move(mesh);
+    batch.modelMatrix = state.model;
+    batch.material = materialOf(material);
+    if (texture) batch.texture = textureOf(*texture, *state.scene);
+    if (appearance) batch.textureTransform = textureTransformOf(nodeOf(*appearance, "textureTransform"));
+    batch.scopedLights = state.scopedLights;
+    batch.clipRegions = state.clipRegions;
+    list_.surfaces.push_back(std::move(batch));
+  }
+
+  std::shared_ptr<const Mesh> meshOf(const Node& geometry, const State& state) {
+    auto cached = resources_.meshes.find(&geometry);
+    if (cached != resources_.meshes.end()) return cached->second;
+    auto mesh = tessellateNode(geometry, *state.scene, diagnostics_);
+    resources_.meshes.emplace(&geometry, mesh);
+    return mesh;
+  }
+
+  void addVolume(const Node& node, const Node* material, const Node* texture, const State& state) {
+    std::shared_ptr<const VolumeData> data;
+    for (const std::string& url : fieldOr(node, "url", std::vector<std::string>{})) {
+      std::string path = resolveUrl(state.scene->url, url);
+      if (path.empty()) {
+        diagnostics_.warning(node.location(), "Volume: only local files are read; skipping \"" + url + "\"");
+        continue;
+      }
+      if (resources_.loadVolume && (data = resources_.loadVolume(path, diagnostics_))) break;
+    }
+    if (!data) return;
+    VolumeInstance volume;
+    volume.id = state.path;
+    volume.data = data;
+    glm::dmat4 indexToLocal = data->indexToLocal();
+    glm::vec3 size = fieldOr(node, "size", glm::vec3(0.0f));
+    if (size.x > 0.0f && size.y > 0.0f && size.z > 0.0f) {
+      glm::dvec3 scale = glm::dvec3(size) / glm::dvec3(data->dims);
+      indexToLocal = glm::translate(glm::dmat4(1.0), -glm::dvec3(size) * 0.5 + scale * 0.5) *
+                     glm::scale(glm::dmat4(1.0), scale);
+    }
+    volume.indexToWorld = state.model * glm::mat4(indexToLocal);
+    glm::vec2 range = fieldOr(node, "valueRange", glm::vec2(0.0f));
+    volume.valueRange = range.x == range.y ? glm::vec2(data->valueRange) : range;
+    if (texture && texture->type().name == "TransferFunction") {
+      volume.transfer = transferFromTable(*texture);
+    } else if (texture) {
+      auto image = textureOf(*texture, *state.scene);
+      if (image && image->width > 0 && image->height > 0) volume.transfer = transferFromImage(*image);
+    }
+    // unitDistance 0 means the smallest voxel spacing, in local units.
+    float smallestSpacing = static_cast<float>(std::min(
+        {glm::length(indexToLocal[0]), glm::length(indexToLocal[1]), glm::length(indexToLocal[2])}));
+    float unit = volume.transfer.unitDistance > 0.0f ? volume.transfer.unitDistance : smallestSpacing;
+    volume.unitDistanceWorld = unit * meanScale(state.model);
+    if (material) {
+      volume.material = materialOf(material);
+      // Material.transparency t scales extinction by (1 − t): the same as stretching the
+      // distance over which the opacity is reached.
+      float keep = 1.0f - volume.material->transparency;
+      if (keep <= 0.0f) return;
+      volume.unitDistanceWorld /= keep;
+    }
+    volume.scopedLights = state.scopedLights;
+    volume.clipRegions = state.clipRegions;
+    volume.perspective = fieldOr(node, "perspective", true);
+    volume.intermediate = fieldOr(node, "intermediate", false);
+    volume.slice = fieldOr(node, "slice", -1);
+    volume.sliceAxis = std::clamp(fieldOr(node, "sliceAxis", 2), 0, 2);
+    volume.sortedGroup = state.sortedGroup;
+    list_.volumes.push_back(std::move(volume));
+  }
+
+  const Scene& root_;
+  const TraversalOptions& options_;
+  TraversalResources& resources_;
+  Diagnostics& diagnostics_;
+  RenderList list_;
+  bool headlight_ = true;
+  float visibilityLimit_ = 0.0f;
+  int32_t nextSortedGroup_ = 0;
+  glm::mat4 attachMotion_{1.0f};
+};
+
+}  // namespace
+
+std::vector<ViewpointInfo> listViewpoints(const Scene& scene) {
+  Bindables bindables;
+  for (const Node* node : scene.rootNodes) bindables.collect(node, glm::mat4(1.0f), 0);
+  return bindables.viewpoints;
+}
+
+RenderList buildRenderList(const Scene& scene, const TraversalOptions& options,
+                           TraversalResources& resources, Diagnostics& diagnostics) {
+  return Traverser(scene, options, resources, diagnostics).run();
+}
+
+std::string resolveUrl(const std::string& base, const std::string& url) {
+  std::string path = url;
+  if (path.starts_with("file://")) path = path.substr(7);
+  else if (path.starts_with("file:")) path = path.substr(5);
+  if (path.find("://") != std::string::npos || path.starts_with("urn:") || path.empty()) return {};
+  std::filesystem::path p(path);
+  if (p.is_relative()) p = std::filesystem::path(base).parent_path() / p;
+  return p.lexically_normal().string();
+}
+
+}  // namespace volscene
