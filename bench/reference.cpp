@@ -65,7 +65,7 @@ void BM_Reference(benchmark::State& state) {
   ReferenceOptions options;
   options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    Image image = renderReference(list, 256, 256, options);
+    RgbaImage image = renderReference(list, 256, 256, options);
     benchmark::DoNotOptimize(image.pixels.data());
   }
   state.SetLabel("64^3 volume + 4 triangles, 256x256");

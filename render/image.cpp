@@ -69,12 +69,12 @@ std::string writeChannels(const std::string& path, int width, int height, int ch
 
 }  // namespace
 
-Image::Image(int w, int h, glm::vec4 fill)
+RgbaImage::RgbaImage(int w, int h, glm::vec4 fill)
     : width(std::max(w, 0)),
       height(std::max(h, 0)),
       pixels(static_cast<size_t>(std::max(w, 0)) * static_cast<size_t>(std::max(h, 0)), fill) {}
 
-std::string writeImage(const Image& image, const std::string& path) {
+std::string writeImage(const RgbaImage& image, const std::string& path) {
   return writeChannels(path, image.width, image.height, 4,
                        reinterpret_cast<const float*>(image.pixels.data()), true);
 }
@@ -108,7 +108,7 @@ ImageReadResult readImage(const std::string& path) {
     return result;
   }
   in->close();
-  Image image(spec.width, spec.height);
+  RgbaImage image(spec.width, spec.height);
   for (size_t i = 0; i < image.pixels.size(); ++i) {
     const float* v = &values[i * static_cast<size_t>(channels)];
     glm::vec4& p = image.pixels[i];
@@ -123,7 +123,7 @@ ImageReadResult readImage(const std::string& path) {
   return result;
 }
 
-double psnr(const Image& a, const Image& b) {
+double psnr(const RgbaImage& a, const RgbaImage& b) {
   if (a.width != b.width || a.height != b.height) return std::numeric_limits<double>::quiet_NaN();
   double sum = 0.0;
   for (size_t i = 0; i < a.pixels.size(); ++i) {
@@ -136,7 +136,7 @@ double psnr(const Image& a, const Image& b) {
   return 20.0 * std::log10(1.0 / std::sqrt(sum / count));
 }
 
-float maxAbsDifference(const Image& a, const Image& b) {
+float maxAbsDifference(const RgbaImage& a, const RgbaImage& b) {
   if (a.width != b.width || a.height != b.height) return std::numeric_limits<float>::quiet_NaN();
   float worst = 0.0f;
   for (size_t i = 0; i < a.pixels.size(); ++i) {
@@ -146,9 +146,9 @@ float maxAbsDifference(const Image& a, const Image& b) {
   return worst;
 }
 
-Image differenceImage(const Image& a, const Image& b, float scale) {
+RgbaImage differenceImage(const RgbaImage& a, const RgbaImage& b, float scale) {
   if (a.width != b.width || a.height != b.height) return {};
-  Image diff(a.width, a.height);
+  RgbaImage diff(a.width, a.height);
   for (size_t i = 0; i < a.pixels.size(); ++i)
     diff.pixels[i] = glm::vec4(glm::abs(glm::vec3(a.pixels[i] - b.pixels[i])) * scale, 1.0f);
   return diff;

@@ -10,15 +10,15 @@
 
 namespace volscene {
 
-/// An RGBA float image; pixel (0, 0) is the top-left corner.
-struct Image {
+/// An RGBA float image; pixel (0, 0) is the top-left corner. (volscene::Image is SFImage.)
+struct RgbaImage {
   int width = 0;
   int height = 0;
   std::vector<glm::vec4> pixels;
 
-  Image() = default;
+  RgbaImage() = default;
   /// A width × height image filled with `fill`.
-  Image(int w, int h, glm::vec4 fill = glm::vec4(0.0f));
+  RgbaImage(int w, int h, glm::vec4 fill = glm::vec4(0.0f));
 
   glm::vec4& at(int x, int y) { return pixels[index(x, y)]; }
   const glm::vec4& at(int x, int y) const { return pixels[index(x, y)]; }
@@ -46,14 +46,14 @@ struct DepthImage {
 
 /// An image read from a file, or the reason it could not be.
 struct ImageReadResult {
-  Image image;
+  RgbaImage image;
   /// Empty on success; otherwise names the file and the problem.
   std::string error;
 };
 
 /// Writes `image` to `path`, the format chosen by its extension: .png and .tif/.tiff as
 /// 8-bit round(255·v), .exr as float. Returns an empty string or the error.
-std::string writeImage(const Image& image, const std::string& path);
+std::string writeImage(const RgbaImage& image, const std::string& path);
 
 /// Writes one float channel ("Z") to .exr or .tif/.tiff. Returns an empty string or the error.
 std::string writeDepthImage(const DepthImage& depth, const std::string& path);
@@ -64,13 +64,13 @@ ImageReadResult readImage(const std::string& path);
 
 /// PSNR in dB of the RGB channels of `a` against `b`, values clamped to [0,1]:
 /// 20·log10(1/RMSE); +infinity for identical images, NaN when the sizes differ.
-double psnr(const Image& a, const Image& b);
+double psnr(const RgbaImage& a, const RgbaImage& b);
 
 /// The largest absolute difference of any channel (RGBA); NaN when the sizes differ.
-float maxAbsDifference(const Image& a, const Image& b);
+float maxAbsDifference(const RgbaImage& a, const RgbaImage& b);
 
 /// |a − b| per RGB channel times `scale`, opaque; empty when the sizes differ. For
 /// writing beside a failing test's images.
-Image differenceImage(const Image& a, const Image& b, float scale = 1.0f);
+RgbaImage differenceImage(const RgbaImage& a, const RgbaImage& b, float scale = 1.0f);
 
 }  // namespace volscene

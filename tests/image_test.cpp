@@ -12,8 +12,8 @@ std::string tempPath(const std::string& name) {
   return testing::TempDir() + "volscene_" + name;
 }
 
-Image gradientImage() {
-  Image image(7, 3);
+RgbaImage gradientImage() {
+  RgbaImage image(7, 3);
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x)
       image.at(x, y) =
@@ -25,7 +25,7 @@ Image gradientImage() {
 }
 
 void expectEightBitRoundTrip(const std::string& ext) {
-  Image image = gradientImage();
+  RgbaImage image = gradientImage();
   std::string path = tempPath("roundtrip." + ext);
   ASSERT_EQ(writeImage(image, path), "");
   ImageReadResult read = readImage(path);
@@ -51,7 +51,7 @@ TEST(ReferenceImageIO, TiffStoresRoundedBytesWithoutGamma) {
 }
 
 TEST(ReferenceImageIO, ExrStoresFloats) {
-  Image image = gradientImage();
+  RgbaImage image = gradientImage();
   std::string path = tempPath("roundtrip.exr");
   ASSERT_EQ(writeImage(image, path), "");
   ImageReadResult read = readImage(path);
@@ -71,7 +71,7 @@ TEST(ReferenceImageIO, DepthWritesOneFloatChannel) {
 }
 
 TEST(ReferenceImageIO, ErrorsNameTheFile) {
-  Image image(2, 2);
+  RgbaImage image(2, 2);
   std::string bad = tempPath("image.bmpx");
   EXPECT_NE(writeImage(image, bad).find(bad), std::string::npos);
   std::string missing = tempPath("does_not_exist.png");
@@ -81,17 +81,17 @@ TEST(ReferenceImageIO, ErrorsNameTheFile) {
 }
 
 TEST(ReferenceImageIO, PsnrOfAKnownError) {
-  Image a(4, 4, glm::vec4(0.5f, 0.5f, 0.5f, 1.0f));
-  Image b = a;
+  RgbaImage a(4, 4, glm::vec4(0.5f, 0.5f, 0.5f, 1.0f));
+  RgbaImage b = a;
   EXPECT_TRUE(std::isinf(psnr(a, b)));
   // Every RGB value off by 0.1: RMSE 0.1, PSNR 20 dB; alpha does not count.
   for (auto& p : b.pixels) p = glm::vec4(0.6f, 0.4f, 0.6f, 0.0f);
   EXPECT_NEAR(psnr(a, b), 20.0, 1e-4);
   EXPECT_NEAR(maxAbsDifference(a, b), 1.0f, 1e-6f);
-  Image diff = differenceImage(a, b, 2.0f);
+  RgbaImage diff = differenceImage(a, b, 2.0f);
   EXPECT_NEAR(diff.at(3, 3).g, 0.2f, 1e-6f);
   EXPECT_EQ(diff.at(3, 3).a, 1.0f);
-  EXPECT_TRUE(std::isnan(psnr(a, Image(3, 4))));
+  EXPECT_TRUE(std::isnan(psnr(a, RgbaImage(3, 4))));
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ double sigmaOf(double alpha, double unit) {
   return -std::log(1.0 - alpha) / unit;
 }
 
-glm::vec3 centre(const Image& image) {
+glm::vec3 centre(const RgbaImage& image) {
   return glm::vec3(image.at(kCentre, kCentre));
 }
 
@@ -80,7 +80,7 @@ const glm::vec3 kBlue{0.1f, 0.3f, 0.95f};
 TEST(ReferenceRender, ConstantBoxGivesTheClosedFormIntegral) {
   RenderList list = baseScene();
   list.volumes.push_back(constantBox({-3, -3, -1}, {3, 3, 1}, kRed, 0.3f, 0.5f));
-  Image image = renderReference(list, kSize, kSize);
+  RgbaImage image = renderReference(list, kSize, kSize);
   double sigma = sigmaOf(0.3, 0.5), d = 2.0;
   expectColor(centre(image), glm::dvec3(kRed) * (1.0 - std::exp(-sigma * d)));
   // Far from the box only the background shows.
@@ -144,7 +144,7 @@ TEST(ReferenceRender, OpaqueQuadInsideVolumeEndsTheRay) {
   DepthImage depth;
   ReferenceOptions options;
   options.depth = &depth;
-  Image image = renderReference(list, kSize, kSize, options);
+  RgbaImage image = renderReference(list, kSize, kSize, options);
   double t = std::exp(-sigmaOf(0.3, 0.5));
   expectColor(centre(image), glm::dvec3(kRed) * (1.0 - t) + t * glm::dvec3(q));
   EXPECT_NEAR(depth.at(kCentre, kCentre), 10.0f, 1e-4f);
@@ -190,9 +190,9 @@ TEST(ReferenceRender, ParallelVolumeHasTheSameThicknessAtEveryPixel) {
   list.camera.fieldOfView = 1.2f;
   list.volumes.push_back(constantBox({-30, -30, -1}, {30, 30, 1}, kRed, 0.3f, 0.5f));
   glm::dvec3 slab = glm::dvec3(kRed) * (1.0 - std::exp(-sigmaOf(0.3, 0.5) * 2.0));
-  Image perspective = renderReference(list, kSize, kSize);
+  RgbaImage perspective = renderReference(list, kSize, kSize);
   list.volumes[0].perspective = false;
-  Image parallel = renderReference(list, kSize, kSize);
+  RgbaImage parallel = renderReference(list, kSize, kSize);
   expectColor(glm::vec3(parallel.at(0, 0)), slab);
   expectColor(glm::vec3(parallel.at(kCentre, kCentre)), slab);
   // Perspective rays cross the slab obliquely at the corner: a longer path.
@@ -238,7 +238,7 @@ TEST(ReferenceRender, LitSphereFollowsTheVrmlLightingEquation) {
   light.intensity = 0.9f;
   light.ambientIntensity = 0.4f;
   list.lights.push_back(light);
-  Image image = renderReference(list, kSize, kSize);
+  RgbaImage image = renderReference(list, kSize, kSize);
 
   // The centre pixel sees (0, 0, 1): N = V = (0, 0, 1), L = (1, 0, 1)/√2.
   glm::dvec3 n(0, 0, 1), l = glm::normalize(glm::dvec3(1, 0, 1)), h = glm::normalize(l + n);
@@ -250,6 +250,46 @@ TEST(ReferenceRender, LitSphereFollowsTheVrmlLightingEquation) {
   expectColor(centre(image), glm::clamp(expected, 0.0, 1.0));
   // The unlit background beside it.
   expectColor(glm::vec3(image.at(0, 0)), glm::dvec3(0.0));
+}
+
+TEST(ReferenceRender, LitVolumeUsesTheGradientAsNormal) {
+  RenderList list = baseScene();
+  VolumeInstance v = constantBox({-3, -3, -1}, {3, 3, 1}, {0.5f, 0.3f, 0.1f}, 0.3f, 0.5f);
+  // Values rise with z (towards the viewer): the normal is +z everywhere; colour and
+  // opacity do not depend on the value.
+  std::vector<std::byte> bytes(4 * 4 * 8);
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::byte>(20 * (i / 16));
+  auto data = std::make_shared<VolumeData>(*v.data);
+  data->voxels = makeOwnedVoxels(std::move(bytes));
+  v.data = data;
+  SurfaceMaterial material;
+  material.specularColor = glm::vec3(0.3f);
+  material.shininess = 0.5f;
+  material.ambientIntensity = 0.2f;
+  material.transparency = 0.25f;
+  v.material = material;
+  list.volumes.push_back(v);
+  Light light;  // straight down the view axis: N.L = N.H = 1
+  light.intensity = 0.8f;
+  light.ambientIntensity = 0.5f;
+  list.lights.push_back(light);
+  glm::dvec3 c(0.5, 0.3, 0.1);
+  glm::dvec3 lit = 0.5 * c * 0.2 + 0.8 * c + 0.8 * glm::dvec3(0.3);
+  double sigma = sigmaOf(0.3, 0.5) * (1.0 - 0.25);
+  expectColor(centre(renderReference(list, kSize, kSize)), lit * (1.0 - std::exp(-2.0 * sigma)));
+}
+
+TEST(ReferenceRender, VolumesWithMissingVoxelsOrSingularPlacementAreSkipped) {
+  RenderList list = baseScene();
+  list.background.skyColor = {glm::vec3(0.25f)};
+  VolumeInstance truncated = constantBox({-3, -3, -1}, {3, 3, 1}, kRed, 0.3f, 0.5f);
+  auto data = std::make_shared<VolumeData>(*truncated.data);
+  data->voxels = makeOwnedVoxels(std::vector<std::byte>(10, std::byte{200}));
+  truncated.data = data;
+  VolumeInstance flat = constantBox({-3, -3, -1}, {3, 3, 1}, kRed, 0.3f, 0.5f);
+  flat.indexToWorld[2] = glm::vec4(0.0f);
+  list.volumes = {truncated, flat};
+  expectColor(centre(renderReference(list, kSize, kSize)), glm::dvec3(0.25));
 }
 
 TEST(ReferenceRender, SameImageOnOneAndManyThreads) {
@@ -264,10 +304,10 @@ TEST(ReferenceRender, SameImageOnOneAndManyThreads) {
   ReferenceOptions one, many;
   one.threads = 1;
   many.threads = 3;
-  Image a = renderReference(list, 37, 29, one), b = renderReference(list, 37, 29, many);
+  RgbaImage a = renderReference(list, 37, 29, one), b = renderReference(list, 37, 29, many);
   ASSERT_EQ(a.pixels.size(), b.pixels.size());
   EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0);
-  EXPECT_GT(maxAbsDifference(a, Image(37, 29, glm::vec4(0, 0, 0, 1))), 0.1f);  // not empty
+  EXPECT_GT(maxAbsDifference(a, RgbaImage(37, 29, glm::vec4(0, 0, 0, 1))), 0.1f);  // not empty
 }
 
 TEST(ReferenceRender, FieldOfViewSpansTheSmallerSide) {
@@ -276,15 +316,15 @@ TEST(ReferenceRender, FieldOfViewSpansTheSmallerSide) {
   RenderList list = baseScene();
   list.camera.fieldOfView = static_cast<float>(3.14159265358979323846 / 2.0);
   list.surfaces.push_back(quad({5, 0}, {100, 100}, 0.0f, glm::vec4(1.0f)));
-  auto white = [](const Image& image, int x, int y) { return image.at(x, y).r > 0.5f; };
+  auto white = [](const RgbaImage& image, int x, int y) { return image.at(x, y).r > 0.5f; };
 
-  Image wide = renderReference(list, 80, 40);  // centre column 40: x = 5 at column 50
+  RgbaImage wide = renderReference(list, 80, 40);  // centre column 40: x = 5 at column 50
   EXPECT_FALSE(white(wide, 49, 10));
   EXPECT_TRUE(white(wide, 50, 10));
   EXPECT_TRUE(white(wide, 79, 19));   // y = +0.25: above the edge, row 0 is the top
   EXPECT_FALSE(white(wide, 79, 20));  // y = -0.25
 
-  Image tall = renderReference(list, 40, 80);  // centre column 20: x = 5 at column 30
+  RgbaImage tall = renderReference(list, 40, 80);  // centre column 20: x = 5 at column 30
   EXPECT_FALSE(white(tall, 29, 10));
   EXPECT_TRUE(white(tall, 30, 10));
   EXPECT_TRUE(white(tall, 39, 39));

@@ -563,11 +563,11 @@ glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float
 
 }  // namespace
 
-Image renderReference(const RenderList& list, int width, int height,
-                      const ReferenceOptions& options) {
+RgbaImage renderReference(const RenderList& list, int width, int height,
+                          const ReferenceOptions& options) {
   if (width <= 0 || height <= 0) return {};
   Frame frame = prepareFrame(list, width, height, options);
-  Image image(width, height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  RgbaImage image(width, height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
   if (options.depth) {
     options.depth->width = width;
     options.depth->height = height;

@@ -22,7 +22,7 @@ struct ReferenceOptions {
 
 /// Renders `list` at width × height pixels. Pixel (0, 0) is the top-left corner; alpha is 1
 /// (the background is opaque). Empty when a side is not positive.
-Image renderReference(const RenderList& list, int width, int height,
-                      const ReferenceOptions& options = {});
+RgbaImage renderReference(const RenderList& list, int width, int height,
+                          const ReferenceOptions& options = {});
 
 }  // namespace volscene
