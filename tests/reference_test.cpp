@@ -292,6 +292,29 @@ TEST(ReferenceRender, VolumesWithMissingVoxelsOrSingularPlacementAreSkipped) {
   expectColor(centre(renderReference(list, kSize, kSize)), glm::dvec3(0.25));
 }
 
+TEST(ReferenceRender, TextureIsBilinearWithTransformAndWrap) {
+  RenderList list = baseScene();
+  SurfaceBatch batch = quad({-1, -1}, {1, 1}, 0.0f, glm::vec4(1.0f));
+  auto mesh = std::make_shared<Mesh>(*batch.mesh);
+  mesh->colors.clear();
+  mesh->texCoords = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  batch.mesh = mesh;
+  auto texture = std::make_shared<TextureImage>();
+  texture->width = texture->height = 2;
+  texture->components = 3;
+  // Rows from the bottom: red, green / blue, white.
+  texture->texels = {{1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}, {1, 1, 1, 1}};
+  batch.texture = texture;
+  list.surfaces.push_back(batch);
+  // The centre (s, t) = (0.5, 0.5) lies between all four texel centres.
+  expectColor(centre(renderReference(list, kSize, kSize)), glm::dvec3(0.5, 0.5, 0.5));
+  // Shifted by 0.75 in s: s = 1.25 repeats onto the left column, or clamps to the right.
+  list.surfaces[0].textureTransform[2] = glm::vec3(0.75f, 0.0f, 1.0f);
+  expectColor(centre(renderReference(list, kSize, kSize)), glm::dvec3(0.5, 0.0, 0.5));
+  texture->repeatS = false;
+  expectColor(centre(renderReference(list, kSize, kSize)), glm::dvec3(0.5, 1.0, 0.5));
+}
+
 TEST(ReferenceRender, SameImageOnOneAndManyThreads) {
   RenderList list = baseScene();
   list.volumes.push_back(constantBox({-1, -1, -1}, {1, 1, 1}, kRed, 0.3f, 0.5f));
