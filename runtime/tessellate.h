@@ -7,10 +7,9 @@
 // face or polyline is skipped and a warning says why.
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "nodes/field.h"
 #include "runtime/mesh.h"

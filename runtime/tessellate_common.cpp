@@ -11,7 +11,9 @@ namespace {
 
 constexpr size_t kMaxWarnings = 20;
 
-std::string str(int64_t value) { return std::to_string(value); }
+std::string str(int64_t value) {
+  return std::to_string(value);
+}
 
 }  // namespace
 
@@ -22,12 +24,16 @@ void warn(TessellationResult& result, std::string message) {
     result.warnings.push_back("further warnings about this geometry suppressed");
 }
 
-bool finite(glm::vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(glm::vec3 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
-int clampSegments(int segments) { return std::clamp(segments, 3, 4096); }
+int clampSegments(int segments) {
+  return std::clamp(segments, 3, 1024);
+}
 
-int64_t resolve(const Binding& binding, std::span<const int32_t> coordIndex, size_t k,
-                size_t face, TessellationResult& result) {
+int64_t resolve(const Binding& binding, std::span<const int32_t> coordIndex, size_t k, size_t face,
+                TessellationResult& result) {
   int64_t value = 0;
   if (binding.perVertex) {
     const bool own = !binding.index.empty();
@@ -170,13 +176,13 @@ void buildFaces(const FaceInput& in, TessellationResult& result) {
       if (colorB.count) ok &= (corner.color = resolve(colorB, in.coordIndex, k, face, result)) >= 0;
       if (normalB.count)
         ok &= (corner.normal = resolve(normalB, in.coordIndex, k, face, result)) >= 0;
-      if (texB.count)
-        ok &= (corner.texCoord = resolve(texB, in.coordIndex, k, face, result)) >= 0;
+      if (texB.count) ok &= (corner.texCoord = resolve(texB, in.coordIndex, k, face, result)) >= 0;
       // A corner repeating the previous one adds nothing but a zero-length edge.
       if (corners.size() > first && in.coord[corners.back().coord] == in.coord[c]) continue;
       corners.push_back(corner);
     }
-    if (ok && corners.size() - first > 1 && in.coord[corners[first].coord] == in.coord[corners.back().coord])
+    if (ok && corners.size() - first > 1 &&
+        in.coord[corners[first].coord] == in.coord[corners.back().coord])
       corners.pop_back();
     if (ok && end - begin < 3)
       warn(result, "face " + str(int64_t(face)) + " has fewer than 3 vertices");
@@ -224,7 +230,8 @@ void buildFaces(const FaceInput& in, TessellationResult& result) {
       for (uint32_t j = 0; j < f.cornerCount; ++j) {
         const uint32_t i = f.firstCorner + j;
         const glm::vec3 p = in.coord[corners[i].coord];
-        const glm::vec3 prev = in.coord[corners[f.firstCorner + (j + f.cornerCount - 1) % f.cornerCount].coord];
+        const glm::vec3 prev =
+            in.coord[corners[f.firstCorner + (j + f.cornerCount - 1) % f.cornerCount].coord];
         const glm::vec3 next = in.coord[corners[f.firstCorner + (j + 1) % f.cornerCount].coord];
         const float d = glm::dot(unitOr(prev - p, {}), unitOr(next - p, {}));
         cornerAngle[i] = std::acos(std::clamp(d, -1.0f, 1.0f));
@@ -235,7 +242,8 @@ void buildFaces(const FaceInput& in, TessellationResult& result) {
     // Corners of each group, in compressed rows.
     std::vector<uint32_t> start(groupOf.size() + 1, 0), members(corners.size());
     for (const Face& f : faces)
-      for (uint32_t i = f.firstCorner; i < f.firstCorner + f.cornerCount; ++i) ++start[cornerGroup[i] + 1];
+      for (uint32_t i = f.firstCorner; i < f.firstCorner + f.cornerCount; ++i)
+        ++start[cornerGroup[i] + 1];
     for (size_t g = 0; g < groupOf.size(); ++g) start[g + 1] += start[g];
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (const Face& f : faces)

@@ -4,12 +4,11 @@
 // node reduces to, the index rules they share, and a vertex welder.
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "runtime/tessellate.h"
 
@@ -79,8 +78,8 @@ struct Binding {
 /// The entry that corner k (a position in coordIndex) of face `face` takes, or -1 after
 /// a warning. Per vertex: index[k], or coordIndex[k] when index is empty. Per face:
 /// index[face], or `face` when index is empty.
-int64_t resolve(const Binding& binding, std::span<const int32_t> coordIndex, size_t k,
-                size_t face, TessellationResult& result);
+int64_t resolve(const Binding& binding, std::span<const int32_t> coordIndex, size_t k, size_t face,
+                TessellationResult& result);
 
 /// Collects vertices into a mesh, sharing identical ones.
 class VertexWelder {

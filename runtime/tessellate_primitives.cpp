@@ -69,7 +69,8 @@ void appendFan(Mesh& mesh, glm::vec3 center, std::span<const glm::vec3> rim, boo
 /// −Z (bottom caps).
 void appendCap(Mesh& mesh, float y, float radius, int segments, bool top) {
   std::vector<glm::vec3> rim;
-  for (int j = 0; j < segments; ++j) rim.push_back(around(top ? j : segments - j, segments) * radius + glm::vec3(0, y, 0));
+  for (int j = 0; j < segments; ++j)
+    rim.push_back(around(top ? j : segments - j, segments) * radius + glm::vec3(0, y, 0));
   appendFan(mesh, {0, y, 0}, rim, true, {0, top ? 1.0f : -1.0f, 0}, [&](glm::vec3 p) {
     return glm::vec2(0.5f + p.x / (2 * radius), 0.5f + (top ? -p.z : p.z) / (2 * radius));
   });
@@ -254,7 +255,8 @@ TessellationResult tessellate(const Arc2DDesc& d, int segments) {
   if (!positive(d.radius, "radius", fail) || !finiteAngles(d.startAngle, d.endAngle, fail))
     return fail;
   const float sweep = sweepOf(d.startAngle, d.endAngle);
-  return lineLoop(arcPoints(d.radius, d.startAngle, sweep, stepsFor(sweep, segments), false), false);
+  return lineLoop(arcPoints(d.radius, d.startAngle, sweep, stepsFor(sweep, segments), false),
+                  false);
 }
 
 TessellationResult tessellate(const Rectangle2DDesc& d) {
@@ -278,7 +280,8 @@ TessellationResult tessellate(const Disk2DDesc& d, int segments) {
     return result;
   }
   const int n = tess::clampSegments(segments);
-  if (d.innerRadius == d.outerRadius) return lineLoop(arcPoints(d.outerRadius, 0, 2 * kPi, n, true), true);
+  if (d.innerRadius == d.outerRadius)
+    return lineLoop(arcPoints(d.outerRadius, 0, 2 * kPi, n, true), true);
   Mesh& mesh = result.mesh;
   mesh.solid = d.solid;
   const auto outer = arcPoints(d.outerRadius, 0, 2 * kPi, n, true);

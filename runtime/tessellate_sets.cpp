@@ -15,10 +15,10 @@ using tess::warn;
 
 TessellationResult tessellate(const IndexedFaceSetDesc& d) {
   TessellationResult result;
-  tess::buildFaces({d.coord, d.coordIndex, d.color, d.colorIndex, d.colorPerVertex, d.normal,
-                    d.normalIndex, d.normalPerVertex, d.texCoord, d.texCoordIndex, d.ccw, d.solid,
-                    d.creaseAngle},
-                   result);
+  tess::buildFaces(
+      {d.coord, d.coordIndex, d.color, d.colorIndex, d.colorPerVertex, d.normal, d.normalIndex,
+       d.normalPerVertex, d.texCoord, d.texCoordIndex, d.ccw, d.solid, d.creaseAngle},
+      result);
   return result;
 }
 
@@ -54,7 +54,8 @@ void appendFaces(std::span<const int32_t> run, Assembly kind, std::vector<int32_
   if (kind == Assembly::triangles || kind == Assembly::quads) {
     const size_t k = kind == Assembly::triangles ? 3 : 4;
     for (size_t i = 0; i + k <= run.size(); i += k) {
-      coordIndex.insert(coordIndex.end(), run.begin() + ptrdiff_t(i), run.begin() + ptrdiff_t(i + k));
+      coordIndex.insert(coordIndex.end(), run.begin() + ptrdiff_t(i),
+                        run.begin() + ptrdiff_t(i + k));
       coordIndex.push_back(-1);
     }
     if (run.size() % k)
@@ -98,9 +99,18 @@ TessellationResult composed(const ComposedGeometryDesc& d, std::span<const int32
   }
   // Strips and fans colour (and take given normals) per vertex whatever the flags say;
   // without normals, normalPerVertex chooses smooth or faceted ones.
-  FaceInput in{d.coord,  coordIndex,  d.color,  {},    d.colorPerVertex || !lists,
-               d.normal, {},          d.normalPerVertex || !lists,
-               d.texCoord, {},        d.ccw,    d.solid,
+  FaceInput in{d.coord,
+               coordIndex,
+               d.color,
+               {},
+               d.colorPerVertex || !lists,
+               d.normal,
+               {},
+               d.normalPerVertex || !lists,
+               d.texCoord,
+               {},
+               d.ccw,
+               d.solid,
                d.normalPerVertex ? std::numbers::pi_v<float> : 0.0f};
   tess::buildFaces(in, result);
   return result;
@@ -199,8 +209,12 @@ TessellationResult tessellate(const Polyline2DDesc& d) {
   return result;
 }
 
-TessellationResult tessellate(const PointSetDesc& d) { return points(d.coord, d.color); }
+TessellationResult tessellate(const PointSetDesc& d) {
+  return points(d.coord, d.color);
+}
 
-TessellationResult tessellate(const Polypoint2DDesc& d) { return points(inPlane(d.point), {}); }
+TessellationResult tessellate(const Polypoint2DDesc& d) {
+  return points(inPlane(d.point), {});
+}
 
 }  // namespace volscene

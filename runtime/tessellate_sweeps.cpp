@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtx/quaternion.hpp>
 
@@ -15,12 +14,16 @@ using tess::warn;
 
 namespace {
 
-/// Appends quad (i, j)–(i + 1, j + 1) of a grid whose rows (fixed j) hold `width` vertices,
-/// in the order that faces +Y for ElevationGrid and outwards for Extrusion.
+/// Appends quad (i, j)–(i + 1, j + 1) of a grid whose rows (fixed j) hold `width`
+/// vertices, corners first along j when `jFirst`, else along i.
 void appendQuad(std::vector<int32_t>& coordIndex, int32_t i, int32_t j, int32_t width,
-                int32_t offset = 0) {
-  auto at = [&](int32_t x, int32_t z) { return offset + x + z * width; };
-  coordIndex.insert(coordIndex.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i + 1, j), -1});
+                bool jFirst) {
+  auto at = [&](int32_t x, int32_t z) { return x + z * width; };
+  const int32_t a = at(i, j), b = at(i, j + 1), c = at(i + 1, j + 1), d = at(i + 1, j);
+  if (jFirst)
+    coordIndex.insert(coordIndex.end(), {a, b, c, d, -1});
+  else
+    coordIndex.insert(coordIndex.end(), {a, d, c, b, -1});
 }
 
 }  // namespace
@@ -54,9 +57,20 @@ TessellationResult tessellate(const ElevationGridDesc& d) {
   std::vector<int32_t> coordIndex;
   coordIndex.reserve(size_t(count) * 5);
   for (int32_t j = 0; j + 1 < d.zDimension; ++j)
-    for (int32_t i = 0; i + 1 < d.xDimension; ++i) appendQuad(coordIndex, i, j, d.xDimension);
-  tess::buildFaces({coord, coordIndex, d.color, {}, d.colorPerVertex, d.normal, {},
-                    d.normalPerVertex, defaultTex ? texCoord : d.texCoord, {}, d.ccw, d.solid,
+    for (int32_t i = 0; i + 1 < d.xDimension; ++i)
+      appendQuad(coordIndex, i, j, d.xDimension, true);  // faces +Y
+  tess::buildFaces({coord,
+                    coordIndex,
+                    d.color,
+                    {},
+                    d.colorPerVertex,
+                    d.normal,
+                    {},
+                    d.normalPerVertex,
+                    defaultTex ? texCoord : d.texCoord,
+                    {},
+                    d.ccw,
+                    d.solid,
                     d.creaseAngle},
                    result);
   return result;
@@ -122,7 +136,8 @@ std::vector<glm::mat3> spineFrames(std::span<const glm::vec3> spine) {
 template <typename V>
 std::vector<float> unitLengths(std::span<const V> points) {
   std::vector<float> u(points.size(), 0.0f);
-  for (size_t i = 1; i < points.size(); ++i) u[i] = u[i - 1] + glm::length(points[i] - points[i - 1]);
+  for (size_t i = 1; i < points.size(); ++i)
+    u[i] = u[i - 1] + glm::length(points[i] - points[i - 1]);
   const float total = u.empty() ? 0.0f : u.back();
   for (size_t i = 0; i < u.size(); ++i)
     u[i] = total > 0 ? u[i] / total : float(i) / float(std::max<size_t>(u.size() - 1, 1));
@@ -154,7 +169,8 @@ TessellationResult tessellate(const ExtrusionDesc& d) {
   if (!allFinite(section, "crossSection", result) || !allFinite(spine, "spine", result) ||
       !allFinite(std::span<const glm::vec2>(d.scale), "scale", result))
     return result;
-  for (auto [size, name] : {std::pair{d.scale.size(), "scale"}, {d.orientation.size(), "orientation"}})
+  for (auto [size, name] :
+       {std::pair{d.scale.size(), "scale"}, {d.orientation.size(), "orientation"}})
     if (size > 1 && size < spine.size())
       warn(result, std::string(name) + " has " + std::to_string(size) + " values for " +
                        std::to_string(spine.size()) + " spine points; the last is repeated");
@@ -166,20 +182,25 @@ TessellationResult tessellate(const ExtrusionDesc& d) {
   std::vector<glm::vec2> texCoord;
   coord.reserve(size_t(width) * size_t(rows + 2));
   for (int32_t j = 0; j < rows; ++j) {
-    const glm::vec2 s = d.scale.empty() ? glm::vec2(1) : d.scale[std::min<size_t>(j, d.scale.size() - 1)];
-    const Rotation r = d.orientation.empty() ? Rotation{} : d.orientation[std::min<size_t>(j, d.orientation.size() - 1)];
+    const glm::vec2 s =
+        d.scale.empty() ? glm::vec2(1) : d.scale[std::min<size_t>(j, d.scale.size() - 1)];
+    const Rotation r = d.orientation.empty()
+                           ? Rotation{}
+                           : d.orientation[std::min<size_t>(j, d.orientation.size() - 1)];
     const float axisLength = glm::length(r.axis);
     const glm::mat3 turn = axisLength > 0 && std::isfinite(axisLength) && std::isfinite(r.angle)
                                ? glm::mat3_cast(glm::angleAxis(r.angle, r.axis / axisLength))
                                : glm::mat3(1.0f);
     for (int32_t i = 0; i < width; ++i) {
-      coord.push_back(spine[j] + frames[j] * (turn * glm::vec3(s.x * section[i].x, 0, s.y * section[i].y)));
+      coord.push_back(spine[j] +
+                      frames[j] * (turn * glm::vec3(s.x * section[i].x, 0, s.y * section[i].y)));
       texCoord.emplace_back(u[i], v[j]);
     }
   }
   std::vector<int32_t> coordIndex;
   for (int32_t j = 0; j + 1 < rows; ++j)
-    for (int32_t i = 0; i + 1 < width; ++i) appendQuad(coordIndex, i, j, width);
+    for (int32_t i = 0; i + 1 < width; ++i)
+      appendQuad(coordIndex, i, j, width, false);  // outwards for a counter-clockwise section
 
   // Caps copy their ring, so that their texture coordinates (the cross-section scaled
   // uniformly into the unit square) need no separate index.
@@ -197,16 +218,17 @@ TessellationResult tessellate(const ExtrusionDesc& d) {
       coord.push_back(coord[size_t(row * width + i)]);
       texCoord.push_back(extent > 0 ? (section[i] - lo) / extent : glm::vec2(0));
     }
-    for (int32_t i = 0; i < capSize; ++i) coordIndex.push_back(offset + (reverse ? capSize - 1 - i : i));
+    for (int32_t i = 0; i < capSize; ++i)
+      coordIndex.push_back(offset + (reverse ? capSize - 1 - i : i));
     coordIndex.push_back(-1);
   };
   if (capSize >= 3) {
     if (d.beginCap) cap(0, true);  // faces back along the spine
     if (d.endCap) cap(rows - 1, false);
   }
-  tess::buildFaces({coord, coordIndex, {}, {}, true, {}, {}, true, texCoord, {}, d.ccw, d.solid,
-                    d.creaseAngle},
-                   result);
+  tess::buildFaces(
+      {coord, coordIndex, {}, {}, true, {}, {}, true, texCoord, {}, d.ccw, d.solid, d.creaseAngle},
+      result);
   return result;
 }
 
