@@ -122,6 +122,21 @@ struct DefaultTexCoords {
   }
 };
 
+/// Items 0 … keys.size() − 1 grouped by their key (< count): row k lists its items in
+/// items[start[k] … start[k + 1]).
+struct Rows {
+  std::vector<uint32_t> start, items;
+};
+
+Rows rowsOf(std::span<const uint32_t> keys, size_t count) {
+  Rows rows{std::vector<uint32_t>(count + 1, 0), std::vector<uint32_t>(keys.size())};
+  for (uint32_t k : keys) ++rows.start[k + 1];
+  for (size_t k = 0; k < count; ++k) rows.start[k + 1] += rows.start[k];
+  std::vector<uint32_t> fill(rows.start.begin(), rows.start.end() - 1);
+  for (size_t i = 0; i < keys.size(); ++i) rows.items[fill[keys[i]]++] = uint32_t(i);
+  return rows;
+}
+
 struct Corner {
   uint32_t coord;
   int64_t color, normal, texCoord;
@@ -215,14 +230,24 @@ void buildFaces(const FaceInput& in, TessellationResult& result) {
       for (uint32_t i = f.firstCorner; i < f.firstCorner + f.cornerCount; ++i)
         cornerNormal[i] = unitOr(in.normal[corners[i].normal], f.normal);
   } else {
-    struct PosHash {
-      size_t operator()(glm::vec3 p) const {
-        uint32_t b[3];
-        std::memcpy(b, &p, sizeof b);
-        return (size_t(b[0]) * 73856093u) ^ (size_t(b[1]) * 19349663u) ^ (size_t(b[2]) * 83492791u);
+    // Coordinates at the same position form one group: sort the used ones by position.
+    std::vector<uint32_t> coordGroup(in.coord.size(), UINT32_MAX), used;
+    for (const Corner& c : corners)
+      if (coordGroup[c.coord] == UINT32_MAX) {
+        coordGroup[c.coord] = 0;
+        used.push_back(c.coord);
       }
+    auto less = [&](uint32_t a, uint32_t b) {
+      const glm::vec3 p = in.coord[a], q = in.coord[b];
+      return p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z < q.z;
     };
-    std::unordered_map<glm::vec3, uint32_t, PosHash> groupOf;
+    std::sort(used.begin(), used.end(), less);
+    uint32_t groups = 0;
+    for (size_t k = 0; k < used.size(); ++k) {
+      if (k > 0 && less(used[k - 1], used[k])) ++groups;
+      coordGroup[used[k]] = groups;
+    }
+    if (!used.empty()) ++groups;
     std::vector<uint32_t> cornerGroup(corners.size()), cornerFace(corners.size());
     std::vector<float> cornerAngle(corners.size());
     for (uint32_t fi = 0; fi < faces.size(); ++fi) {
@@ -236,27 +261,18 @@ void buildFaces(const FaceInput& in, TessellationResult& result) {
         const float d = glm::dot(unitOr(prev - p, {}), unitOr(next - p, {}));
         cornerAngle[i] = std::acos(std::clamp(d, -1.0f, 1.0f));
         cornerFace[i] = fi;
-        cornerGroup[i] = groupOf.try_emplace(p, uint32_t(groupOf.size())).first->second;
+        cornerGroup[i] = coordGroup[corners[i].coord];
       }
     }
-    // Corners of each group, in compressed rows.
-    std::vector<uint32_t> start(groupOf.size() + 1, 0), members(corners.size());
-    for (const Face& f : faces)
-      for (uint32_t i = f.firstCorner; i < f.firstCorner + f.cornerCount; ++i)
-        ++start[cornerGroup[i] + 1];
-    for (size_t g = 0; g < groupOf.size(); ++g) start[g + 1] += start[g];
-    std::vector<uint32_t> fill(start.begin(), start.end() - 1);
-    for (const Face& f : faces)
-      for (uint32_t i = f.firstCorner; i < f.firstCorner + f.cornerCount; ++i)
-        members[fill[cornerGroup[i]]++] = i;
+    const Rows members = rowsOf(cornerGroup, groups);
     const bool smoothAll = in.creaseAngle >= std::numbers::pi_v<float>;
     const float cosCrease = std::cos(in.creaseAngle);
     for (const Face& f : faces)
       for (uint32_t i = f.firstCorner; i < f.firstCorner + f.cornerCount; ++i) {
         glm::vec3 sum(0);
         const uint32_t g = cornerGroup[i];
-        for (uint32_t m = start[g]; m < start[g + 1]; ++m) {
-          const uint32_t other = members[m];
+        for (uint32_t m = members.start[g]; m < members.start[g + 1]; ++m) {
+          const uint32_t other = members.items[m];
           const glm::vec3 n = faces[cornerFace[other]].normal;
           if (cornerFace[other] == cornerFace[i] || smoothAll || glm::dot(n, f.normal) > cosCrease)
             sum += cornerAngle[other] * n;
@@ -266,15 +282,33 @@ void buildFaces(const FaceInput& in, TessellationResult& result) {
   }
 
   const DefaultTexCoords defaultTex(texB.count ? std::span<const glm::vec3>() : in.coord);
-  VertexWelder welder(mesh, true, colorB.count > 0, true);
-  std::vector<uint32_t> vertexOf(corners.size());
-  for (const Face& f : faces)
-    for (uint32_t i = f.firstCorner; i < f.firstCorner + f.cornerCount; ++i) {
-      const Corner& c = corners[i];
-      const glm::vec3 p = in.coord[c.coord];
-      vertexOf[i] = welder.add(p, cornerNormal[i], colorB.count ? in.color[c.color] : glm::vec4(),
-                               texB.count ? in.texCoord[c.texCoord] : defaultTex(p));
+  // Corners of one coordinate with equal attributes share a vertex. Only the last few
+  // vertices of a coordinate are compared, which bounds the work on hostile input.
+  std::vector<uint32_t> cornerCoord(corners.size()), vertexOf(corners.size());
+  for (size_t i = 0; i < corners.size(); ++i) cornerCoord[i] = corners[i].coord;
+  const Rows byCoord = rowsOf(cornerCoord, in.coord.size());
+  const bool colored = colorB.count > 0;
+  for (size_t c = 0; c < in.coord.size(); ++c) {
+    const size_t firstVertex = mesh.positions.size();
+    for (uint32_t m = byCoord.start[c]; m < byCoord.start[c + 1]; ++m) {
+      const uint32_t i = byCoord.items[m];
+      const glm::vec3 p = in.coord[c], n = cornerNormal[i];
+      const glm::vec4 color = colored ? in.color[corners[i].color] : glm::vec4();
+      const glm::vec2 tex = texB.count ? in.texCoord[corners[i].texCoord] : defaultTex(p);
+      size_t v = mesh.positions.size();
+      for (size_t w = v; w > firstVertex && w + 8 > v; --w)
+        if (mesh.normals[w - 1] == n && mesh.texCoords[w - 1] == tex &&
+            (!colored || mesh.colors[w - 1] == color))
+          v = w - 1;
+      if (v == mesh.positions.size()) {
+        mesh.positions.push_back(p);
+        mesh.normals.push_back(n);
+        mesh.texCoords.push_back(tex);
+        if (colored) mesh.colors.push_back(color);
+      }
+      vertexOf[i] = uint32_t(v);
     }
+  }
   mesh.indices.reserve(triangles.size());
   for (size_t t = 0; t + 2 < triangles.size(); t += 3) {
     const uint32_t a = vertexOf[triangles[t]], b = vertexOf[triangles[t + 1]],

@@ -32,7 +32,10 @@ bool triangulatePolygon(std::span<const glm::vec3> points, glm::dvec3 normal,
   const glm::dvec3 a = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
   const glm::dvec3 u = glm::normalize(glm::cross(a, n));
   const glm::dvec3 v = glm::cross(n, u);
-  std::vector<glm::dvec2> q(count);
+  // Scratch reused across calls: most faces are small and many.
+  thread_local std::vector<glm::dvec2> q;
+  thread_local std::vector<uint32_t> next, prev;
+  q.resize(count);
   glm::dvec2 lo(INFINITY), hi(-INFINITY);
   for (uint32_t i = 0; i < count; ++i) {
     const glm::dvec3 p = glm::dvec3(points[i]) - glm::dvec3(points[0]);
@@ -55,7 +58,8 @@ bool triangulatePolygon(std::span<const glm::vec3> points, glm::dvec3 normal,
     return true;
   }
 
-  std::vector<uint32_t> next(count), prev(count);
+  next.resize(count);
+  prev.resize(count);
   for (uint32_t i = 0; i < count; ++i) {
     next[i] = (i + 1) % count;
     prev[i] = (i + count - 1) % count;
@@ -66,7 +70,7 @@ bool triangulatePolygon(std::span<const glm::vec3> points, glm::dvec3 normal,
     prev[next[i]] = prev[i];
   };
   // Point-in-triangle tests allowed in all; hostile polygons of huge size get fanned.
-  int64_t budget = int64_t{1} << 26;
+  int64_t budget = int64_t{1} << 23;
   uint32_t remaining = count, i = 0, sinceEar = 0;
   while (remaining > 3) {
     const uint32_t p = prev[i], nx = next[i];

@@ -660,9 +660,9 @@ TEST(TessellateHostile, HugeNegativeAndNonFiniteInput) {
 }
 
 TEST(TessellateHostile, LargeConcavePolygonFinishes) {
-  // A saw-tooth of 20000 corners: ear clipping stays bounded.
+  // A saw-tooth of 8000 corners: ear clipping gives up in bounded time and fans the rest.
   IndexedFaceSetDesc d;
-  const int teeth = 10000;
+  const int teeth = 4000;
   for (int k = 0; k < teeth; ++k) {
     d.coord.emplace_back(float(k), 0, 0);
     d.coord.emplace_back(float(k) + 0.5f, 1, 0);
@@ -674,6 +674,7 @@ TEST(TessellateHostile, LargeConcavePolygonFinishes) {
   d.ccw = false;
   const auto r = tessellate(d);
   EXPECT_EQ(r.mesh.indices.size(), 3 * (d.coord.size() - 2));
+  EXPECT_TRUE(mentions(r, "face 0 is too large to triangulate exactly"));
 }
 
 }  // namespace
