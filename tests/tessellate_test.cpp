@@ -494,6 +494,26 @@ TEST(TessellateExtrusion, BentSpineScaleAndOrientation) {
   EXPECT_EQ(capCorners, 4);
 }
 
+TEST(TessellateExtrusion, ClosedSpineMakesATorus) {
+  const float big = 2, small = 0.25f;
+  ExtrusionDesc d;
+  d.beginCap = d.endCap = false;
+  d.spine.clear();
+  d.crossSection.clear();
+  for (int k = 0; k <= 64; ++k) {
+    const float a = 2 * kPi * float(k % 64) / 64;
+    d.spine.emplace_back(big * std::cos(a), 0, big * std::sin(a));
+  }
+  for (int k = 0; k <= 16; ++k) {
+    const float a = 2 * kPi * float(k % 16) / 16;
+    d.crossSection.emplace_back(small * std::sin(a), small * std::cos(a));
+  }
+  const Mesh m = tessellate(d).mesh;
+  expectWatertight(m);  // the last ring meets the first: both use the closed-spine plane
+  const double exact = 2 * kPi * big * kPi * small * small;
+  EXPECT_NEAR(std::abs(volume(m)), exact, 0.03 * exact);
+}
+
 TEST(TessellateSets, X3DTriangleSetsAgree) {
   const std::vector<glm::vec3> quad{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
   IndexedTriangleSetDesc its;
