@@ -66,6 +66,8 @@ struct NodeType {
   /// and extension types.
   std::string component;
   int componentLevel = 0;
+  /// True where a node declares fields of its own, as Script and X3D's shader nodes do.
+  bool userFields = false;
 
   /// Index of the field or event named `name`, or -1. For exposedFields, "set_x" and
   /// "x_changed" find "x".

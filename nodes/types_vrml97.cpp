@@ -131,7 +131,7 @@ void registerVrml97Types(NodeRegistry& r) {
       {"directOutput", SFBool, field, false},
       {"mustEvaluate", SFBool, field, false},
       meta,
-  }, "Scripting", 1});
+  }, "Scripting", 1, true});
 
   r.add({"WorldInfo", NodeOrigin::vrml97, R::child, {
       {"info", MFString, field},
