@@ -22,5 +22,6 @@ void registerX3dCoreTypes(NodeRegistry& registry);       // Core … Texturing3D
 void registerX3dBehaviourTypes(NodeRegistry& registry);  // interpolation, sensors, events
 void registerX3dVolumeTypes(NodeRegistry& registry);     // VolumeRendering
 void registerX3dFurtherTypes(NodeRegistry& registry);    // Shaders, Layering, NURBS, …
+void registerX3dSimulationTypes(NodeRegistry& registry);  // RigidBody, HAnim, Followers, …
 
 }  // namespace volscene::tables

@@ -14,6 +14,7 @@ void registerX3dTypes(NodeRegistry& r) {
   tables::registerX3dBehaviourTypes(r);
   tables::registerX3dVolumeTypes(r);
   tables::registerX3dFurtherTypes(r);
+  tables::registerX3dSimulationTypes(r);
 }
 
 void tables::registerX3dCoreTypes(NodeRegistry& r) {
