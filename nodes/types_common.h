@@ -18,10 +18,10 @@ FieldDecl metadata();
 std::vector<FieldDecl> join(std::vector<FieldDecl> base, const std::vector<FieldDecl>& extra);
 
 // X3D-only types, one function per group of components; registerX3dTypes calls each.
-void registerX3dCoreTypes(NodeRegistry& registry);       // Core … Texturing3D, CADGeometry
-void registerX3dBehaviourTypes(NodeRegistry& registry);  // interpolation, sensors, events
-void registerX3dVolumeTypes(NodeRegistry& registry);     // VolumeRendering
-void registerX3dFurtherTypes(NodeRegistry& registry);    // Shaders, Layering, NURBS, …
+void registerX3dCoreTypes(NodeRegistry& registry);        // Core … Texturing3D, CADGeometry
+void registerX3dBehaviourTypes(NodeRegistry& registry);   // interpolation, sensors, events
+void registerX3dVolumeTypes(NodeRegistry& registry);      // VolumeRendering
+void registerX3dFurtherTypes(NodeRegistry& registry);     // Shaders, Layering, NURBS, …
 void registerX3dSimulationTypes(NodeRegistry& registry);  // RigidBody, HAnim, Followers, …
 
 }  // namespace volscene::tables

@@ -389,6 +389,17 @@ TEST(RegistryExtension, InterfacesAreThoseOfSpecSection2) {
   EXPECT_TRUE(defaultOf<bool>("SegmentalReplacer", "enabled"));
 }
 
+TEST(RegistryAll, ScriptAndShadersTakeUserFields) {
+  for (const char* name : {"Script", "ComposedShader", "PackagedShader", "ShaderProgram"})
+    EXPECT_TRUE(reg().find(name)->userFields) << name;
+  EXPECT_FALSE(reg().find("Transform")->userFields);
+  EXPECT_FALSE(reg().find("ShaderPart")->userFields);
+  auto script = reg().find("Script");
+  EXPECT_EQ(script->findExactField("url"), 0);
+  EXPECT_GE(script->findExactField("directOutput"), 0);
+  EXPECT_GE(script->findExactField("mustEvaluate"), 0);
+}
+
 TEST(RegistryAll, NamesAreUniqueAndFound) {
   std::set<std::string> names;
   for (const auto& type : reg().types()) {
