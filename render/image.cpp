@@ -120,6 +120,7 @@ ImageReadResult readImage(const std::string& path) {
     p.a = channels == 2 ? v[1] : channels == 4 ? v[3] : 1.0f;
   }
   result.image = std::move(image);
+  result.channels = channels;
   return result;
 }
 

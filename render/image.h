@@ -47,6 +47,8 @@ struct DepthImage {
 /// An image read from a file, or the reason it could not be.
 struct ImageReadResult {
   RgbaImage image;
+  /// Channels the file holds, 1 to 4 (grey, grey + alpha, RGB, RGBA).
+  int channels = 0;
   /// Empty on success; otherwise names the file and the problem.
   std::string error;
 };

@@ -5,5 +5,6 @@ namespace volscene {
 
 int runCheck(int argc, char** argv);
 int runGenerate(int argc, char** argv);
+int runRender(int argc, char** argv);
 
 }  // namespace volscene

@@ -1,0 +1,112 @@
+#include "render/world.h"
+
+#include <glm/gtc/quaternion.hpp>
+
+#include "render/cpu/reference.h"
+
+namespace volscene {
+namespace {
+
+constexpr std::pair<std::string_view, RenderMethod> methodNames[] = {
+    {"reference", RenderMethod::reference}, {"raycast", RenderMethod::raycast},
+    {"slices3d", RenderMethod::slices3d},   {"slices2d", RenderMethod::slices2d},
+    {"shearwarp", RenderMethod::shearwarp},
+};
+
+// Image files become textures with rows from the bottom, as texture coordinates count them.
+std::shared_ptr<const TextureImage> loadTexture(const std::string& path, Diagnostics& diagnostics) {
+  ImageReadResult read = readImage(path);
+  if (!read.error.empty()) {
+    diagnostics.warning({std::make_shared<const std::string>(path)}, read.error);
+    return nullptr;
+  }
+  auto texture = std::make_shared<TextureImage>();
+  texture->width = read.image.width;
+  texture->height = read.image.height;
+  texture->components = read.channels;
+  texture->texels.reserve(read.image.pixels.size());
+  for (int y = read.image.height - 1; y >= 0; --y)
+    for (int x = 0; x < read.image.width; ++x) texture->texels.push_back(read.image.at(x, y));
+  return texture;
+}
+
+}  // namespace
+
+std::string_view renderMethodName(RenderMethod method) {
+  for (const auto& [name, m] : methodNames)
+    if (m == method) return name;
+  return "reference";
+}
+
+std::optional<RenderMethod> renderMethodFromName(std::string_view name) {
+  for (const auto& [n, method] : methodNames)
+    if (n == name) return method;
+  return std::nullopt;
+}
+
+std::unique_ptr<World> World::load(const std::string& path, const ParseOptions& options) {
+  std::unique_ptr<World> world(new World());
+  ParseResult parsed = loadWorld(path, options);
+  world->scene_ = std::move(parsed.scene);
+  world->diagnostics_ = std::move(parsed.diagnostics);
+  World* self = world.get();
+  world->resources_.loadVolume = [self](const std::string& file, Diagnostics& diagnostics) {
+    VolumeReadResult read = self->volumes_.get(file);
+    if (read.error) diagnostics.error(read.error->location, read.error->message);
+    return read.volume;
+  };
+  // Textures are read once per path, like volumes.
+  auto textures = std::make_shared<std::map<std::string, std::shared_ptr<const TextureImage>>>();
+  world->resources_.loadTexture = [textures](const std::string& file, Diagnostics& diagnostics) {
+    auto [it, inserted] = textures->try_emplace(file);
+    if (inserted) it->second = loadTexture(file, diagnostics);
+    return it->second;
+  };
+  return world;
+}
+
+World::~World() = default;
+
+RenderList World::renderList(const TraversalOptions& options) {
+  return buildRenderList(*scene_, options, resources_, diagnostics_);
+}
+
+RenderResult World::render(const RenderSettings& settings) {
+  RenderResult result;
+  if (settings.width <= 0 || settings.height <= 0) {
+    result.error = "image size must be positive";
+    return result;
+  }
+  RenderList list = renderList(settings.traversal);
+  if (settings.orbitDegrees != 0.0f) {
+    Bounds box = list.bounds();
+    list.camera = orbitCamera(list.camera, box.empty() ? glm::vec3(0.0f) : box.centre(),
+                              settings.orbitDegrees);
+    for (Light& light : list.lights)
+      if (light.headlight) light.direction = list.camera.orientation * glm::vec3(0, 0, -1);
+  }
+  switch (settings.method) {
+    case RenderMethod::reference: {
+      ReferenceOptions options;
+      options.threads = settings.threads;
+      options.step = settings.step;
+      options.depth = settings.depth;
+      result.image = renderReference(list, settings.width, settings.height, options);
+      return result;
+    }
+    default:
+      result.error = "method \"" + std::string(renderMethodName(settings.method)) +
+                     "\" is not built into this version";
+      return result;
+  }
+}
+
+Camera orbitCamera(const Camera& camera, glm::vec3 centre, float degrees) {
+  glm::quat turn = glm::angleAxis(glm::radians(degrees), glm::vec3(0.0f, 1.0f, 0.0f));
+  Camera out = camera;
+  out.position = centre + turn * (camera.position - centre);
+  out.orientation = glm::normalize(turn * camera.orientation);
+  return out;
+}
+
+}  // namespace volscene
