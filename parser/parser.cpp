@@ -968,6 +968,11 @@ void Parser::parseExternProto(const Token& keyword) {
           return false;
         }
       }
+      // The interface takes the definition's defaults (VRML97 §4.9.2).
+      for (FieldDecl& d : def->type->fields)
+        d.defaultValue =
+            found->type->fields[static_cast<size_t>(found->type->findExactField(d.name))]
+                .defaultValue;
       def->resolved = found;
       return true;
     };
