@@ -272,7 +272,8 @@ class Parser {
 
   // Recovery.
   /// Skips a {…} or […] group; DEF names inside go to `defNames` when given.
-  void skipBalanced(std::unordered_set<std::string>* defNames = nullptr);
+  /// `level` counts groups already opened (their opening token read).
+  void skipBalanced(std::unordered_set<std::string>* defNames = nullptr, int level = 0);
   void skipValue();
   void resync(const NodeType& type);
 
@@ -557,14 +558,7 @@ void Parser::parseNodeBody(Node* node, const std::shared_ptr<NodeType>& scriptTy
     if (t.kind != TokenKind::identifier) {
       error(t, typeName + ": expected a field name, got " + describe(t));
       if (t.kind == TokenKind::leftBracket || t.kind == TokenKind::leftBrace) {
-        // skipBalanced wants the opening token still ahead; re-scan by hand.
-        int level = 1;
-        while (level > 0) {
-          Token s = tokens_.next();
-          if (s.kind == TokenKind::end) return;
-          if (s.kind == TokenKind::leftBrace || s.kind == TokenKind::leftBracket) ++level;
-          if (s.kind == TokenKind::rightBrace || s.kind == TokenKind::rightBracket) --level;
-        }
+        skipBalanced(nullptr, 1);  // the opening token is read already
       }
       continue;
     }
@@ -916,14 +910,22 @@ void Parser::parseProto(const Token& keyword) {
     return;
   }
   if (!expectKind(TokenKind::leftBrace, "{", "PROTO " + def->type->name)) return;
+  if (depth_ >= options_.maxNestingDepth) {
+    error(name, "PROTO " + inQuotes(name.text) + " nested deeper than the limit of " +
+                    std::to_string(options_.maxNestingDepth) + "; skipped");
+    skipBalanced(nullptr, 1);  // the opening token is read already
+    return;
+  }
   // Visible in its own body so that self-instantiation is reported, not unknown.
   scope_->protos[def->type->name] = def;
   {
     ScopeGuard guard(*this, def, &def->routes);
     ++templateDepth_;
     defining_.push_back(def);
+    ++depth_;
     while (!aborted() && !peekKind(TokenKind::rightBrace) && !peekKind(TokenKind::end))
       parseStatement(&def->body);
+    --depth_;
     defining_.pop_back();
     --templateDepth_;
   }
@@ -1220,8 +1222,7 @@ bool Parser::readNodeValue(Node*& out, NodeRole accepts, const std::string& wher
   return r.ok;
 }
 
-void Parser::skipBalanced(std::unordered_set<std::string>* defNames) {
-  int level = 0;
+void Parser::skipBalanced(std::unordered_set<std::string>* defNames, int level) {
   do {
     Token t = tokens_.next();
     if (t.kind == TokenKind::end) return;
@@ -1256,14 +1257,7 @@ bool Parser::readList(FieldValue& out, Read read) {
     if (aborted()) return false;
     T value{};
     if (!read(value)) {
-      // Skip to the list's end so the next field is read cleanly.
-      int level = 1;
-      while (level > 0) {
-        Token s = tokens_.next();
-        if (s.kind == TokenKind::end) return false;
-        if (s.kind == TokenKind::leftBrace || s.kind == TokenKind::leftBracket) ++level;
-        if (s.kind == TokenKind::rightBrace || s.kind == TokenKind::rightBracket) --level;
-      }
+      skipBalanced(nullptr, 1);  // the opening token is read already
       return false;
     }
     values.push_back(std::move(value));

@@ -336,6 +336,15 @@ TEST(ParseLimits, NestingDepth) {
   EXPECT_EQ(r.diagnostics.all()[0].location.column, 1u + 17u * 200u);
 }
 
+TEST(ParseLimits, NestedProtoDeclarations) {
+  std::string deep;
+  for (int i = 0; i < 100000; ++i) deep += "PROTO P [] { ";
+  auto r = parse(deep);
+  ASSERT_TRUE(r.diagnostics.hasErrors());
+  EXPECT_EQ(r.diagnostics.all()[0].message,
+            "PROTO \"P\" nested deeper than the limit of 200; skipped");
+}
+
 TEST(ParseLimits, NodeCountStopsExponentialProtos) {
   std::string text = "PROTO P0 [] { Group {} }\n";
   for (int i = 1; i < 40; ++i) {
