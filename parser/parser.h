@@ -14,7 +14,7 @@ namespace volscene {
 /// Limits and switches for reading worlds; every limit breached is a located error.
 struct ParseOptions {
   /// Nodes inside nodes (and brackets inside fields) deeper than this.
-  size_t maxNestingDepth = 200;
+  size_t maxNestingDepth = 100;
   /// PROTO instances expanded inside PROTO instances deeper than this.
   size_t maxProtoDepth = 64;
   /// Nodes created in total, PROTO expansions, Inlines and EXTERNPROTO files included.

@@ -331,9 +331,9 @@ TEST(ParseLimits, NestingDepth) {
   for (int i = 0; i < 100000; ++i) deep += "Group { children ";
   auto r = parse(deep);
   ASSERT_TRUE(r.diagnostics.hasErrors());
-  EXPECT_EQ(r.diagnostics.all()[0].message.rfind("nodes nested deeper than the limit of 200", 0),
+  EXPECT_EQ(r.diagnostics.all()[0].message.rfind("nodes nested deeper than the limit of 100", 0),
             0u);
-  EXPECT_EQ(r.diagnostics.all()[0].location.column, 1u + 17u * 200u);
+  EXPECT_EQ(r.diagnostics.all()[0].location.column, 1u + 17u * 100u);
 }
 
 TEST(ParseLimits, NestedProtoDeclarations) {
@@ -342,7 +342,7 @@ TEST(ParseLimits, NestedProtoDeclarations) {
   auto r = parse(deep);
   ASSERT_TRUE(r.diagnostics.hasErrors());
   EXPECT_EQ(r.diagnostics.all()[0].message,
-            "PROTO \"P\" nested deeper than the limit of 200; skipped");
+            "PROTO \"P\" nested deeper than the limit of 100; skipped");
 }
 
 TEST(ParseLimits, NodeCountStopsExponentialProtos) {
