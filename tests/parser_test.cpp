@@ -78,8 +78,8 @@ TEST(ParseValues, EveryTypeThroughProtoDefaults) {
   EXPECT_EQ(std::get<std::string>(value("s")), "a \"q\" \\ b");
   EXPECT_EQ(std::get<glm::dvec4>(value("v4")), glm::dvec4(1, 2, 3, 4));
   EXPECT_EQ(std::get<glm::vec4>(value("c")), glm::vec4(1, 0, 0, 0.5f));
-  EXPECT_EQ(std::get<Image>(value("img")), (Image{2, 1, 3, {0xFF0000u, 255u}}));
-  EXPECT_EQ(std::get<std::vector<Image>>(value("imgs")).size(), 2u);
+  EXPECT_EQ(std::get<PixelImage>(value("img")), (PixelImage{2, 1, 3, {0xFF0000u, 255u}}));
+  EXPECT_EQ(std::get<std::vector<PixelImage>>(value("imgs")).size(), 2u);
   const glm::mat3 m = std::get<glm::mat3>(value("m"));
   EXPECT_EQ(m[0][1], 4.0f);  // column 0, row 1: the file is written row by row
   EXPECT_EQ(std::get<std::vector<bool>>(value("bs")), (std::vector<bool>{true, false}));
