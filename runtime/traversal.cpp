@@ -10,6 +10,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "runtime/geometry_nodes.h"
+#include "runtime/isosurface.h"
 
 namespace volscene {
 namespace {
@@ -572,35 +573,69 @@ private:
   std::shared_ptr<const Mesh> meshOf(const Node& geometry, const State& state) {
     auto cached = resources_.meshes.find(&geometry);
     if (cached != resources_.meshes.end()) return cached->second;
-    auto mesh = tessellateNode(geometry, *state.scene, diagnostics_);
+    auto mesh = geometry.type().name == "IsoSurface" ? isoSurfaceOf(geometry, state)
+                                                     : tessellateNode(geometry, *state.scene, diagnostics_);
     resources_.meshes.emplace(&geometry, mesh);
     return mesh;
   }
 
-  void addVolume(const Node& node, const Node* material, const Node* texture, const State& state) {
-    std::shared_ptr<const VolumeData> data;
+  // The data a Volume node names: the first of its urls that reads.
+  std::shared_ptr<const VolumeData> volumeDataOf(const Node& node, const Scene& scene) {
     for (const std::string& url : fieldOr(node, "url", std::vector<std::string>{})) {
-      std::string path = resolveUrl(state.scene->url, url);
+      std::string path = resolveUrl(scene.url, url);
       if (path.empty()) {
         diagnostics_.warning(node.location(), "Volume: only local files are read; skipping \"" + url + "\"");
         continue;
       }
-      if (resources_.loadVolume && (data = resources_.loadVolume(path, diagnostics_))) break;
+      if (!resources_.loadVolume) return nullptr;
+      if (auto data = resources_.loadVolume(path, diagnostics_)) return data;
     }
+    return nullptr;
+  }
+
+  // Voxel index to the Volume node's local frame: the file's orientation and spacing, or
+  // the node's `size` box.
+  static glm::dmat4 indexToLocalOf(const Node& node, const VolumeData& data) {
+    glm::vec3 size = fieldOr(node, "size", glm::vec3(0.0f));
+    if (size.x <= 0.0f || size.y <= 0.0f || size.z <= 0.0f) return data.indexToLocal();
+    glm::dvec3 scale = glm::dvec3(size) / glm::dvec3(data.dims);
+    return glm::translate(glm::dmat4(1.0), -glm::dvec3(size) * 0.5 + scale * 0.5) *
+           glm::scale(glm::dmat4(1.0), scale);
+  }
+
+  // valueRange 0 0 means the data's own minimum and maximum.
+  static glm::vec2 valueRangeOf(const Node& node, const VolumeData& data) {
+    glm::vec2 range = fieldOr(node, "valueRange", glm::vec2(0.0f));
+    return range.x == range.y ? glm::vec2(data.valueRange) : range;
+  }
+
+  std::shared_ptr<const Mesh> isoSurfaceOf(const Node& iso, const State& state) {
+    const Node* volumeNode = nodeOf(iso, "volume");
+    if (!volumeNode || volumeNode->type().name != "Volume") {
+      diagnostics_.warnOnce("isosurface-volume", iso.location(), "IsoSurface: volume is not a Volume node; nothing is drawn");
+      return nullptr;
+    }
+    auto data = volumeDataOf(*volumeNode, *state.scene);
+    if (!data) return nullptr;
+    IsoSurfaceParameters parameters;
+    parameters.value = fieldOr(iso, "value", 0.5f);
+    parameters.step = std::max(fieldOr(iso, "step", 1), 1);
+    parameters.valueRange = valueRangeOf(*volumeNode, *data);
+    parameters.indexToLocal = glm::mat4(indexToLocalOf(*volumeNode, *data));
+    Mesh mesh = extractIsoSurface(*data, parameters);
+    if (mesh.indices.empty()) return nullptr;
+    return std::make_shared<const Mesh>(std::move(mesh));
+  }
+
+  void addVolume(const Node& node, const Node* material, const Node* texture, const State& state) {
+    std::shared_ptr<const VolumeData> data = volumeDataOf(node, *state.scene);
     if (!data) return;
     VolumeInstance volume;
     volume.id = state.path;
     volume.data = data;
-    glm::dmat4 indexToLocal = data->indexToLocal();
-    glm::vec3 size = fieldOr(node, "size", glm::vec3(0.0f));
-    if (size.x > 0.0f && size.y > 0.0f && size.z > 0.0f) {
-      glm::dvec3 scale = glm::dvec3(size) / glm::dvec3(data->dims);
-      indexToLocal = glm::translate(glm::dmat4(1.0), -glm::dvec3(size) * 0.5 + scale * 0.5) *
-                     glm::scale(glm::dmat4(1.0), scale);
-    }
+    glm::dmat4 indexToLocal = indexToLocalOf(node, *data);
     volume.indexToWorld = state.model * glm::mat4(indexToLocal);
-    glm::vec2 range = fieldOr(node, "valueRange", glm::vec2(0.0f));
-    volume.valueRange = range.x == range.y ? glm::vec2(data->valueRange) : range;
+    volume.valueRange = valueRangeOf(node, *data);
     if (texture && texture->type().name == "TransferFunction") {
       volume.transfer = transferFromTable(*texture);
     } else if (texture) {

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "render/world.h"
+#include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
 
 namespace volscene {
@@ -181,6 +182,21 @@ Clip { mode "outside"
   EXPECT_EQ(list.volumes[0].sortedGroup, 0);
   EXPECT_EQ(list.volumes[1].sortedGroup, 0);
   EXPECT_EQ(list.volumes[1].clipRegions, std::vector<uint32_t>{0});
+}
+
+TEST_F(WorldTest, IsoSurfaceOfAUsedVolumeIsASurface) {
+  std::string path = (dir_ / "sphere.nrrd").string();
+  ASSERT_EQ(writeNrrd(path, *generateVolume(GeneratedVolume::sphereDistance, glm::ivec3(32)), false), "");
+  auto world = World::load(writeWorld(R"(#VRML V2.0 utf8
+Shape { geometry DEF V Volume { url "sphere.nrrd" valueRange 0 255 size 4 4 4 } }
+Shape { appearance Appearance { material Material {} } geometry IsoSurface { volume USE V value 0.5 } })"));
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  RenderList list = world->renderList({});
+  ASSERT_EQ(list.volumes.size(), 1u);
+  EXPECT_EQ(world->volumeReads(), 1u);
+  ASSERT_EQ(list.surfaces.size(), 1u);
+  // value 1 − r at half-height: a sphere of radius 1 in the [-2, 2] box that `size` gives.
+  for (const glm::vec3& p : list.surfaces[0].mesh->positions) ASSERT_NEAR(glm::length(p), 1.0f, 0.05f);
 }
 
 }  // namespace
