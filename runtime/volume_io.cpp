@@ -614,6 +614,21 @@ VolumeReadResult readSource(const Source& src, bool fromMemory, const VolumeRead
   const std::string& path = src.path;
   std::string_view text = src.text();
   VolumeLayout layout;
+  glm::ivec3 rawDims;
+  VoxelType rawType;
+  // A shape-named raw file is raw whatever its first bytes happen to look like.
+  if (parseRawVolumeName(path, rawDims, rawType)) {
+    layout.format = "raw";
+    layout.dims = rawDims;
+    layout.type = rawType;
+    uint64_t firstBytes = 0, totalBytes = 0;
+    if (auto err = checkLayoutSize(layout, path, options, firstBytes, totalBytes)) return fail(*err);
+    if (src.size != firstBytes)
+      return fail(volumeError(path, 0, "file holds " + std::to_string(src.size) + " bytes, but " +
+                                           describeClaim(layout) + " in its name need " +
+                                           std::to_string(firstBytes)));
+    return loadVolume(layout, src, fromMemory, options);
+  }
   if (text.substr(0, 4) == "NRRD") {
     if (auto err =
             parseNrrdHeader(text.substr(0, std::min(text.size(), maxTextHeader)), path, layout))
@@ -646,25 +661,9 @@ VolumeReadResult readSource(const Source& src, bool fromMemory, const VolumeRead
     return loadVolume(layout, src, fromMemory, options);
   }
   std::string ext = extensionOf(path);
-  if (ext == ".raw") {
-    glm::ivec3 dims;
-    VoxelType type;
-    if (!parseRawVolumeName(path, dims, type))
-      return fail(
-          volumeError(path, 0, "raw file name does not carry its shape as name_XxYxZ_type.raw"));
-    layout.format = "raw";
-    layout.dims = dims;
-    layout.type = type;
-    uint64_t firstBytes = 0, totalBytes = 0;
-    if (auto err = checkLayoutSize(layout, path, options, firstBytes, totalBytes))
-      return fail(*err);
-    if (src.size != firstBytes)
-      return fail(volumeError(path, 0,
-                              "file holds " + std::to_string(src.size) + " bytes, but " +
-                                  describeClaim(layout) + " in its name need " +
-                                  std::to_string(firstBytes)));
-    return loadVolume(layout, src, fromMemory, options);
-  }
+  if (ext == ".raw")
+    return fail(
+        volumeError(path, 0, "raw file name does not carry its shape as name_XxYxZ_type.raw"));
   if (ext == ".img" && !fromMemory) return readPairedImage(path, ext, options);
   return fail(volumeError(path, 0,
                           "unrecognised volume format (not NRRD, MetaImage, NIfTI, "

@@ -183,11 +183,10 @@ std::optional<Diagnostic> parseNiftiHeader(std::string_view bytes, const std::st
           "dim[" + std::to_string(i) + "] is " + std::to_string(c.dim[i]) + ", not 1 to 2^31-1");
     if (i <= 3)
       layout.dims[i - 1] = static_cast<int>(c.dim[i]);
-    else
-      layout.volumes *= static_cast<uint64_t>(c.dim[i]);  // checked for overflow later
+    else if (__builtin_mul_overflow(layout.volumes, static_cast<uint64_t>(c.dim[i]),
+                                    &layout.volumes))
+      return volumeError(path, 0, "dims 4 to 7 overflow a 64-bit volume count");
   }
-  if (layout.volumes > (uint64_t{1} << 40))
-    return volumeError(path, 0, "dims 4 to 7 hold more than 2^40 volumes");
 
   std::optional<VoxelType> type = niftiType(c.datatype);
   if (!type || (!nifti && (c.datatype == 256 || c.datatype == 512 || c.datatype == 768)))
