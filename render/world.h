@@ -46,7 +46,7 @@ struct RenderResult {
 /// A world loaded for rendering: its scene, the caches that live across frames (volumes
 /// read once, meshes tessellated once), and the renderers.
 class World {
-public:
+ public:
   /// Loads the world file at `path`; its parse diagnostics are in diagnostics().
   static std::unique_ptr<World> load(const std::string& path, const ParseOptions& options = {});
   ~World();
@@ -64,7 +64,7 @@ public:
   /// How many volume files were actually read so far.
   size_t volumeReads() const { return volumes_.readCount(); }
 
-private:
+ private:
   World() = default;
 
   std::unique_ptr<Scene> scene_;

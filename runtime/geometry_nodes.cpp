@@ -1,5 +1,7 @@
 #include "runtime/geometry_nodes.h"
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <unordered_map>
 
@@ -56,8 +58,10 @@ void readAttributes(const Node& node, Desc& desc) {
   desc.color = colorsOf(child(node, "color"));
   if constexpr (requires { desc.normal; }) desc.normal = normalsOf(child(node, "normal"));
   if constexpr (requires { desc.texCoord; }) desc.texCoord = texCoordsOf(child(node, "texCoord"));
-  if constexpr (requires { desc.colorPerVertex; }) read(node, "colorPerVertex", desc.colorPerVertex);
-  if constexpr (requires { desc.normalPerVertex; }) read(node, "normalPerVertex", desc.normalPerVertex);
+  if constexpr (requires { desc.colorPerVertex; })
+    read(node, "colorPerVertex", desc.colorPerVertex);
+  if constexpr (requires { desc.normalPerVertex; })
+    read(node, "normalPerVertex", desc.normalPerVertex);
   if constexpr (requires { desc.ccw; }) read(node, "ccw", desc.ccw);
   if constexpr (requires { desc.solid; }) read(node, "solid", desc.solid);
 }
@@ -77,83 +81,178 @@ using Tessellator = std::function<TessellationResult(const Node&)>;
 
 const std::unordered_map<std::string_view, Tessellator>& tessellators() {
   static const std::unordered_map<std::string_view, Tessellator> table = {
-      {"Box", [](const Node& n) { BoxDesc d; read(n, "size", d.size); read(n, "solid", d.solid); return tessellate(d); }},
-      {"Sphere", [](const Node& n) { SphereDesc d; read(n, "radius", d.radius); read(n, "solid", d.solid); return tessellate(d); }},
-      {"Cone", [](const Node& n) {
+      {"Box",
+       [](const Node& n) {
+         BoxDesc d;
+         read(n, "size", d.size);
+         read(n, "solid", d.solid);
+         return tessellate(d);
+       }},
+      {"Sphere",
+       [](const Node& n) {
+         SphereDesc d;
+         read(n, "radius", d.radius);
+         read(n, "solid", d.solid);
+         return tessellate(d);
+       }},
+      {"Cone",
+       [](const Node& n) {
          ConeDesc d;
-         read(n, "bottomRadius", d.bottomRadius); read(n, "height", d.height);
-         read(n, "side", d.side); read(n, "bottom", d.bottom); read(n, "solid", d.solid);
+         read(n, "bottomRadius", d.bottomRadius);
+         read(n, "height", d.height);
+         read(n, "side", d.side);
+         read(n, "bottom", d.bottom);
+         read(n, "solid", d.solid);
          return tessellate(d);
        }},
-      {"Cylinder", [](const Node& n) {
+      {"Cylinder",
+       [](const Node& n) {
          CylinderDesc d;
-         read(n, "radius", d.radius); read(n, "height", d.height); read(n, "side", d.side);
-         read(n, "top", d.top); read(n, "bottom", d.bottom); read(n, "solid", d.solid);
+         read(n, "radius", d.radius);
+         read(n, "height", d.height);
+         read(n, "side", d.side);
+         read(n, "top", d.top);
+         read(n, "bottom", d.bottom);
+         read(n, "solid", d.solid);
          return tessellate(d);
        }},
-      {"IndexedFaceSet", [](const Node& n) {
+      {"IndexedFaceSet",
+       [](const Node& n) {
          IndexedFaceSetDesc d;
          readAttributes(n, d);
-         read(n, "coordIndex", d.coordIndex); read(n, "colorIndex", d.colorIndex);
-         read(n, "normalIndex", d.normalIndex); read(n, "texCoordIndex", d.texCoordIndex);
-         read(n, "convex", d.convex); read(n, "creaseAngle", d.creaseAngle);
+         read(n, "coordIndex", d.coordIndex);
+         read(n, "colorIndex", d.colorIndex);
+         read(n, "normalIndex", d.normalIndex);
+         read(n, "texCoordIndex", d.texCoordIndex);
+         read(n, "convex", d.convex);
+         read(n, "creaseAngle", d.creaseAngle);
          return tessellate(d);
        }},
-      {"ElevationGrid", [](const Node& n) {
+      {"ElevationGrid",
+       [](const Node& n) {
          ElevationGridDesc d;
-         d.color = colorsOf(child(n, "color")); d.normal = normalsOf(child(n, "normal"));
+         d.color = colorsOf(child(n, "color"));
+         d.normal = normalsOf(child(n, "normal"));
          d.texCoord = texCoordsOf(child(n, "texCoord"));
-         read(n, "colorPerVertex", d.colorPerVertex); read(n, "normalPerVertex", d.normalPerVertex);
-         read(n, "height", d.height); read(n, "ccw", d.ccw); read(n, "creaseAngle", d.creaseAngle);
-         read(n, "solid", d.solid); read(n, "xDimension", d.xDimension); read(n, "xSpacing", d.xSpacing);
-         read(n, "zDimension", d.zDimension); read(n, "zSpacing", d.zSpacing);
+         read(n, "colorPerVertex", d.colorPerVertex);
+         read(n, "normalPerVertex", d.normalPerVertex);
+         read(n, "height", d.height);
+         read(n, "ccw", d.ccw);
+         read(n, "creaseAngle", d.creaseAngle);
+         read(n, "solid", d.solid);
+         read(n, "xDimension", d.xDimension);
+         read(n, "xSpacing", d.xSpacing);
+         read(n, "zDimension", d.zDimension);
+         read(n, "zSpacing", d.zSpacing);
          return tessellate(d);
        }},
-      {"Extrusion", [](const Node& n) {
+      {"Extrusion",
+       [](const Node& n) {
          ExtrusionDesc d;
-         read(n, "beginCap", d.beginCap); read(n, "ccw", d.ccw); read(n, "convex", d.convex);
-         read(n, "creaseAngle", d.creaseAngle); read(n, "crossSection", d.crossSection);
-         read(n, "endCap", d.endCap); read(n, "orientation", d.orientation); read(n, "scale", d.scale);
-         read(n, "solid", d.solid); read(n, "spine", d.spine);
+         read(n, "beginCap", d.beginCap);
+         read(n, "ccw", d.ccw);
+         read(n, "convex", d.convex);
+         read(n, "creaseAngle", d.creaseAngle);
+         read(n, "crossSection", d.crossSection);
+         read(n, "endCap", d.endCap);
+         read(n, "orientation", d.orientation);
+         read(n, "scale", d.scale);
+         read(n, "solid", d.solid);
+         read(n, "spine", d.spine);
          return tessellate(d);
        }},
       {"TriangleSet", [](const Node& n) { return composed<TriangleSetDesc>(n); }},
       {"QuadSet", [](const Node& n) { return composed<QuadSetDesc>(n); }},
-      {"IndexedTriangleSet", [](const Node& n) { return composed<IndexedTriangleSetDesc>(n, "index"); }},
+      {"IndexedTriangleSet",
+       [](const Node& n) { return composed<IndexedTriangleSetDesc>(n, "index"); }},
       {"IndexedQuadSet", [](const Node& n) { return composed<IndexedQuadSetDesc>(n, "index"); }},
-      {"TriangleStripSet", [](const Node& n) { return composed<TriangleStripSetDesc>(n, {}, "stripCount"); }},
-      {"TriangleFanSet", [](const Node& n) { return composed<TriangleFanSetDesc>(n, {}, "fanCount"); }},
-      {"IndexedTriangleStripSet", [](const Node& n) { return composed<IndexedTriangleStripSetDesc>(n, "index"); }},
-      {"IndexedTriangleFanSet", [](const Node& n) { return composed<IndexedTriangleFanSetDesc>(n, "index"); }},
-      {"IndexedLineSet", [](const Node& n) {
+      {"TriangleStripSet",
+       [](const Node& n) { return composed<TriangleStripSetDesc>(n, {}, "stripCount"); }},
+      {"TriangleFanSet",
+       [](const Node& n) { return composed<TriangleFanSetDesc>(n, {}, "fanCount"); }},
+      {"IndexedTriangleStripSet",
+       [](const Node& n) { return composed<IndexedTriangleStripSetDesc>(n, "index"); }},
+      {"IndexedTriangleFanSet",
+       [](const Node& n) { return composed<IndexedTriangleFanSetDesc>(n, "index"); }},
+      {"IndexedLineSet",
+       [](const Node& n) {
          IndexedLineSetDesc d;
          readAttributes(n, d);
-         read(n, "coordIndex", d.coordIndex); read(n, "colorIndex", d.colorIndex);
+         read(n, "coordIndex", d.coordIndex);
+         read(n, "colorIndex", d.colorIndex);
          return tessellate(d);
        }},
-      {"LineSet", [](const Node& n) { LineSetDesc d; readAttributes(n, d); read(n, "vertexCount", d.vertexCount); return tessellate(d); }},
-      {"PointSet", [](const Node& n) { PointSetDesc d; readAttributes(n, d); return tessellate(d); }},
-      {"Rectangle2D", [](const Node& n) { Rectangle2DDesc d; read(n, "size", d.size); read(n, "solid", d.solid); return tessellate(d); }},
-      {"Disk2D", [](const Node& n) {
+      {"LineSet",
+       [](const Node& n) {
+         LineSetDesc d;
+         readAttributes(n, d);
+         read(n, "vertexCount", d.vertexCount);
+         return tessellate(d);
+       }},
+      {"PointSet",
+       [](const Node& n) {
+         PointSetDesc d;
+         readAttributes(n, d);
+         return tessellate(d);
+       }},
+      {"Rectangle2D",
+       [](const Node& n) {
+         Rectangle2DDesc d;
+         read(n, "size", d.size);
+         read(n, "solid", d.solid);
+         return tessellate(d);
+       }},
+      {"Disk2D",
+       [](const Node& n) {
          Disk2DDesc d;
-         read(n, "innerRadius", d.innerRadius); read(n, "outerRadius", d.outerRadius); read(n, "solid", d.solid);
+         read(n, "innerRadius", d.innerRadius);
+         read(n, "outerRadius", d.outerRadius);
+         read(n, "solid", d.solid);
          return tessellate(d);
        }},
-      {"Circle2D", [](const Node& n) { Circle2DDesc d; read(n, "radius", d.radius); return tessellate(d); }},
-      {"Arc2D", [](const Node& n) {
+      {"Circle2D",
+       [](const Node& n) {
+         Circle2DDesc d;
+         read(n, "radius", d.radius);
+         return tessellate(d);
+       }},
+      {"Arc2D",
+       [](const Node& n) {
          Arc2DDesc d;
-         read(n, "endAngle", d.endAngle); read(n, "radius", d.radius); read(n, "startAngle", d.startAngle);
+         read(n, "endAngle", d.endAngle);
+         read(n, "radius", d.radius);
+         read(n, "startAngle", d.startAngle);
          return tessellate(d);
        }},
-      {"ArcClose2D", [](const Node& n) {
+      {"ArcClose2D",
+       [](const Node& n) {
          ArcClose2DDesc d;
-         read(n, "closureType", d.closureType); read(n, "endAngle", d.endAngle); read(n, "radius", d.radius);
-         read(n, "startAngle", d.startAngle); read(n, "solid", d.solid);
+         read(n, "closureType", d.closureType);
+         read(n, "endAngle", d.endAngle);
+         read(n, "radius", d.radius);
+         read(n, "startAngle", d.startAngle);
+         read(n, "solid", d.solid);
          return tessellate(d);
        }},
-      {"Polyline2D", [](const Node& n) { Polyline2DDesc d; read(n, "lineSegments", d.lineSegments); return tessellate(d); }},
-      {"Polypoint2D", [](const Node& n) { Polypoint2DDesc d; read(n, "point", d.point); return tessellate(d); }},
-      {"TriangleSet2D", [](const Node& n) { TriangleSet2DDesc d; read(n, "vertices", d.vertices); read(n, "solid", d.solid); return tessellate(d); }},
+      {"Polyline2D",
+       [](const Node& n) {
+         Polyline2DDesc d;
+         read(n, "lineSegments", d.lineSegments);
+         return tessellate(d);
+       }},
+      {"Polypoint2D",
+       [](const Node& n) {
+         Polypoint2DDesc d;
+         read(n, "point", d.point);
+         return tessellate(d);
+       }},
+      {"TriangleSet2D",
+       [](const Node& n) {
+         TriangleSet2DDesc d;
+         read(n, "vertices", d.vertices);
+         read(n, "solid", d.solid);
+         return tessellate(d);
+       }},
   };
   return table;
 }
@@ -216,17 +315,78 @@ std::shared_ptr<TextureImage> textureFromPixels(const PixelImage& image) {
   texture->height = image.height;
   texture->components = image.components;
   texture->texels.reserve(image.pixels.size());
-  for (size_t i = 0; i < static_cast<size_t>(image.width) * static_cast<size_t>(image.height); ++i) {
+  for (size_t i = 0; i < static_cast<size_t>(image.width) * static_cast<size_t>(image.height);
+       ++i) {
     uint32_t p = image.pixels[i];
     auto byte = [p](int shift) { return static_cast<float>((p >> shift) & 0xffu) / 255.0f; };
     switch (image.components) {
-      case 1: texture->texels.emplace_back(byte(0), byte(0), byte(0), 1.0f); break;
-      case 2: texture->texels.emplace_back(byte(8), byte(8), byte(8), byte(0)); break;
-      case 3: texture->texels.emplace_back(byte(16), byte(8), byte(0), 1.0f); break;
-      default: texture->texels.emplace_back(byte(24), byte(16), byte(8), byte(0)); break;
+      case 1:
+        texture->texels.emplace_back(byte(0), byte(0), byte(0), 1.0f);
+        break;
+      case 2:
+        texture->texels.emplace_back(byte(8), byte(8), byte(8), byte(0));
+        break;
+      case 3:
+        texture->texels.emplace_back(byte(16), byte(8), byte(0), 1.0f);
+        break;
+      default:
+        texture->texels.emplace_back(byte(24), byte(16), byte(8), byte(0));
+        break;
     }
   }
   return texture;
+}
+
+namespace {
+
+std::shared_ptr<VolumeData> uint8Volume(glm::ivec3 dims, std::vector<std::byte> bytes) {
+  auto volume = std::make_shared<VolumeData>();
+  volume->dims = dims;
+  volume->type = VoxelType::uint8;
+  volume->format = "X3D texture";
+  uint8_t lo = 255, hi = 0;
+  for (std::byte b : bytes) {
+    lo = std::min(lo, static_cast<uint8_t>(b));
+    hi = std::max(hi, static_cast<uint8_t>(b));
+  }
+  volume->valueRange = {lo, hi};
+  volume->voxels = makeOwnedVoxels(std::move(bytes));
+  return volume;
+}
+
+}  // namespace
+
+std::shared_ptr<VolumeData> volumeFromPixels3d(const std::vector<int32_t>& image) {
+  if (image.size() < 4) return nullptr;
+  const int components = image[0];
+  const glm::ivec3 dims(image[1], image[2], image[3]);
+  if (components < 1 || components > 4 || glm::any(glm::lessThan(dims, glm::ivec3(1))))
+    return nullptr;
+  const uint64_t count = uint64_t(dims.x) * uint64_t(dims.y) * uint64_t(dims.z);
+  if (image.size() - 4 < count) return nullptr;  // never more voxels than values present
+  std::vector<std::byte> bytes(count);
+  const int shift = 8 * (components - 1);  // the first component is the most significant
+  for (uint64_t i = 0; i < count; ++i)
+    bytes[i] = static_cast<std::byte>((static_cast<uint32_t>(image[4 + i]) >> shift) & 0xffu);
+  return uint8Volume(dims, std::move(bytes));
+}
+
+std::shared_ptr<VolumeData> volumeFromSlices(
+    const std::vector<std::shared_ptr<const TextureImage>>& slices) {
+  if (slices.empty() || !slices[0]) return nullptr;
+  const glm::ivec3 dims(slices[0]->width, slices[0]->height, static_cast<int>(slices.size()));
+  if (dims.x <= 0 || dims.y <= 0) return nullptr;
+  std::vector<std::byte> bytes;
+  bytes.reserve(static_cast<size_t>(dims.x) * static_cast<size_t>(dims.y) * slices.size());
+  for (const auto& slice : slices) {
+    if (!slice || slice->width != dims.x || slice->height != dims.y) return nullptr;
+    for (const glm::vec4& t : slice->texels) {
+      float luminance = glm::dot(glm::vec3(t), glm::vec3(0.2126f, 0.7152f, 0.0722f));
+      bytes.push_back(
+          static_cast<std::byte>(std::lround(255.0f * std::clamp(luminance, 0.0f, 1.0f))));
+    }
+  }
+  return uint8Volume(dims, std::move(bytes));
 }
 
 }  // namespace volscene

@@ -2,6 +2,7 @@
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
@@ -22,5 +23,14 @@ std::optional<ClipShape> clipShapeOf(const Node& geometry, const glm::mat4& shap
 
 /// An SFImage as a texture (rows from the bottom, as SFImage stores them); null when empty.
 std::shared_ptr<TextureImage> textureFromPixels(const PixelImage& image);
+
+/// An X3D PixelTexture3D image (components width height depth, then the pixels) as a
+/// uint8 volume of its first component (intensity, or red); null when malformed.
+std::shared_ptr<VolumeData> volumeFromPixels3d(const std::vector<int32_t>& image);
+
+/// 2D slices (ComposedTexture3D) stacked along z as a uint8 volume of their luminance;
+/// null when any is missing or the sizes differ.
+std::shared_ptr<VolumeData> volumeFromSlices(
+    const std::vector<std::shared_ptr<const TextureImage>>& slices);
 
 }  // namespace volscene

@@ -4,10 +4,9 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <unordered_map>
-
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
+#include <unordered_map>
 
 #include "runtime/geometry_nodes.h"
 #include "runtime/isosurface.h"
@@ -17,22 +16,49 @@ namespace {
 
 // The node types the traversal treats specially, looked up once per type name.
 enum class Kind {
-  other, group, transform, billboard, switchNode, lod, inlineNode, shape, directionalLight,
-  pointLight, spotLight, clip, multiVolume, segmentalReplacer, volumeLod,
+  other,
+  group,
+  transform,
+  billboard,
+  switchNode,
+  lod,
+  inlineNode,
+  shape,
+  directionalLight,
+  pointLight,
+  spotLight,
+  clip,
+  multiVolume,
+  segmentalReplacer,
+  volumeLod,
+  volumeData,
 };
 
 Kind kindOf(const NodeType& type) {
   static const std::unordered_map<std::string_view, Kind> kinds = {
-      {"Group", Kind::group},          {"StaticGroup", Kind::group},
-      {"Collision", Kind::group},      {"Anchor", Kind::group},
-      {"CADAssembly", Kind::group},    {"CADLayer", Kind::group},
-      {"CADPart", Kind::transform},    {"Transform", Kind::transform},
-      {"Billboard", Kind::billboard},  {"Switch", Kind::switchNode},
-      {"LOD", Kind::lod},              {"Inline", Kind::inlineNode},
-      {"Shape", Kind::shape},          {"DirectionalLight", Kind::directionalLight},
-      {"PointLight", Kind::pointLight}, {"SpotLight", Kind::spotLight},
-      {"Clip", Kind::clip},            {"MultiVolume", Kind::multiVolume},
-      {"SegmentalReplacer", Kind::segmentalReplacer}, {"VolumeLOD", Kind::volumeLod},
+      {"Group", Kind::group},
+      {"StaticGroup", Kind::group},
+      {"Collision", Kind::group},
+      {"Anchor", Kind::group},
+      {"CADAssembly", Kind::group},
+      {"CADLayer", Kind::group},
+      {"CADPart", Kind::transform},
+      {"Transform", Kind::transform},
+      {"Billboard", Kind::billboard},
+      {"Switch", Kind::switchNode},
+      {"LOD", Kind::lod},
+      {"Inline", Kind::inlineNode},
+      {"Shape", Kind::shape},
+      {"DirectionalLight", Kind::directionalLight},
+      {"PointLight", Kind::pointLight},
+      {"SpotLight", Kind::spotLight},
+      {"Clip", Kind::clip},
+      {"MultiVolume", Kind::multiVolume},
+      {"SegmentalReplacer", Kind::segmentalReplacer},
+      {"VolumeLOD", Kind::volumeLod},
+      {"VolumeData", Kind::volumeData},
+      {"SegmentedVolumeData", Kind::volumeData},
+      {"IsoSurfaceVolumeData", Kind::volumeData},
   };
   auto it = kinds.find(type.name);
   return it == kinds.end() ? Kind::other : it->second;
@@ -64,7 +90,8 @@ glm::quat toQuat(const Rotation& r) {
 glm::mat4 transformMatrix(const Node& node) {
   // VRML97 §6.52: T × C × R × SR × S × −SR × −C.
   glm::vec3 center = fieldOr(node, "center", glm::vec3(0.0f));
-  glm::mat4 scaleOrientation = glm::mat4_cast(toQuat(fieldOr(node, "scaleOrientation", Rotation{})));
+  glm::mat4 scaleOrientation =
+      glm::mat4_cast(toQuat(fieldOr(node, "scaleOrientation", Rotation{})));
   glm::mat4 m = glm::translate(glm::mat4(1.0f), fieldOr(node, "translation", glm::vec3(0.0f)));
   m = glm::translate(m, center);
   m *= glm::mat4_cast(toQuat(fieldOr(node, "rotation", Rotation{})));
@@ -89,11 +116,12 @@ uint64_t mixHash(uint64_t seed, uint64_t value) {
 
 Camera cameraOf(const Node& viewpoint, const glm::mat4& model) {
   Camera camera;
-  camera.position = glm::vec3(model * glm::vec4(fieldOr(viewpoint, "position", glm::vec3(0, 0, 10)), 1.0f));
+  camera.position =
+      glm::vec3(model * glm::vec4(fieldOr(viewpoint, "position", glm::vec3(0, 0, 10)), 1.0f));
   glm::mat3 rotation(model);
   for (int c = 0; c < 3; ++c) rotation[c] = glm::normalize(rotation[c]);
-  camera.orientation =
-      glm::normalize(glm::quat_cast(rotation) * toQuat(fieldOr(viewpoint, "orientation", Rotation{})));
+  camera.orientation = glm::normalize(glm::quat_cast(rotation) *
+                                      toQuat(fieldOr(viewpoint, "orientation", Rotation{})));
   camera.fieldOfView = fieldOr(viewpoint, "fieldOfView", 0.785398f);
   return camera;
 }
@@ -119,7 +147,8 @@ struct Bindables {
     if (type == "Background" && !background) background = node;
     if (type == "Fog" && !fog.first) fog = {node, model};
     if (!hasRole(node->type().roles, NodeRole::child)) return;
-    glm::mat4 inner = kindOf(node->type()) == Kind::transform ? model * transformMatrix(*node) : model;
+    glm::mat4 inner =
+        kindOf(node->type()) == Kind::transform ? model * transformMatrix(*node) : model;
     for (std::string_view field : {"children", "choice", "level"})
       for (const Node* child : nodesOf(*node, field)) collect(child, inner, depth + 1);
   }
@@ -147,8 +176,8 @@ TransferFunction transferFromImage(const TextureImage& image) {
     transfer.key.push_back((static_cast<float>(x) + 0.5f) / static_cast<float>(image.width));
     transfer.color.push_back(glm::vec3(texel));
     bool hasAlpha = image.components == 2 || image.components == 4;
-    transfer.opacity.push_back(hasAlpha ? texel.a
-                                        : glm::dot(glm::vec3(texel), glm::vec3(0.2126f, 0.7152f, 0.0722f)));
+    transfer.opacity.push_back(
+        hasAlpha ? texel.a : glm::dot(glm::vec3(texel), glm::vec3(0.2126f, 0.7152f, 0.0722f)));
   }
   return transfer;
 }
@@ -195,7 +224,7 @@ glm::mat3 textureTransformOf(const Node* node) {
 }
 
 class Traverser {
-public:
+ public:
   Traverser(const Scene& scene, const TraversalOptions& options, TraversalResources& resources,
             Diagnostics& diagnostics)
       : root_(scene), options_(options), resources_(resources), diagnostics_(diagnostics) {}
@@ -212,7 +241,7 @@ public:
     return std::move(list_);
   }
 
-private:
+ private:
   struct State {
     glm::mat4 model{1.0f};
     std::vector<uint32_t> scopedLights;
@@ -230,9 +259,10 @@ private:
       for (const ViewpointInfo& v : bindables.viewpoints)
         if (v.name == options_.viewpoint || v.description == options_.viewpoint) bound = &v;
       size_t index = 0;
-      auto [end, error] = std::from_chars(options_.viewpoint.data(),
-                                          options_.viewpoint.data() + options_.viewpoint.size(), index);
-      if (!bound && error == std::errc() && end == options_.viewpoint.data() + options_.viewpoint.size() &&
+      auto [end, error] = std::from_chars(
+          options_.viewpoint.data(), options_.viewpoint.data() + options_.viewpoint.size(), index);
+      if (!bound && error == std::errc() &&
+          end == options_.viewpoint.data() + options_.viewpoint.size() &&
           index < bindables.viewpoints.size())
         bound = &bindables.viewpoints[index];
       if (!bound)
@@ -304,13 +334,16 @@ private:
     node = renderedNode(node);
     if (!node) return;
     if (++state.depth > 512) {
-      diagnostics_.warnOnce("traversal-depth", node->location(),
-                            "the scene graph is nested more than 512 deep here; deeper nodes are not drawn");
+      diagnostics_.warnOnce(
+          "traversal-depth", node->location(),
+          "the scene graph is nested more than 512 deep here; deeper nodes are not drawn");
       return;
     }
     state.path = mixHash(state.path, reinterpret_cast<uintptr_t>(node));
     switch (kindOf(node->type())) {
-      case Kind::group: traverseChildren(nodesOf(*node, "children"), state); break;
+      case Kind::group:
+        traverseChildren(nodesOf(*node, "children"), state);
+        break;
       case Kind::transform:
         state.model *= transformMatrix(*node);
         traverseChildren(nodesOf(*node, "children"), state);
@@ -319,30 +352,50 @@ private:
         state.model *= billboardMatrix(*node, state.model);
         traverseChildren(nodesOf(*node, "children"), state);
         break;
-      case Kind::switchNode: traverseSwitch(*node, state); break;
-      case Kind::lod: traverseLevel(*node, lodLevel(*node, state), state); break;
-      case Kind::volumeLod: traverseLevel(*node, volumeLodLevel(*node, state), state); break;
-      case Kind::inlineNode: traverseInline(*node, state); break;
-      case Kind::shape: addShape(*node, state); break;
+      case Kind::switchNode:
+        traverseSwitch(*node, state);
+        break;
+      case Kind::lod:
+        traverseLevel(*node, lodLevel(*node, state), state);
+        break;
+      case Kind::volumeLod:
+        traverseLevel(*node, volumeLodLevel(*node, state), state);
+        break;
+      case Kind::inlineNode:
+        traverseInline(*node, state);
+        break;
+      case Kind::shape:
+        addShape(*node, state);
+        break;
       case Kind::pointLight:
-      case Kind::spotLight: addLight(*node, state.model, true); break;
+      case Kind::spotLight:
+        addLight(*node, state.model, true);
+        break;
       case Kind::directionalLight:
         if (fieldOr(*node, "global", false)) addLight(*node, state.model, true);
         break;
-      case Kind::clip: traverseClip(*node, state); break;
+      case Kind::clip:
+        traverseClip(*node, state);
+        break;
       case Kind::multiVolume:
         if (fieldOr(*node, "composite", std::string("interleaved")) == "sorted")
           state.sortedGroup = nextSortedGroup_++;
         traverseChildren(nodesOf(*node, "children"), state);
         break;
-      case Kind::segmentalReplacer: traverseReplacer(*node, state); break;
-      case Kind::other: break;
+      case Kind::segmentalReplacer:
+        traverseReplacer(*node, state);
+        break;
+      case Kind::volumeData:
+        addX3dVolume(*node, state);
+        break;
+      case Kind::other:
+        break;
     }
   }
 
   void traverseSwitch(const Node& node, const State& state) {
-    const auto& choice = nodesOf(node, "choice").empty() ? nodesOf(node, "children")
-                                                         : nodesOf(node, "choice");
+    const auto& choice =
+        nodesOf(node, "choice").empty() ? nodesOf(node, "children") : nodesOf(node, "choice");
     int which = fieldOr(node, "whichChoice", -1);
     if (which >= 0 && static_cast<size_t>(which) < choice.size())
       traverseChildren({choice[static_cast<size_t>(which)]}, state);
@@ -356,9 +409,11 @@ private:
   int lodLevel(const Node& node, const State& state) const {
     const auto ranges = fieldOr(node, "range", std::vector<float>{});
     if (ranges.empty()) return 0;  // the browser's choice: the most detailed
-    glm::vec3 centre = glm::vec3(state.model * glm::vec4(fieldOr(node, "center", glm::vec3(0.0f)), 1.0f));
+    glm::vec3 centre =
+        glm::vec3(state.model * glm::vec4(fieldOr(node, "center", glm::vec3(0.0f)), 1.0f));
     float distance = glm::length(list_.camera.position - centre);
-    return static_cast<int>(std::upper_bound(ranges.begin(), ranges.end(), distance) - ranges.begin());
+    return static_cast<int>(std::upper_bound(ranges.begin(), ranges.end(), distance) -
+                            ranges.begin());
   }
 
   int volumeLodLevel(const Node& node, const State& state) const {
@@ -385,11 +440,13 @@ private:
     glm::vec3 axis = fieldOr(node, "axisOfRotation", glm::vec3(0.0f, 1.0f, 0.0f));
     if (glm::length(axis) == 0.0f) {
       glm::vec3 z = glm::normalize(viewer);
-      glm::vec3 up = glm::normalize(glm::mat3(toLocal) * (list_.camera.orientation * glm::vec3(0, 1, 0)));
+      glm::vec3 up =
+          glm::normalize(glm::mat3(toLocal) * (list_.camera.orientation * glm::vec3(0, 1, 0)));
       glm::vec3 x = glm::cross(up, z);
       if (glm::length(x) < 1e-6f) return glm::mat4(1.0f);
       x = glm::normalize(x);
-      return glm::mat4(glm::vec4(x, 0), glm::vec4(glm::cross(z, x), 0), glm::vec4(z, 0), glm::vec4(0, 0, 0, 1));
+      return glm::mat4(glm::vec4(x, 0), glm::vec4(glm::cross(z, x), 0), glm::vec4(z, 0),
+                       glm::vec4(0, 0, 0, 1));
     }
     axis = glm::normalize(axis);
     glm::vec3 toViewer = viewer - glm::dot(viewer, axis) * axis;
@@ -420,14 +477,17 @@ private:
     Kind kind = kindOf(node.type());
     if (kind == Kind::directionalLight) {
       light.kind = Light::Kind::directional;
-      light.direction = glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
+      light.direction =
+          glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
     } else {
       light.kind = kind == Kind::spotLight ? Light::Kind::spot : Light::Kind::point;
-      light.position = glm::vec3(model * glm::vec4(fieldOr(node, "location", glm::vec3(0.0f)), 1.0f));
+      light.position =
+          glm::vec3(model * glm::vec4(fieldOr(node, "location", glm::vec3(0.0f)), 1.0f));
       light.attenuation = fieldOr(node, "attenuation", light.attenuation);
       light.radius = fieldOr(node, "radius", light.radius) * meanScale(model);
       if (kind == Kind::spotLight) {
-        light.direction = glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
+        light.direction =
+            glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
         light.beamWidth = fieldOr(node, "beamWidth", light.beamWidth);
         light.cutOffAngle = fieldOr(node, "cutOffAngle", light.cutOffAngle);
       }
@@ -452,8 +512,9 @@ private:
         continue;
       }
       if (kind != Kind::shape) {
-        diagnostics_.warnOnce("clip-" + node->type().name, node->location(),
-                              "Clip: " + node->type().name + " is not clip geometry; it is ignored");
+        diagnostics_.warnOnce(
+            "clip-" + node->type().name, node->location(),
+            "Clip: " + node->type().name + " is not clip geometry; it is ignored");
         continue;
       }
       const Node* geometry = nodeOf(*node, "geometry");
@@ -520,7 +581,8 @@ private:
       for (const std::string& url : fieldOr(texture, "url", std::vector<std::string>{})) {
         std::string path = resolveUrl(scene.url, url);
         if (path.empty()) {
-          diagnostics_.warning(texture.location(), "ImageTexture: only local files are read; skipping \"" + url + "\"");
+          diagnostics_.warning(texture.location(),
+                               "ImageTexture: only local files are read; skipping \"" + url + "\"");
           continue;
         }
         if (!resources_.loadTexture) return nullptr;
@@ -564,7 +626,8 @@ private:
     batch.modelMatrix = state.model;
     batch.material = materialOf(material);
     if (texture) batch.texture = textureOf(*texture, *state.scene);
-    if (appearance) batch.textureTransform = textureTransformOf(nodeOf(*appearance, "textureTransform"));
+    if (appearance)
+      batch.textureTransform = textureTransformOf(nodeOf(*appearance, "textureTransform"));
     batch.scopedLights = state.scopedLights;
     batch.clipRegions = state.clipRegions;
     list_.surfaces.push_back(std::move(batch));
@@ -573,8 +636,9 @@ private:
   std::shared_ptr<const Mesh> meshOf(const Node& geometry, const State& state) {
     auto cached = resources_.meshes.find(&geometry);
     if (cached != resources_.meshes.end()) return cached->second;
-    auto mesh = geometry.type().name == "IsoSurface" ? isoSurfaceOf(geometry, state)
-                                                     : tessellateNode(geometry, *state.scene, diagnostics_);
+    auto mesh = geometry.type().name == "IsoSurface"
+                    ? isoSurfaceOf(geometry, state)
+                    : tessellateNode(geometry, *state.scene, diagnostics_);
     resources_.meshes.emplace(&geometry, mesh);
     return mesh;
   }
@@ -584,7 +648,8 @@ private:
     for (const std::string& url : fieldOr(node, "url", std::vector<std::string>{})) {
       std::string path = resolveUrl(scene.url, url);
       if (path.empty()) {
-        diagnostics_.warning(node.location(), "Volume: only local files are read; skipping \"" + url + "\"");
+        diagnostics_.warning(node.location(),
+                             "Volume: only local files are read; skipping \"" + url + "\"");
         continue;
       }
       if (!resources_.loadVolume) return nullptr;
@@ -612,7 +677,8 @@ private:
   std::shared_ptr<const Mesh> isoSurfaceOf(const Node& iso, const State& state) {
     const Node* volumeNode = nodeOf(iso, "volume");
     if (!volumeNode || volumeNode->type().name != "Volume") {
-      diagnostics_.warnOnce("isosurface-volume", iso.location(), "IsoSurface: volume is not a Volume node; nothing is drawn");
+      diagnostics_.warnOnce("isosurface-volume", iso.location(),
+                            "IsoSurface: volume is not a Volume node; nothing is drawn");
       return nullptr;
     }
     auto data = volumeDataOf(*volumeNode, *state.scene);
@@ -625,6 +691,89 @@ private:
     Mesh mesh = extractIsoSurface(*data, parameters);
     if (mesh.indices.empty()) return nullptr;
     return std::make_shared<const Mesh>(std::move(mesh));
+  }
+
+  // X3D voxels: an ImageTexture3D names a volume file; PixelTexture3D and ComposedTexture3D
+  // hold or stack their voxels, made into a volume once per node.
+  std::shared_ptr<const VolumeData> x3dVoxelsOf(const Node& voxels, const Scene& scene) {
+    const std::string& type = voxels.type().name;
+    if (type == "ImageTexture3D") return volumeDataOf(voxels, scene);
+    auto cached = resources_.madeVolumes.find(&voxels);
+    if (cached != resources_.madeVolumes.end()) return cached->second;
+    std::shared_ptr<const VolumeData> made;
+    if (type == "PixelTexture3D") {
+      made = volumeFromPixels3d(fieldOr(voxels, "image", std::vector<int32_t>{}));
+    } else if (type == "ComposedTexture3D") {
+      std::vector<std::shared_ptr<const TextureImage>> slices;
+      for (const Node* slice : nodesOf(voxels, "texture"))
+        if (const Node* texture = renderedNode(slice)) slices.push_back(textureOf(*texture, scene));
+      made = volumeFromSlices(slices);
+    }
+    if (!made) diagnostics_.warning(voxels.location(), type + ": no voxels could be made from it");
+    resources_.madeVolumes.emplace(&voxels, made);
+    return made;
+  }
+
+  void addX3dVolume(const Node& node, const State& state) {
+    const Node* voxels = nodeOf(node, "voxels");
+    if (!voxels) return;
+    auto data = x3dVoxelsOf(*voxels, *state.scene);
+    if (!data) return;
+    VolumeInstance volume;
+    volume.id = state.path;
+    volume.data = data;
+    // X3D: `dimensions` is the box the voxels fill, centred at the origin.
+    glm::dvec3 size = glm::dvec3(fieldOr(node, "dimensions", glm::vec3(1.0f)));
+    glm::dvec3 scale = size / glm::dvec3(data->dims);
+    volume.indexToWorld =
+        state.model * glm::mat4(glm::translate(glm::dmat4(1.0), -size * 0.5 + scale * 0.5) *
+                                glm::scale(glm::dmat4(1.0), scale));
+    // Texture values are normalised by their type's range, as a texture unit would.
+    volume.valueRange = glm::vec2(data->valueRange);
+    if (data->type == VoxelType::uint8) volume.valueRange = {0.0f, 255.0f};
+    if (data->type == VoxelType::uint16) volume.valueRange = {0.0f, 65535.0f};
+    const Node* style = nodeOf(node, "renderStyle");
+    if (!style) {
+      const auto& styles = nodesOf(node, "renderStyle");
+      style = styles.empty() ? nullptr : renderedNode(styles.front());
+    }
+    if (style) applyVolumeStyle(*style, volume, *state.scene);
+    volume.unitDistanceWorld =
+        static_cast<float>(std::min({scale.x, scale.y, scale.z})) * meanScale(state.model);
+    if (volume.transfer.unitDistance > 0.0f)
+      volume.unitDistanceWorld = volume.transfer.unitDistance * meanScale(state.model);
+    volume.scopedLights = state.scopedLights;
+    volume.clipRegions = state.clipRegions;
+    volume.sortedGroup = state.sortedGroup;
+    list_.volumes.push_back(std::move(volume));
+  }
+
+  // OpacityMapVolumeStyle classifies by its transferFunction texture; ShadedVolumeStyle
+  // lights with its material. The other X3D styles are drawn as an opacity map.
+  void applyVolumeStyle(const Node& style, VolumeInstance& volume, const Scene& scene) {
+    const std::string& type = style.type().name;
+    if (type == "OpacityMapVolumeStyle") {
+      if (const Node* table = nodeOf(style, "transferFunction")) {
+        if (table->type().name == "TransferFunction") {
+          volume.transfer = transferFromTable(*table);
+        } else if (auto image = textureOf(*table, scene);
+                   image && image->width > 0 && image->height > 0) {
+          volume.transfer = transferFromImage(*image);
+        }
+      }
+      return;
+    }
+    if (type == "ShadedVolumeStyle") {
+      if (fieldOr(style, "lighting", false)) {
+        const Node* material = nodeOf(style, "material");
+        volume.material = materialOf(material);
+        volume.material->lit = true;
+      }
+      return;
+    }
+    diagnostics_.warnOnce(
+        "volume-style-" + type, style.location(),
+        type + " is drawn as an OpacityMapVolumeStyle with the default transfer function");
   }
 
   void addVolume(const Node& node, const Node* material, const Node* texture, const State& state) {
@@ -640,12 +789,15 @@ private:
       volume.transfer = transferFromTable(*texture);
     } else if (texture) {
       auto image = textureOf(*texture, *state.scene);
-      if (image && image->width > 0 && image->height > 0) volume.transfer = transferFromImage(*image);
+      if (image && image->width > 0 && image->height > 0)
+        volume.transfer = transferFromImage(*image);
     }
     // unitDistance 0 means the smallest voxel spacing, in local units.
-    float smallestSpacing = static_cast<float>(std::min(
-        {glm::length(indexToLocal[0]), glm::length(indexToLocal[1]), glm::length(indexToLocal[2])}));
-    float unit = volume.transfer.unitDistance > 0.0f ? volume.transfer.unitDistance : smallestSpacing;
+    float smallestSpacing =
+        static_cast<float>(std::min({glm::length(indexToLocal[0]), glm::length(indexToLocal[1]),
+                                     glm::length(indexToLocal[2])}));
+    float unit =
+        volume.transfer.unitDistance > 0.0f ? volume.transfer.unitDistance : smallestSpacing;
     volume.unitDistanceWorld = unit * meanScale(state.model);
     if (material) {
       volume.material = materialOf(material);
@@ -691,8 +843,10 @@ RenderList buildRenderList(const Scene& scene, const TraversalOptions& options,
 
 std::string resolveUrl(const std::string& base, const std::string& url) {
   std::string path = url;
-  if (path.starts_with("file://")) path = path.substr(7);
-  else if (path.starts_with("file:")) path = path.substr(5);
+  if (path.starts_with("file://"))
+    path = path.substr(7);
+  else if (path.starts_with("file:"))
+    path = path.substr(5);
   if (path.find("://") != std::string::npos || path.starts_with("urn:") || path.empty()) return {};
   std::filesystem::path p(path);
   if (p.is_relative()) p = std::filesystem::path(base).parent_path() / p;

@@ -21,6 +21,8 @@ struct TraversalResources {
   std::function<std::shared_ptr<const TextureImage>(const std::string& path, Diagnostics&)>
       loadTexture;
 
+  /// Volumes made from X3D PixelTexture3D and ComposedTexture3D nodes, by node.
+  std::map<const Node*, std::shared_ptr<const VolumeData>> madeVolumes;
   /// Tessellated geometry by node, kept across frames.
   std::map<const Node*, std::shared_ptr<const Mesh>> meshes;
   /// Clip geometry transforms recorded when an `attach` Clip was first seen, by the clip

@@ -1,12 +1,13 @@
 // World files through the whole pipeline: parse, traverse into a render list, read
 // volumes lazily, render with the reference method.
+#include "render/world.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
-#include "render/world.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
 
@@ -16,10 +17,11 @@ namespace {
 namespace fs = std::filesystem;
 
 class WorldTest : public ::testing::Test {
-protected:
+ protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("volscene-world-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("volscene-world-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -154,12 +156,14 @@ Shape {
 }
 
 TEST_F(WorldTest, AMissingVolumeIsALocatedError) {
-  auto world = World::load(writeWorld("#VRML V2.0 utf8\nShape { geometry Volume { url \"nothere.nrrd\" } }\n"));
+  auto world = World::load(
+      writeWorld("#VRML V2.0 utf8\nShape { geometry Volume { url \"nothere.nrrd\" } }\n"));
   ASSERT_TRUE(world->ok());
   RenderList list = world->renderList({});
   EXPECT_TRUE(list.volumes.empty());
   ASSERT_FALSE(world->ok());
-  EXPECT_NE(world->diagnostics().str().find("nothere.nrrd"), std::string::npos) << world->diagnostics().str();
+  EXPECT_NE(world->diagnostics().str().find("nothere.nrrd"), std::string::npos)
+      << world->diagnostics().str();
 }
 
 TEST_F(WorldTest, ClipAndMultiVolumeReachTheRenderList) {
@@ -186,7 +190,8 @@ Clip { mode "outside"
 
 TEST_F(WorldTest, IsoSurfaceOfAUsedVolumeIsASurface) {
   std::string path = (dir_ / "sphere.nrrd").string();
-  ASSERT_EQ(writeNrrd(path, *generateVolume(GeneratedVolume::sphereDistance, glm::ivec3(32)), false), "");
+  ASSERT_EQ(
+      writeNrrd(path, *generateVolume(GeneratedVolume::sphereDistance, glm::ivec3(32)), false), "");
   auto world = World::load(writeWorld(R"(#VRML V2.0 utf8
 Shape { geometry DEF V Volume { url "sphere.nrrd" valueRange 0 255 size 4 4 4 } }
 Shape { appearance Appearance { material Material {} } geometry IsoSurface { volume USE V value 0.5 } })"));
@@ -196,7 +201,33 @@ Shape { appearance Appearance { material Material {} } geometry IsoSurface { vol
   EXPECT_EQ(world->volumeReads(), 1u);
   ASSERT_EQ(list.surfaces.size(), 1u);
   // value 1 − r at half-height: a sphere of radius 1 in the [-2, 2] box that `size` gives.
-  for (const glm::vec3& p : list.surfaces[0].mesh->positions) ASSERT_NEAR(glm::length(p), 1.0f, 0.05f);
+  for (const glm::vec3& p : list.surfaces[0].mesh->positions)
+    ASSERT_NEAR(glm::length(p), 1.0f, 0.05f);
+}
+
+TEST_F(WorldTest, X3dVolumeDataRendersLikeAVolume) {
+  // The same constant box as above, written with the X3D VolumeRendering nodes.
+  auto world = World::load(writeWorld(R"(#X3D V3.3 utf8
+PROFILE Immersive
+COMPONENT VolumeRendering:1
+NavigationInfo { headlight FALSE }
+Viewpoint { position 0 0 6 fieldOfView 0.3 }
+VolumeData {
+  dimensions 2 2 2
+  voxels PixelTexture3D { image [ 1 2 2 2  100 100 100 100 100 100 100 100 ] }
+  renderStyle OpacityMapVolumeStyle {
+    transferFunction TransferFunction { key [0 1] color [0.2 0.6 1, 0.2 0.6 1] opacity [0.3 0.3] unitDistance 0.5 }
+  }
+})"));
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  RenderSettings settings;
+  settings.width = settings.height = 9;
+  RenderResult result = world->render(settings);
+  ASSERT_EQ(result.error, "");
+  const double alpha = 1.0 - std::exp(2.0 * std::log(1.0 - 0.3) / 0.5);
+  EXPECT_NEAR(result.image.at(4, 4).b, alpha, 1.0 / 255);
+  EXPECT_NEAR(result.image.at(4, 4).r, 0.2 * alpha, 1.0 / 255);
+  EXPECT_EQ(world->volumeReads(), 0u);  // made from the node, no file
 }
 
 }  // namespace

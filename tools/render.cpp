@@ -98,7 +98,8 @@ int runRender(int argc, char** argv) {
   size_t reported = 0;
   auto report = [&] {
     const auto& all = world->diagnostics().all();
-    for (; reported < all.size(); ++reported) std::fprintf(stderr, "%s\n", all[reported].str().c_str());
+    for (; reported < all.size(); ++reported)
+      std::fprintf(stderr, "%s\n", all[reported].str().c_str());
   };
   report();
   if (!world->ok()) return 1;
@@ -119,7 +120,8 @@ int runRender(int argc, char** argv) {
     bool every = out.find("%d") != std::string::npos;
     if (every || frame == frames - 1) {
       std::string error = writeImage(result.image, framePath(out, frame));
-      if (error.empty() && !depthPath.empty()) error = writeDepthImage(depth, framePath(depthPath, frame));
+      if (error.empty() && !depthPath.empty())
+        error = writeDepthImage(depth, framePath(depthPath, frame));
       if (!error.empty()) {
         std::fprintf(stderr, "volscene render: %s\n", error.c_str());
         return 1;
@@ -130,7 +132,8 @@ int runRender(int argc, char** argv) {
   if (frames > 1) {
     std::vector<double> rest(frameMs.begin() + 1, frameMs.end());
     std::nth_element(rest.begin(), rest.begin() + static_cast<long>(rest.size() / 2), rest.end());
-    std::printf("frames %d first_ms %.1f median_ms %.1f\n", frames, frameMs[0], rest[rest.size() / 2]);
+    std::printf("frames %d first_ms %.1f median_ms %.1f\n", frames, frameMs[0],
+                rest[rest.size() / 2]);
   }
   return 0;
 }
