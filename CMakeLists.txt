@@ -31,6 +31,13 @@ find_package(BZip2 REQUIRED)
 # OpenCV installed; its pkg-config file has no such dependency.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# OSMesa is the headless GL backend; GLFW (windows) is optional. Neither libGL nor
+# libOSMesa's gl* exports are called directly: render/gl loads entry points per context.
+pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
+find_package(glfw3 3.3 QUIET)
+if(NOT glfw3_FOUND)
+  message(WARNING "GLFW not found: the GL renderer is built without windows")
+endif()
 
 # Compiler flags are carried by INTERFACE targets, so every target gets the same ones.
 add_library(volscene_warnings INTERFACE)
@@ -59,6 +66,11 @@ target_compile_definitions(volscene PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERI
 target_link_libraries(volscene PUBLIC glm::glm Threads::Threads
                       PRIVATE ZLIB::ZLIB BZip2::BZip2 PkgConfig::OpenImageIO volscene_warnings)
 target_link_libraries(volscene PUBLIC volscene_sanitizers)
+target_link_libraries(volscene PRIVATE PkgConfig::OSMesa)
+if(glfw3_FOUND)
+  target_link_libraries(volscene PRIVATE glfw)
+  target_compile_definitions(volscene PRIVATE VOLSCENE_HAVE_GLFW)
+endif()
 
 file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 if(VOLSCENE_TOOL_SOURCES)

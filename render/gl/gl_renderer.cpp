@@ -1,0 +1,992 @@
+#include "render/gl/gl_renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <glm/gtc/type_ptr.hpp>
+#include <limits>
+#include <map>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "render/gl/gl_functions.h"
+#include "render/gl/gl_shaders.h"
+
+namespace volscene {
+namespace {
+
+// The ray caster's shader is specialised per volume count; more volumes than this in
+// one frame are an error (the first ones are drawn).
+constexpr int maxVolumes = 8;
+constexpr int transferSize = 4096;
+constexpr int brickSize = 8;
+// Cache entries unused for this many frames are released.
+constexpr uint64_t cacheLifetime = 120;
+constexpr uint32_t noNode = 0xffffffffu;
+
+// std430 mirrors of the shader's buffers (gl_shaders.cpp).
+struct LightGpu {
+  glm::vec4 color, position, direction, attenuation, spot;
+};
+struct ClipShapeGpu {
+  glm::mat4 worldToShape;
+  glm::vec4 size, params, plane;
+};
+struct VolumeGpu {
+  glm::mat4 worldToIndex, gradientToWorld;
+  glm::vec4 dims, classify, specular, material;
+  glm::ivec4 lists;
+};
+
+struct MeshEntry {
+  std::weak_ptr<const Mesh> mesh;
+  GLuint vao = 0;
+  std::array<GLuint, 5> buffers{};  // positions, normals, colours, texCoords, indices
+  GLsizei count = 0;
+  bool hasNormals = false, hasColors = false, hasTexCoords = false, valid = true;
+  uint64_t lastFrame = 0;
+};
+struct TextureEntry {
+  std::weak_ptr<const TextureImage> image;
+  GLuint texture = 0;
+  uint64_t lastFrame = 0;
+};
+/// The voxels of one VolumeData on the GPU, with per-brick ranges of stored values.
+struct VoxelEntry {
+  std::weak_ptr<const VoxelBuffer> voxels;
+  GLuint texture = 0;
+  /// stored value = texel * texelScale + texelOffset.
+  double texelScale = 1.0, texelOffset = 0.0;
+  glm::ivec3 bricks{0};
+  std::vector<glm::vec2> brickRange;  // min, max stored value, neighbours included
+  uint64_t lastFrame = 0;
+};
+/// One VolumeInstance's classification: transfer table and brick occupancy.
+struct ClassEntry {
+  const VoxelBuffer* voxels = nullptr;
+  TransferFunction transfer;
+  glm::vec2 normalise{0.0f};  // stored value -> [0,1]: value * x + y
+  GLuint transferTexture = 0;
+  GLuint occupancyTexture = 0;
+  uint64_t lastFrame = 0;
+};
+
+/// A surface batch with its light and clip lists (offset, count into the index buffer).
+struct DrawItem {
+  const SurfaceBatch* batch;
+  glm::ivec4 lists;
+};
+
+bool sameTransfer(const TransferFunction& a, const TransferFunction& b) {
+  return a.key == b.key && a.color == b.color && a.opacity == b.opacity;
+}
+
+template <class T>
+void brickRanges(const T* data, glm::ivec3 dims, glm::ivec3 bricks, std::vector<glm::vec2>& own) {
+  for (int k = 0; k < dims.z; ++k)
+    for (int j = 0; j < dims.y; ++j) {
+      const T* row =
+          data + (static_cast<size_t>(k) * static_cast<size_t>(dims.y) + static_cast<size_t>(j)) *
+                     static_cast<size_t>(dims.x);
+      size_t base = (static_cast<size_t>(k / brickSize) * static_cast<size_t>(bricks.y) +
+                     static_cast<size_t>(j / brickSize)) *
+                    static_cast<size_t>(bricks.x);
+      for (int i = 0; i < dims.x; ++i) {
+        glm::vec2& r = own[base + static_cast<size_t>(i / brickSize)];
+        float v = static_cast<float>(row[i]);
+        r.x = std::min(r.x, v);
+        r.y = std::max(r.y, v);
+      }
+    }
+}
+
+}  // namespace
+
+struct GlRenderer::Impl {
+  std::unique_ptr<gl::Platform> platform;
+  gl::Functions gl;
+  std::string version, renderer;
+  GlStats stats;
+  glm::ivec2 size{0};
+  uint64_t frame = 0;
+
+  GLuint surfaceProgram = 0, captureProgram = 0;
+  std::map<int, GLuint> raycastPrograms;
+  GLuint emptyVao = 0;
+  // Frame targets: opaque colour and distance with depth, per-pixel list heads, output.
+  GLuint opaqueFbo = 0, outputFbo = 0;
+  GLuint opaqueColor = 0, opaqueDistance = 0, depth = 0, heads = 0, output = 0;
+  GLuint nodeBuffer = 0, counterBuffer = 0;
+  uint64_t nodeCapacity = 0;
+  GLuint lightBuffer = 0, clipShapeBuffer = 0, clipRegionBuffer = 0, indexBuffer = 0,
+         volumeBuffer = 0;
+  GLint max3dTexture = 0;
+  GLint64 maxStorageBlock = 0;
+
+  std::unordered_map<const Mesh*, MeshEntry> meshes;
+  std::unordered_map<const TextureImage*, TextureEntry> textures;
+  std::unordered_map<const VoxelBuffer*, VoxelEntry> voxelTextures;
+  std::unordered_map<uint64_t, ClassEntry> classes;
+
+  ~Impl() {
+    if (!platform || !platform->makeCurrent() || gl.DeleteProgram == nullptr) return;
+    for (auto& [key, e] : meshes) releaseMesh(e);
+    for (auto& [key, e] : textures) gl.DeleteTextures(1, &e.texture);
+    for (auto& [key, e] : voxelTextures) gl.DeleteTextures(1, &e.texture);
+    for (auto& [key, e] : classes) releaseClass(e);
+    for (auto& [key, p] : raycastPrograms) gl.DeleteProgram(p);
+    gl.DeleteProgram(surfaceProgram);
+    gl.DeleteProgram(captureProgram);
+    gl.DeleteVertexArrays(1, &emptyVao);
+    releaseTargets();
+    GLuint buffers[] = {nodeBuffer,       counterBuffer, lightBuffer, clipShapeBuffer,
+                        clipRegionBuffer, indexBuffer,   volumeBuffer};
+    gl.DeleteBuffers(7, buffers);
+  }
+
+  void releaseMesh(MeshEntry& e) {
+    gl.DeleteVertexArrays(1, &e.vao);
+    gl.DeleteBuffers(static_cast<GLsizei>(e.buffers.size()), e.buffers.data());
+  }
+  void releaseClass(ClassEntry& e) {
+    gl.DeleteTextures(1, &e.transferTexture);
+    gl.DeleteTextures(1, &e.occupancyTexture);
+  }
+  void releaseTargets() {
+    gl.DeleteFramebuffers(1, &opaqueFbo);
+    gl.DeleteFramebuffers(1, &outputFbo);
+    GLuint targets[] = {opaqueColor, opaqueDistance, depth, heads, output};
+    gl.DeleteTextures(5, targets);
+  }
+
+  GLuint compile(const std::string& vertex, const std::string& fragment, const char* what,
+                 Diagnostics& diagnostics) {
+    GLuint program = gl.CreateProgram();
+    const std::string* sources[] = {&vertex, &fragment};
+    GLenum kinds[] = {GL_VERTEX_SHADER, GL_FRAGMENT_SHADER};
+    bool ok = true;
+    for (int s = 0; s < 2; ++s) {
+      GLuint shader = gl.CreateShader(kinds[s]);
+      const char* text = sources[s]->c_str();
+      gl.ShaderSource(shader, 1, &text, nullptr);
+      gl.CompileShader(shader);
+      GLint status = 0;
+      gl.GetShaderiv(shader, GL_COMPILE_STATUS, &status);
+      if (status != GL_TRUE) {
+        char log[4096] = {};
+        gl.GetShaderInfoLog(shader, sizeof log, nullptr, log);
+        diagnostics.error({}, std::string("GL: the ") + what + " shader does not compile: " + log);
+        ok = false;
+      }
+      gl.AttachShader(program, shader);
+      gl.DeleteShader(shader);
+    }
+    gl.LinkProgram(program);
+    GLint status = 0;
+    gl.GetProgramiv(program, GL_LINK_STATUS, &status);
+    if (ok && status != GL_TRUE) {
+      char log[4096] = {};
+      gl.GetProgramInfoLog(program, sizeof log, nullptr, log);
+      diagnostics.error({}, std::string("GL: the ") + what + " program does not link: " + log);
+      ok = false;
+    }
+    if (!ok) {
+      gl.DeleteProgram(program);
+      return 0;
+    }
+    return program;
+  }
+
+  bool init(Diagnostics& diagnostics) {
+    std::string missing = gl.load(platform->procAddress());
+    if (!missing.empty()) {
+      diagnostics.error({}, platform->name() + ": the GL entry point " + missing + " is missing");
+      return false;
+    }
+    version = reinterpret_cast<const char*>(gl.GetString(GL_VERSION));
+    renderer = reinterpret_cast<const char*>(gl.GetString(GL_RENDERER));
+    GLint major = 0, minor = 0;
+    gl.GetIntegerv(GL_MAJOR_VERSION, &major);
+    gl.GetIntegerv(GL_MINOR_VERSION, &minor);
+    if (major * 10 + minor < 45) {
+      diagnostics.error({},
+                        platform->name() + ": OpenGL 4.5 is needed, the context has " + version);
+      return false;
+    }
+    gl.GetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3dTexture);
+    gl.GetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxStorageBlock);
+    surfaceProgram = compile(gl::surfaceVertexShader(), gl::surfaceFragmentShader(false), "surface",
+                             diagnostics);
+    captureProgram = compile(gl::surfaceVertexShader(), gl::surfaceFragmentShader(true),
+                             "fragment capture", diagnostics);
+    if (surfaceProgram == 0 || captureProgram == 0) return false;
+    gl.CreateVertexArrays(1, &emptyVao);
+    GLuint buffers[7];
+    gl.CreateBuffers(7, buffers);
+    nodeBuffer = buffers[0];
+    counterBuffer = buffers[1];
+    lightBuffer = buffers[2];
+    clipShapeBuffer = buffers[3];
+    clipRegionBuffer = buffers[4];
+    indexBuffer = buffers[5];
+    volumeBuffer = buffers[6];
+    gl.NamedBufferData(counterBuffer, sizeof(GLuint), nullptr, GL_DYNAMIC_DRAW);
+    gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    return makeTargets(platform->framebufferSize(), diagnostics);
+  }
+
+  GLuint texture2d(GLenum internal, glm::ivec2 s, GLenum filter) {
+    GLuint t = 0;
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &t);
+    gl.TextureStorage2D(t, 1, internal, s.x, s.y);
+    gl.TextureParameteri(t, GL_TEXTURE_MIN_FILTER, static_cast<GLint>(filter));
+    gl.TextureParameteri(t, GL_TEXTURE_MAG_FILTER, static_cast<GLint>(filter));
+    return t;
+  }
+
+  bool makeTargets(glm::ivec2 s, Diagnostics& diagnostics) {
+    releaseTargets();
+    size = s;
+    opaqueColor = texture2d(GL_RGBA32F, s, GL_NEAREST);
+    opaqueDistance = texture2d(GL_R32F, s, GL_NEAREST);
+    depth = texture2d(GL_DEPTH_COMPONENT32F, s, GL_NEAREST);
+    heads = texture2d(GL_R32UI, s, GL_NEAREST);
+    output = texture2d(GL_RGBA32F, s, GL_NEAREST);
+    gl.CreateFramebuffers(1, &opaqueFbo);
+    gl.NamedFramebufferTexture(opaqueFbo, GL_COLOR_ATTACHMENT0, opaqueColor, 0);
+    gl.NamedFramebufferTexture(opaqueFbo, GL_COLOR_ATTACHMENT1, opaqueDistance, 0);
+    gl.NamedFramebufferTexture(opaqueFbo, GL_DEPTH_ATTACHMENT, depth, 0);
+    GLenum draws[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl.NamedFramebufferDrawBuffers(opaqueFbo, 2, draws);
+    gl.CreateFramebuffers(1, &outputFbo);
+    gl.NamedFramebufferTexture(outputFbo, GL_COLOR_ATTACHMENT0, output, 0);
+    gl.NamedFramebufferReadBuffer(outputFbo, GL_COLOR_ATTACHMENT0);
+    for (GLuint fbo : {opaqueFbo, outputFbo})
+      if (gl.CheckNamedFramebufferStatus(fbo, GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        diagnostics.error({}, "GL: the frame buffer is incomplete");
+        return false;
+      }
+    // Four translucent layers per pixel to start with; grown when a frame needs more.
+    reserveNodes(static_cast<uint64_t>(s.x) * static_cast<uint64_t>(s.y) * 4);
+    return true;
+  }
+
+  void reserveNodes(uint64_t capacity) {
+    capacity = std::min(capacity, static_cast<uint64_t>(maxStorageBlock) / 16);
+    nodeCapacity = capacity;
+    stats.fragmentCapacity = capacity;
+    gl.NamedBufferData(nodeBuffer, static_cast<GLsizeiptr>(capacity * 16), nullptr,
+                       GL_DYNAMIC_COPY);
+  }
+
+  template <class T>
+  void upload(GLuint buffer, const std::vector<T>& data) {
+    // Zero-length storage buffers are not bindable everywhere; keep one element.
+    static const T zero{};
+    const T* p = data.empty() ? &zero : data.data();
+    gl.NamedBufferData(buffer,
+                       static_cast<GLsizeiptr>(std::max<size_t>(data.size(), 1) * sizeof(T)), p,
+                       GL_STREAM_DRAW);
+  }
+
+  MeshEntry* meshFor(const std::shared_ptr<const Mesh>& mesh, Diagnostics& diagnostics) {
+    auto it = meshes.find(mesh.get());
+    if (it != meshes.end() && it->second.mesh.lock() == mesh) {
+      it->second.lastFrame = frame;
+      return &it->second;
+    }
+    if (it != meshes.end()) {
+      releaseMesh(it->second);
+      meshes.erase(it);
+    }
+    MeshEntry e;
+    e.mesh = mesh;
+    e.lastFrame = frame;
+    size_t n = mesh->positions.size();
+    e.valid =
+        std::all_of(mesh->indices.begin(), mesh->indices.end(), [n](uint32_t i) { return i < n; });
+    if (!e.valid)
+      diagnostics.warnOnce("gl-mesh-index", {},
+                           "GL: a mesh index is out of range; the mesh is not drawn");
+    e.hasNormals = mesh->normals.size() == n && n > 0;
+    e.hasColors = mesh->colors.size() == n && n > 0;
+    e.hasTexCoords = mesh->texCoords.size() == n && n > 0;
+    e.count = static_cast<GLsizei>(mesh->indices.size());
+    gl.CreateVertexArrays(1, &e.vao);
+    gl.CreateBuffers(static_cast<GLsizei>(e.buffers.size()), e.buffers.data());
+    auto attribute = [&](GLuint index, const void* data, size_t bytes, GLint components) {
+      gl.NamedBufferData(e.buffers[index], static_cast<GLsizeiptr>(bytes), data, GL_STATIC_DRAW);
+      gl.VertexArrayVertexBuffer(
+          e.vao, index, e.buffers[index], 0,
+          static_cast<GLsizei>(components * static_cast<GLint>(sizeof(float))));
+      gl.VertexArrayAttribFormat(e.vao, index, components, GL_FLOAT, GL_FALSE, 0);
+      gl.VertexArrayAttribBinding(e.vao, index, index);
+      gl.EnableVertexArrayAttrib(e.vao, index);
+    };
+    attribute(0, mesh->positions.data(), n * sizeof(glm::vec3), 3);
+    if (e.hasNormals) attribute(1, mesh->normals.data(), n * sizeof(glm::vec3), 3);
+    if (e.hasColors) attribute(2, mesh->colors.data(), n * sizeof(glm::vec4), 4);
+    if (e.hasTexCoords) attribute(3, mesh->texCoords.data(), n * sizeof(glm::vec2), 2);
+    gl.NamedBufferData(e.buffers[4],
+                       static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(uint32_t)),
+                       mesh->indices.data(), GL_STATIC_DRAW);
+    gl.VertexArrayElementBuffer(e.vao, e.buffers[4]);
+    ++stats.meshUploads;
+    return &meshes.emplace(mesh.get(), std::move(e)).first->second;
+  }
+
+  GLuint textureFor(const std::shared_ptr<const TextureImage>& image) {
+    auto it = textures.find(image.get());
+    if (it != textures.end() && it->second.image.lock() == image) {
+      it->second.lastFrame = frame;
+      return it->second.texture;
+    }
+    if (it != textures.end()) {
+      gl.DeleteTextures(1, &it->second.texture);
+      textures.erase(it);
+    }
+    TextureEntry e;
+    e.image = image;
+    e.lastFrame = frame;
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &e.texture);
+    gl.TextureStorage2D(e.texture, 1, GL_RGBA32F, image->width, image->height);
+    gl.TextureSubImage2D(e.texture, 0, 0, 0, image->width, image->height, GL_RGBA, GL_FLOAT,
+                         image->texels.data());
+    gl.TextureParameteri(e.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TextureParameteri(e.texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TextureParameteri(e.texture, GL_TEXTURE_WRAP_S,
+                         image->repeatS ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+    gl.TextureParameteri(e.texture, GL_TEXTURE_WRAP_T,
+                         image->repeatT ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+    ++stats.textureUploads;
+    return textures.emplace(image.get(), e).first->second.texture;
+  }
+
+  VoxelEntry* voxelsFor(const VolumeData& data, Diagnostics& diagnostics) {
+    const VoxelBuffer* key = data.voxels.get();
+    auto it = voxelTextures.find(key);
+    if (it != voxelTextures.end() && it->second.voxels.lock() == data.voxels) {
+      it->second.lastFrame = frame;
+      return &it->second;
+    }
+    if (it != voxelTextures.end()) {
+      gl.DeleteTextures(1, &it->second.texture);
+      voxelTextures.erase(it);
+    }
+    glm::ivec3 d = data.dims;
+    if (glm::any(glm::lessThan(d, glm::ivec3(1))) ||
+        glm::any(glm::greaterThan(d, glm::ivec3(max3dTexture)))) {
+      diagnostics.error({}, "GL: volume " + data.path + " of " + std::to_string(d.x) + "x" +
+                                std::to_string(d.y) + "x" + std::to_string(d.z) +
+                                " voxels exceeds the 3D texture limit " +
+                                std::to_string(max3dTexture));
+      return nullptr;
+    }
+    size_t count = data.voxelCount();
+    if (data.voxels->size() < count * voxelSize(data.type)) {
+      diagnostics.error({}, "GL: volume " + data.path + " has " +
+                                std::to_string(data.voxels->size()) + " bytes of voxels, " +
+                                std::to_string(count * voxelSize(data.type)) + " expected");
+      return nullptr;
+    }
+    VoxelEntry e;
+    e.voxels = data.voxels;
+    e.lastFrame = frame;
+    e.bricks = (d + brickSize - 1) / brickSize;
+    std::vector<glm::vec2> own(
+        static_cast<size_t>(e.bricks.x) * static_cast<size_t>(e.bricks.y) *
+            static_cast<size_t>(e.bricks.z),
+        glm::vec2(std::numeric_limits<float>::max(), -std::numeric_limits<float>::max()));
+    gl.CreateTextures(GL_TEXTURE_3D, 1, &e.texture);
+    const std::byte* raw = data.voxels->data();
+    // Native 8- and 16-bit textures; signed ones shifted to unsigned (exact), the wide
+    // types as 32-bit float.
+    auto store = [&](GLenum internal, GLenum format, GLenum type, const void* pixels) {
+      gl.TextureStorage3D(e.texture, 1, internal, d.x, d.y, d.z);
+      gl.TextureSubImage3D(e.texture, 0, 0, 0, 0, d.x, d.y, d.z, format, type, pixels);
+    };
+    switch (data.type) {
+      case VoxelType::uint8:
+      case VoxelType::int8: {
+        std::vector<uint8_t> shifted;
+        const uint8_t* p = reinterpret_cast<const uint8_t*>(raw);
+        if (data.type == VoxelType::int8) {
+          shifted.assign(p, p + count);
+          for (uint8_t& v : shifted) v ^= 0x80u;
+          p = shifted.data();
+        }
+        store(GL_R8, GL_RED, GL_UNSIGNED_BYTE, p);
+        brickRanges(p, d, e.bricks, own);
+        e.texelScale = 255.0;
+        e.texelOffset = data.type == VoxelType::int8 ? -128.0 : 0.0;
+        break;
+      }
+      case VoxelType::uint16:
+      case VoxelType::int16: {
+        std::vector<uint16_t> values(count);
+        std::memcpy(values.data(), raw, count * 2);
+        if (data.type == VoxelType::int16)
+          for (uint16_t& v : values) v ^= 0x8000u;
+        store(GL_R16, GL_RED, GL_UNSIGNED_SHORT, values.data());
+        brickRanges(values.data(), d, e.bricks, own);
+        e.texelScale = 65535.0;
+        e.texelOffset = data.type == VoxelType::int16 ? -32768.0 : 0.0;
+        break;
+      }
+      default: {
+        std::vector<float> values(count);
+        auto convert = [&](auto sample) {
+          using T = decltype(sample);
+          for (size_t i = 0; i < count; ++i) {
+            T v;
+            std::memcpy(&v, raw + i * sizeof(T), sizeof(T));
+            values[i] = static_cast<float>(v);
+          }
+        };
+        if (data.type == VoxelType::float32) convert(float{});
+        if (data.type == VoxelType::float64) convert(double{});
+        if (data.type == VoxelType::uint32) convert(uint32_t{});
+        if (data.type == VoxelType::int32) convert(int32_t{});
+        store(GL_R32F, GL_RED, GL_FLOAT, values.data());
+        brickRanges(values.data(), d, e.bricks, own);
+        break;
+      }
+    }
+    // Trilinear samples in a brick read one voxel beyond it: widen by the neighbours.
+    e.brickRange.assign(own.size(), glm::vec2(0.0f));
+    glm::ivec3 b = e.bricks;
+    auto at = [&](int x, int y, int z) {
+      return (static_cast<size_t>(z) * static_cast<size_t>(b.y) + static_cast<size_t>(y)) *
+                 static_cast<size_t>(b.x) +
+             static_cast<size_t>(x);
+    };
+    for (int z = 0; z < b.z; ++z)
+      for (int y = 0; y < b.y; ++y)
+        for (int x = 0; x < b.x; ++x) {
+          glm::vec2 r = own[at(x, y, z)];
+          for (int dz = std::max(z - 1, 0); dz <= std::min(z + 1, b.z - 1); ++dz)
+            for (int dy = std::max(y - 1, 0); dy <= std::min(y + 1, b.y - 1); ++dy)
+              for (int dx = std::max(x - 1, 0); dx <= std::min(x + 1, b.x - 1); ++dx) {
+                r.x = std::min(r.x, own[at(dx, dy, dz)].x);
+                r.y = std::max(r.y, own[at(dx, dy, dz)].y);
+              }
+          e.brickRange[at(x, y, z)] = r;
+        }
+    for (GLenum p : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
+      gl.TextureParameteri(e.texture, p, GL_CLAMP_TO_EDGE);
+    gl.TextureParameteri(e.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TextureParameteri(e.texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    ++stats.volumeUploads;
+    return &voxelTextures.emplace(key, std::move(e)).first->second;
+  }
+
+  ClassEntry& classFor(const VolumeInstance& volume, const VoxelEntry& voxels,
+                       glm::vec2 normalise) {
+    ClassEntry& e = classes[volume.id];
+    e.lastFrame = frame;
+    bool transferChanged = e.transferTexture == 0 || !sameTransfer(e.transfer, volume.transfer);
+    bool rangeChanged = e.voxels != volume.data->voxels.get() || e.normalise != normalise;
+    std::vector<float> opacity(transferSize);
+    if (transferChanged || rangeChanged || e.occupancyTexture == 0) {
+      std::vector<glm::vec4> table(transferSize);
+      for (int i = 0; i < transferSize; ++i) {
+        table[static_cast<size_t>(i)] =
+            volume.transfer.evaluate(static_cast<float>(i) / static_cast<float>(transferSize - 1));
+        opacity[static_cast<size_t>(i)] = table[static_cast<size_t>(i)].a;
+      }
+      if (transferChanged) {
+        if (e.transferTexture == 0) {
+          gl.CreateTextures(GL_TEXTURE_1D, 1, &e.transferTexture);
+          gl.TextureStorage1D(e.transferTexture, 1, GL_RGBA32F, transferSize);
+          gl.TextureParameteri(e.transferTexture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+          gl.TextureParameteri(e.transferTexture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+          gl.TextureParameteri(e.transferTexture, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        }
+        gl.TextureSubImage1D(e.transferTexture, 0, 0, transferSize, GL_RGBA, GL_FLOAT,
+                             table.data());
+        e.transfer = volume.transfer;
+        ++stats.transferUploads;
+      }
+      // A brick is empty when no table entry its value range can reach has opacity.
+      std::vector<int> nonZero(transferSize + 1, 0);
+      for (int i = 0; i < transferSize; ++i)
+        nonZero[static_cast<size_t>(i) + 1] =
+            nonZero[static_cast<size_t>(i)] + (opacity[static_cast<size_t>(i)] > 0.0f ? 1 : 0);
+      std::vector<uint8_t> occupied(voxels.brickRange.size());
+      for (size_t b = 0; b < occupied.size(); ++b) {
+        float v0 = voxels.brickRange[b].x * normalise.x + normalise.y;
+        float v1 = voxels.brickRange[b].y * normalise.x + normalise.y;
+        auto entry = [](float v) {
+          return std::clamp(v, 0.0f, 1.0f) * static_cast<float>(transferSize - 1);
+        };
+        int lo = static_cast<int>(std::floor(entry(std::min(v0, v1))));
+        int hi = std::min(static_cast<int>(std::ceil(entry(std::max(v0, v1)))), transferSize - 1);
+        occupied[b] =
+            nonZero[static_cast<size_t>(hi) + 1] - nonZero[static_cast<size_t>(lo)] > 0 ? 255 : 0;
+      }
+      if (e.occupancyTexture == 0 || rangeChanged) {
+        gl.DeleteTextures(1, &e.occupancyTexture);
+        gl.CreateTextures(GL_TEXTURE_3D, 1, &e.occupancyTexture);
+        gl.TextureStorage3D(e.occupancyTexture, 1, GL_R8, voxels.bricks.x, voxels.bricks.y,
+                            voxels.bricks.z);
+        gl.TextureParameteri(e.occupancyTexture, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl.TextureParameteri(e.occupancyTexture, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      }
+      gl.TextureSubImage3D(e.occupancyTexture, 0, 0, 0, 0, voxels.bricks.x, voxels.bricks.y,
+                           voxels.bricks.z, GL_RED, GL_UNSIGNED_BYTE, occupied.data());
+      e.voxels = volume.data->voxels.get();
+      e.normalise = normalise;
+      ++stats.occupancyUpdates;
+    }
+    return e;
+  }
+
+  void sweepCache() {
+    auto stale = [this](uint64_t last, bool expired) {
+      return expired || frame - last > cacheLifetime;
+    };
+    for (auto it = meshes.begin(); it != meshes.end();)
+      if (stale(it->second.lastFrame, it->second.mesh.expired())) {
+        releaseMesh(it->second);
+        it = meshes.erase(it);
+      } else {
+        ++it;
+      }
+    for (auto it = textures.begin(); it != textures.end();)
+      if (stale(it->second.lastFrame, it->second.image.expired())) {
+        gl.DeleteTextures(1, &it->second.texture);
+        it = textures.erase(it);
+      } else {
+        ++it;
+      }
+    for (auto it = voxelTextures.begin(); it != voxelTextures.end();)
+      if (stale(it->second.lastFrame, it->second.voxels.expired())) {
+        gl.DeleteTextures(1, &it->second.texture);
+        it = voxelTextures.erase(it);
+      } else {
+        ++it;
+      }
+    for (auto it = classes.begin(); it != classes.end();)
+      if (stale(it->second.lastFrame, false)) {
+        releaseClass(it->second);
+        it = classes.erase(it);
+      } else {
+        ++it;
+      }
+  }
+
+  GLuint raycastProgram(int volumeCount, Diagnostics& diagnostics) {
+    auto it = raycastPrograms.find(volumeCount);
+    if (it != raycastPrograms.end()) return it->second;
+    GLuint p = compile(gl::fullscreenVertexShader(), gl::raycastFragmentShader(volumeCount),
+                       "ray casting", diagnostics);
+    raycastPrograms.emplace(volumeCount, p);
+    return p;
+  }
+
+  GLint loc(GLuint program, const char* name) { return gl.GetUniformLocation(program, name); }
+
+  void draw(const RenderList& list, const GlRenderOptions& options, Diagnostics& diagnostics);
+  void drawSurfaces(const RenderList& list, const std::vector<DrawItem>& items, GLuint program,
+                    const glm::mat4& viewProjection, Diagnostics& diagnostics);
+};
+
+void GlRenderer::Impl::drawSurfaces(const RenderList& list, const std::vector<DrawItem>& items,
+                                    GLuint program, const glm::mat4& viewProjection,
+                                    Diagnostics& diagnostics) {
+  gl.UseProgram(program);
+  gl.ProgramUniformMatrix4fv(program, loc(program, "viewProjection"), 1, GL_FALSE,
+                             glm::value_ptr(viewProjection));
+  gl.ProgramUniform3fv(program, loc(program, "cameraPosition"), 1,
+                       glm::value_ptr(list.camera.position));
+  for (const DrawItem& item : items) {
+    const SurfaceBatch& batch = *item.batch;
+    if (!batch.mesh || batch.mesh->positions.empty() || batch.mesh->indices.empty()) continue;
+    MeshEntry* mesh = meshFor(batch.mesh, diagnostics);
+    if (!mesh->valid) continue;
+    const SurfaceMaterial& m = batch.material;
+    glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(batch.modelMatrix)));
+    gl.ProgramUniformMatrix4fv(program, loc(program, "model"), 1, GL_FALSE,
+                               glm::value_ptr(batch.modelMatrix));
+    gl.ProgramUniformMatrix3fv(program, loc(program, "normalMatrix"), 1, GL_FALSE,
+                               glm::value_ptr(normalMatrix));
+    gl.ProgramUniformMatrix3fv(program, loc(program, "textureTransform"), 1, GL_FALSE,
+                               glm::value_ptr(batch.textureTransform));
+    gl.ProgramUniform1i(program, loc(program, "lit"), m.lit ? 1 : 0);
+    gl.ProgramUniform1i(program, loc(program, "triangles"),
+                        batch.mesh->primitive == Primitive::triangles ? 1 : 0);
+    gl.ProgramUniform1i(program, loc(program, "hasNormals"), mesh->hasNormals ? 1 : 0);
+    gl.ProgramUniform1i(program, loc(program, "hasColors"), mesh->hasColors ? 1 : 0);
+    bool textured = batch.texture && mesh->hasTexCoords && batch.texture->width > 0 &&
+                    batch.texture->height > 0 &&
+                    batch.texture->texels.size() == static_cast<size_t>(batch.texture->width) *
+                                                        static_cast<size_t>(batch.texture->height);
+    gl.ProgramUniform1i(program, loc(program, "textureComponents"),
+                        textured ? batch.texture->components : 0);
+    if (textured) gl.BindTextureUnit(0, textureFor(batch.texture));
+    gl.ProgramUniform3fv(program, loc(program, "diffuseColor"), 1, glm::value_ptr(m.diffuseColor));
+    gl.ProgramUniform3fv(program, loc(program, "emissiveColor"), 1,
+                         glm::value_ptr(m.emissiveColor));
+    gl.ProgramUniform3fv(program, loc(program, "specularColor"), 1,
+                         glm::value_ptr(m.specularColor));
+    gl.ProgramUniform1f(program, loc(program, "ambientIntensity"), m.ambientIntensity);
+    gl.ProgramUniform1f(program, loc(program, "shininess"), m.shininess);
+    gl.ProgramUniform1f(program, loc(program, "transparency"), m.lit ? m.transparency : 0.0f);
+    glm::ivec4 l = item.lists;
+    gl.ProgramUniform4i(program, loc(program, "lists"), l.x, l.y, l.z, l.w);
+    if (batch.mesh->solid && batch.mesh->primitive == Primitive::triangles)
+      gl.Enable(GL_CULL_FACE);
+    else
+      gl.Disable(GL_CULL_FACE);
+    GLenum mode = batch.mesh->primitive == Primitive::triangles ? GL_TRIANGLES
+                  : batch.mesh->primitive == Primitive::lines   ? GL_LINES
+                                                                : GL_POINTS;
+    gl.BindVertexArray(mesh->vao);
+    gl.DrawElements(mode, mesh->count, GL_UNSIGNED_INT, nullptr);
+  }
+  gl.Disable(GL_CULL_FACE);
+}
+
+}  // namespace volscene
+
+namespace volscene {
+
+void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& options,
+                            Diagnostics& diagnostics) {
+  if (!platform->makeCurrent()) {
+    diagnostics.error({}, platform->name() + ": the GL context could not be made current");
+    return;
+  }
+  ++frame;
+  ++stats.frames;
+  if (options.method != GlMethod::raycast)
+    diagnostics.warnOnce("gl-method", {},
+                         "GL: slices3d and slices2d are not implemented yet; drawn with raycast");
+  if (options.preIntegrated)
+    diagnostics.warnOnce("gl-preintegrated", {},
+                         "GL: raycast has no pre-integration; post-classification is used");
+  float step = options.step;
+  if (!(step > 0.0f) || !std::isfinite(step)) {
+    diagnostics.warnOnce("gl-step", {}, "GL: the sample step must be positive; 1 is used");
+    step = 1.0f;
+  }
+  const Camera& camera = list.camera;
+  glm::vec3 forward = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+  glm::mat4 viewProjection = camera.projectionMatrix(size.x, size.y) * camera.viewMatrix();
+
+  // Lights: those listed in no object's scopedLights light everything.
+  std::vector<bool> scoped(list.lights.size(), false);
+  auto markScoped = [&](const std::vector<uint32_t>& indices) {
+    for (uint32_t i : indices)
+      if (i < scoped.size()) scoped[i] = true;
+  };
+  for (const SurfaceBatch& b : list.surfaces) markScoped(b.scopedLights);
+  for (const VolumeInstance& v : list.volumes) markScoped(v.scopedLights);
+  std::vector<LightGpu> lightData;
+  for (const Light& l : list.lights) {
+    // The headlight points where the viewer looks, whatever the traversal stored.
+    glm::vec3 direction = l.headlight ? forward : l.direction;
+    float length = glm::length(direction);
+    direction = length > 0.0f ? direction / length : glm::vec3(0.0f, 0.0f, -1.0f);
+    lightData.push_back(
+        {glm::vec4(l.color, l.intensity), glm::vec4(l.position, static_cast<float>(l.kind)),
+         glm::vec4(direction, l.ambientIntensity), glm::vec4(l.attenuation, l.radius),
+         glm::vec4(l.beamWidth, l.cutOffAngle, 0.0f, 0.0f)});
+  }
+  std::vector<ClipShapeGpu> shapes;
+  std::vector<glm::ivec4> regions;
+  for (const ClipRegion& region : list.clipRegions) {
+    regions.emplace_back(static_cast<int>(shapes.size()), static_cast<int>(region.shapes.size()),
+                         region.mode == ClipRegion::Mode::inside ? 0 : 1, 0);
+    for (const ClipShape& shape : region.shapes) {
+      ClipShapeGpu g{shape.worldToShape, glm::vec4(shape.size, static_cast<float>(shape.kind)),
+                     glm::vec4(shape.radius, shape.height, 0.0f, 0.0f), shape.plane};
+      if (shape.kind == ClipShape::Kind::mesh) {
+        // Meshed clip solids are approximated by their bounding box.
+        diagnostics.warnOnce("gl-clip-mesh", {},
+                             "GL: a meshed clip shape is approximated by its bounding box");
+        glm::vec3 lo(0.0f), hi(0.0f);
+        if (shape.mesh && !shape.mesh->positions.empty()) {
+          lo = hi = shape.mesh->positions[0];
+          for (const glm::vec3& p : shape.mesh->positions) {
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+          }
+        }
+        glm::mat4 centre(1.0f);
+        centre[3] = glm::vec4(-0.5f * (lo + hi), 1.0f);
+        g.worldToShape = centre * shape.worldToShape;
+        g.size = glm::vec4(hi - lo, 0.0f);
+      }
+      shapes.push_back(g);
+    }
+  }
+  std::vector<int> indices;
+  auto makeLists = [&](const std::vector<uint32_t>& scopedLights,
+                       const std::vector<uint32_t>& clips) {
+    glm::ivec4 l(static_cast<int>(indices.size()), 0, 0, 0);
+    for (size_t i = 0; i < scoped.size(); ++i)
+      if (!scoped[i]) indices.push_back(static_cast<int>(i));
+    for (uint32_t i : scopedLights)
+      if (i < lightData.size()) indices.push_back(static_cast<int>(i));
+    l.y = static_cast<int>(indices.size()) - l.x;
+    l.z = static_cast<int>(indices.size());
+    for (uint32_t c : clips)
+      if (c < regions.size()) indices.push_back(static_cast<int>(c));
+    l.w = static_cast<int>(indices.size()) - l.z;
+    return l;
+  };
+  std::vector<DrawItem> opaque, translucent;
+  for (const SurfaceBatch& b : list.surfaces)
+    (b.translucent() ? translucent : opaque)
+        .push_back({&b, makeLists(b.scopedLights, b.clipRegions)});
+
+  // Volumes: one entry each in the volume buffer, their textures on consecutive units.
+  std::vector<VolumeGpu> volumeData;
+  std::vector<std::array<GLuint, 3>> volumeTextures;
+  float smallestSpacing = std::numeric_limits<float>::max();
+  for (const VolumeInstance& v : list.volumes) {
+    if (!v.data || !v.data->voxels) continue;
+    if (volumeData.size() == static_cast<size_t>(maxVolumes)) {
+      diagnostics.error({}, "GL: more than " + std::to_string(maxVolumes) +
+                                " volumes in one frame; the others are not drawn");
+      break;
+    }
+    if (!v.perspective || v.slice >= 0 || v.sortedGroup >= 0 || v.intermediate)
+      diagnostics.warnOnce("gl-volume-modes", {},
+                           "GL: perspective FALSE, slice, sorted MultiVolume and intermediate are "
+                           "not implemented; the volume is ray cast whole and interleaved");
+    VoxelEntry* voxels = voxelsFor(*v.data, diagnostics);
+    if (voxels == nullptr) continue;
+    glm::vec2 range = v.valueRange;
+    if (!(range.y > range.x)) range = glm::vec2(v.data->valueRange);
+    glm::vec2 normalise(0.0f);  // stored value -> [0,1]
+    if (range.y > range.x) {
+      float span = range.y - range.x;
+      normalise = {static_cast<float>(v.data->valueScale) / span,
+                   (static_cast<float>(v.data->valueOffset) - range.x) / span};
+    }
+    float texelScale = static_cast<float>(voxels->texelScale);
+    glm::vec2 texelToValue(normalise.x * texelScale,
+                           normalise.x * static_cast<float>(voxels->texelOffset) + normalise.y);
+    // Brick ranges are in texel × texelScale units.
+    ClassEntry& cls = classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y));
+    glm::mat3 axes(v.indexToWorld);
+    float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
+    smallestSpacing = std::min(smallestSpacing, spacing);
+    float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : spacing;
+    float extinction = (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
+    glm::mat4 worldToIndex = glm::inverse(v.indexToWorld);
+    VolumeGpu g{};
+    g.worldToIndex = worldToIndex;
+    g.gradientToWorld = glm::mat4(glm::transpose(glm::mat3(worldToIndex)));
+    g.dims = glm::vec4(glm::vec3(v.data->dims), static_cast<float>(brickSize));
+    g.classify = glm::vec4(texelToValue, extinction, v.material ? 1.0f : 0.0f);
+    if (v.material) {
+      g.specular = glm::vec4(v.material->specularColor, v.material->shininess);
+      g.material = glm::vec4(v.material->ambientIntensity, 0.0f, 0.0f, 0.0f);
+    }
+    g.lists = makeLists(v.scopedLights, v.clipRegions);
+    volumeData.push_back(g);
+    volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
+  }
+  int volumeCount = static_cast<int>(volumeData.size());
+  GLuint raycast = raycastProgram(volumeCount, diagnostics);
+  if (raycast == 0) return;
+
+  upload(lightBuffer, lightData);
+  upload(clipShapeBuffer, shapes);
+  upload(clipRegionBuffer, regions);
+  upload(indexBuffer, indices);
+  upload(volumeBuffer, volumeData);
+  GLuint storage[] = {lightBuffer, clipShapeBuffer, clipRegionBuffer,
+                      indexBuffer, nodeBuffer,      volumeBuffer};
+  for (GLuint i = 0; i < 6; ++i) gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, i, storage[i]);
+  gl.BindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, counterBuffer);
+  gl.Viewport(0, 0, size.x, size.y);
+
+  // Opaque surfaces: colour and ray distance, with depth.
+  gl.BindFramebuffer(GL_FRAMEBUFFER, opaqueFbo);
+  const float clearColor[] = {0.0f, 0.0f, 0.0f, 0.0f};
+  const float noSurface[] = {-1.0f, 0.0f, 0.0f, 0.0f};
+  const float farDepth = 1.0f;
+  gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl.DepthMask(GL_TRUE);
+  gl.ClearNamedFramebufferfv(opaqueFbo, GL_COLOR, 0, clearColor);
+  gl.ClearNamedFramebufferfv(opaqueFbo, GL_COLOR, 1, noSurface);
+  gl.ClearNamedFramebufferfv(opaqueFbo, GL_DEPTH, 0, &farDepth);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  drawSurfaces(list, opaque, surfaceProgram, viewProjection, diagnostics);
+
+  // Translucent fragments into per-pixel lists, behind-the-opaque ones rejected early.
+  gl.DepthMask(GL_FALSE);
+  gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  gl.BindImageTexture(0, heads, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const GLuint zero = 0;
+    gl.ClearTexImage(heads, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &noNode);
+    gl.ClearNamedBufferData(counterBuffer, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+    stats.fragments = 0;
+    if (translucent.empty()) break;
+    gl.ProgramUniform1ui(captureProgram, loc(captureProgram, "nodeCapacity"),
+                         static_cast<GLuint>(nodeCapacity));
+    drawSurfaces(list, translucent, captureProgram, viewProjection, diagnostics);
+    gl.MemoryBarrier(GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    GLuint captured = 0;
+    gl.GetNamedBufferSubData(counterBuffer, 0, sizeof captured, &captured);
+    stats.fragments = captured;
+    if (captured <= nodeCapacity) break;
+    uint64_t before = nodeCapacity;
+    reserveNodes(static_cast<uint64_t>(captured) + captured / 4);
+    if (attempt == 1 || nodeCapacity == before) {
+      diagnostics.warnOnce("gl-fragments", {},
+                           "GL: too many translucent fragments; some are dropped");
+      break;
+    }
+    ++stats.fragmentRetries;
+    gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, nodeBuffer);
+  }
+  gl.MemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT |
+                   GL_TEXTURE_FETCH_BARRIER_BIT);
+
+  // One ray casting pass per pixel.
+  gl.Disable(GL_DEPTH_TEST);
+  gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, outputFbo);
+  gl.BindImageTexture(0, heads, 0, GL_FALSE, 0, GL_READ_ONLY, GL_R32UI);
+  gl.BindTextureUnit(0, opaqueColor);
+  gl.BindTextureUnit(1, opaqueDistance);
+  for (int v = 0; v < volumeCount; ++v)
+    for (int t = 0; t < 3; ++t)
+      gl.BindTextureUnit(static_cast<GLuint>(2 + t * volumeCount + v),
+                         volumeTextures[static_cast<size_t>(v)][static_cast<size_t>(t)]);
+  gl.UseProgram(raycast);
+  glm::mat4 inverseViewProjection = glm::inverse(viewProjection);
+  gl.ProgramUniformMatrix4fv(raycast, loc(raycast, "inverseViewProjection"), 1, GL_FALSE,
+                             glm::value_ptr(inverseViewProjection));
+  gl.ProgramUniform3fv(raycast, loc(raycast, "cameraPosition"), 1, glm::value_ptr(camera.position));
+  gl.ProgramUniform3fv(raycast, loc(raycast, "cameraForward"), 1, glm::value_ptr(forward));
+  gl.ProgramUniform1f(raycast, loc(raycast, "nearDistance"), camera.nearDistance);
+  gl.ProgramUniform1f(raycast, loc(raycast, "farDistance"), camera.farDistance);
+  gl.ProgramUniform1f(raycast, loc(raycast, "stepLength"),
+                      step * (volumeCount > 0 ? smallestSpacing : 1.0f));
+  gl.ProgramUniform2f(raycast, loc(raycast, "viewportSize"), static_cast<float>(size.x),
+                      static_cast<float>(size.y));
+  const Background& bg = list.background;
+  auto gradient = [&](const char* countName, const char* angleName, const char* colorName,
+                      const std::vector<float>& angles, const std::vector<glm::vec3>& colors,
+                      size_t minimum) {
+    std::vector<glm::vec3> c(
+        colors.begin(), colors.begin() + static_cast<long>(std::min<size_t>(colors.size(), 8)));
+    if (c.size() < minimum) c.assign(minimum, glm::vec3(0.0f));
+    std::vector<float> a(8, 3.14159265f);
+    std::copy_n(angles.begin(), std::min<size_t>(angles.size(), 8), a.begin());
+    size_t count = std::min(c.size(), std::min<size_t>(angles.size(), 7) + 1);
+    gl.ProgramUniform1i(raycast, loc(raycast, countName), static_cast<GLint>(count));
+    gl.ProgramUniform1fv(raycast, loc(raycast, angleName), 8, a.data());
+    if (!c.empty())
+      gl.ProgramUniform3fv(raycast, loc(raycast, colorName), static_cast<GLsizei>(c.size()),
+                           glm::value_ptr(c[0]));
+  };
+  gradient("skyCount", "skyAngle", "skyColor", bg.skyAngle, bg.skyColor, 1);
+  gradient("groundCount", "groundAngle", "groundColor", bg.groundAngle, bg.groundColor, 0);
+  if (list.fog.visibilityRange > 0.0f)
+    diagnostics.warnOnce("gl-fog", {}, "GL: Fog is not implemented in the GL renderer");
+  gl.BindVertexArray(emptyVao);
+  gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  sweepCache();
+}
+
+GlRenderer::GlRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+GlRenderer::~GlRenderer() = default;
+
+std::unique_ptr<GlRenderer> GlRenderer::createHeadless(int width, int height,
+                                                       Diagnostics& diagnostics) {
+  auto impl = std::make_unique<Impl>();
+  impl->platform = gl::createOsMesaPlatform(width, height, diagnostics);
+  if (!impl->platform || !impl->init(diagnostics)) return nullptr;
+  return std::unique_ptr<GlRenderer>(new GlRenderer(std::move(impl)));
+}
+
+std::unique_ptr<GlRenderer> GlRenderer::createWindow(int width, int height, bool visible,
+                                                     const std::string& title,
+                                                     Diagnostics& diagnostics) {
+  auto impl = std::make_unique<Impl>();
+  impl->platform = gl::createGlfwPlatform(width, height, visible, title, diagnostics);
+  if (!impl->platform || !impl->init(diagnostics)) return nullptr;
+  return std::unique_ptr<GlRenderer>(new GlRenderer(std::move(impl)));
+}
+
+GlImage GlRenderer::render(const RenderList& list, const GlRenderOptions& options,
+                           Diagnostics& diagnostics) {
+  draw(list, options, diagnostics);
+  return readBack();
+}
+
+void GlRenderer::draw(const RenderList& list, const GlRenderOptions& options,
+                      Diagnostics& diagnostics) {
+  impl_->draw(list, options, diagnostics);
+}
+
+GlImage GlRenderer::readBack() {
+  Impl& m = *impl_;
+  GlImage image;
+  if (!m.platform->makeCurrent()) return image;
+  image.width = m.size.x;
+  image.height = m.size.y;
+  size_t row = static_cast<size_t>(m.size.x) * 4;
+  std::vector<float> pixels(row * static_cast<size_t>(m.size.y));
+  m.gl.BindFramebuffer(GL_READ_FRAMEBUFFER, m.outputFbo);
+  m.gl.ReadPixels(0, 0, m.size.x, m.size.y, GL_RGBA, GL_FLOAT, pixels.data());
+  // GL rows run bottom to top; images top to bottom.
+  image.rgba.resize(pixels.size());
+  for (int y = 0; y < m.size.y; ++y)
+    std::copy_n(pixels.begin() + static_cast<long>(row * static_cast<size_t>(m.size.y - 1 - y)),
+                row, image.rgba.begin() + static_cast<long>(row * static_cast<size_t>(y)));
+  return image;
+}
+
+void GlRenderer::present() {
+  Impl& m = *impl_;
+  if (!m.platform->makeCurrent()) return;
+  glm::ivec2 target = m.platform->framebufferSize();
+  m.gl.BlitNamedFramebuffer(m.outputFbo, 0, 0, 0, m.size.x, m.size.y, 0, 0, target.x, target.y,
+                            GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  m.platform->swapBuffers();
+}
+
+bool GlRenderer::resize(int width, int height) {
+  Impl& m = *impl_;
+  if (width <= 0 || height <= 0 || !m.platform->resize(width, height) || !m.platform->makeCurrent())
+    return false;
+  Diagnostics ignored;
+  return m.makeTargets({width, height}, ignored);
+}
+
+void GlRenderer::finish() {
+  if (impl_->platform->makeCurrent()) impl_->gl.Finish();
+}
+
+int GlRenderer::width() const {
+  return impl_->size.x;
+}
+int GlRenderer::height() const {
+  return impl_->size.y;
+}
+const GlStats& GlRenderer::stats() const {
+  return impl_->stats;
+}
+std::string GlRenderer::glVersion() const {
+  return impl_->version;
+}
+std::string GlRenderer::glRenderer() const {
+  return impl_->renderer;
+}
+gl::Platform& GlRenderer::platform() {
+  return *impl_->platform;
+}
+
+}  // namespace volscene

@@ -1,0 +1,103 @@
+#pragma once
+
+// The OpenGL 4.5 core renderer: surfaces with VRML97 lighting and volumes by ray casting
+// between depth-sorted translucent fragments (SPEC §5, §6 `raycast`), headless through
+// OSMesa or in a GLFW window.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "parser/diagnostics.h"
+#include "render/gl/gl_platform.h"
+#include "runtime/render_list.h"
+
+namespace volscene {
+
+/// The GL rendering methods of SPEC §6.
+enum class GlMethod : uint8_t { raycast, slices3d, slices2d };
+
+/// How a frame is rendered.
+struct GlRenderOptions {
+  GlMethod method = GlMethod::raycast;
+  /// Sample step in units of the smallest voxel spacing of the frame's volumes.
+  float step = 1.0f;
+  /// Pre-integrated classification, where the method has it (raycast does not).
+  bool preIntegrated = false;
+};
+
+/// A rendered frame: linear RGBA floats, rows from the top, composited over the
+/// background; alpha is 1 where an opaque surface was hit, else 1 - the transmittance
+/// that reaches the background.
+struct GlImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> rgba;
+
+  /// The pixel at column x, row y (0 = top).
+  glm::vec4 at(int x, int y) const {
+    const float* p =
+        rgba.data() +
+        (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 4;
+    return {p[0], p[1], p[2], p[3]};
+  }
+};
+
+/// Counts of GL uploads and of the per-pixel fragment storage, for tests and reports.
+struct GlStats {
+  uint64_t frames = 0;
+  uint64_t meshUploads = 0;
+  uint64_t textureUploads = 0;
+  uint64_t volumeUploads = 0;
+  uint64_t transferUploads = 0;
+  uint64_t occupancyUpdates = 0;
+  /// Translucent fragments captured in the last frame, and the node pool's capacity.
+  uint64_t fragments = 0;
+  uint64_t fragmentCapacity = 0;
+  /// Frames whose fragment pool overflowed and was grown (the capture pass re-ran).
+  uint64_t fragmentRetries = 0;
+};
+
+/// Renders render lists with one GL context; not thread-safe.
+class GlRenderer {
+ public:
+  /// An off-screen renderer on an OSMesa 4.5 core context; null with an error if refused.
+  static std::unique_ptr<GlRenderer> createHeadless(int width, int height,
+                                                    Diagnostics& diagnostics);
+  /// A renderer in a GLFW window (shown or hidden); null with an error if no display.
+  static std::unique_ptr<GlRenderer> createWindow(int width, int height, bool visible,
+                                                  const std::string& title,
+                                                  Diagnostics& diagnostics);
+  ~GlRenderer();
+  GlRenderer(const GlRenderer&) = delete;
+  GlRenderer& operator=(const GlRenderer&) = delete;
+
+  /// Draws one frame and reads it back.
+  GlImage render(const RenderList& list, const GlRenderOptions& options, Diagnostics& diagnostics);
+  /// Draws one frame into the renderer's framebuffer without reading it back.
+  void draw(const RenderList& list, const GlRenderOptions& options, Diagnostics& diagnostics);
+  /// The last frame drawn.
+  GlImage readBack();
+  /// Copies the last frame to the platform's default framebuffer and swaps.
+  void present();
+  /// Changes the image size (and the window's or off-screen buffer's).
+  bool resize(int width, int height);
+  /// Blocks until the GL has finished the submitted work (for timing).
+  void finish();
+
+  int width() const;
+  int height() const;
+  const GlStats& stats() const;
+  /// GL_VERSION and GL_RENDERER of the context.
+  std::string glVersion() const;
+  std::string glRenderer() const;
+  gl::Platform& platform();
+
+ private:
+  struct Impl;
+  explicit GlRenderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace volscene

@@ -1,0 +1,434 @@
+#include "render/gl/gl_shaders.h"
+
+namespace volscene::gl {
+namespace {
+
+// Lights, clip regions and the per-object index lists into them, shared by all passes.
+constexpr const char* commonSource = R"glsl(
+struct LightData {
+  vec4 color;        // rgb, w intensity
+  vec4 position;     // xyz, w kind (0 directional, 1 point, 2 spot)
+  vec4 direction;    // xyz unit, w ambientIntensity
+  vec4 attenuation;  // xyz, w radius
+  vec4 spot;         // x beamWidth, y cutOffAngle
+};
+struct ClipShapeData {
+  mat4 worldToShape;
+  vec4 size;    // xyz box size, w kind (0 box, 1 sphere, 2 cylinder, 3 cone, 5 half space)
+  vec4 params;  // x radius, y height
+  vec4 plane;
+};
+layout(std430, binding = 0) readonly buffer LightBuffer { LightData lights[]; };
+layout(std430, binding = 1) readonly buffer ClipShapeBuffer { ClipShapeData clipShapes[]; };
+layout(std430, binding = 2) readonly buffer ClipRegionBuffer { ivec4 clipRegions[]; };
+layout(std430, binding = 3) readonly buffer IndexBuffer { int indexLists[]; };
+
+bool insideShape(ClipShapeData s, vec3 world) {
+  vec3 p = (s.worldToShape * vec4(world, 1.0)).xyz;
+  int kind = int(s.size.w);
+  if (kind == 0) return all(lessThanEqual(abs(p), 0.5 * s.size.xyz));
+  if (kind == 1) return dot(p, p) <= s.params.x * s.params.x;
+  if (kind == 2) return abs(p.y) <= 0.5 * s.params.y && dot(p.xz, p.xz) <= s.params.x * s.params.x;
+  if (kind == 3) {
+    float r = s.params.x * (0.5 - p.y / s.params.y);
+    return abs(p.y) <= 0.5 * s.params.y && dot(p.xz, p.xz) <= r * r;
+  }
+  return dot(s.plane.xyz, p) + s.plane.w >= 0.0;
+}
+
+// A point is kept when every listed region keeps it (SPEC §2 Clip).
+bool clipKeeps(vec3 world, int offset, int count) {
+  bool keep = true;
+  for (int r = 0; r < count && keep; ++r) {
+    ivec4 region = clipRegions[indexLists[offset + r]];
+    bool inside = false;
+    for (int s = 0; s < region.y && !inside; ++s) inside = insideShape(clipShapes[region.x + s], world);
+    keep = inside == (region.z == 0);
+  }
+  return keep;
+}
+
+// VRML97 §4.14.4 lighting: emissive + sum over lights of
+// on * attenuation * spot * colour * (ambient + diffuse + specular).
+vec3 vrmlLighting(vec3 p, vec3 n, vec3 v, vec3 diffuse, vec3 specular, float shininess,
+                  float ambientIntensity, vec3 emissive, int offset, int count) {
+  vec3 sum = emissive;
+  for (int i = 0; i < count; ++i) {
+    LightData light = lights[indexLists[offset + i]];
+    int kind = int(light.position.w);
+    vec3 l;
+    float factor = 1.0;
+    if (kind == 0) {
+      l = -light.direction.xyz;
+    } else {
+      vec3 d = light.position.xyz - p;
+      float dist = length(d);
+      l = dist > 0.0 ? d / dist : n;
+      vec3 a = light.attenuation.xyz;
+      factor = dist > light.attenuation.w ? 0.0 : 1.0 / max(a.x + a.y * dist + a.z * dist * dist, 1.0);
+      if (kind == 2) {
+        float angle = acos(clamp(dot(-l, light.direction.xyz), -1.0, 1.0));
+        if (angle >= light.spot.y) factor = 0.0;
+        else if (angle > light.spot.x) factor *= (angle - light.spot.y) / (light.spot.x - light.spot.y);
+      }
+    }
+    float nl = max(dot(n, l), 0.0);
+    vec3 term = light.direction.w * ambientIntensity * diffuse + light.color.w * nl * diffuse;
+    if (nl > 0.0) {
+      float nh = max(dot(n, normalize(l + v)), 0.0);
+      float exponent = shininess * 128.0;
+      term += light.color.w * specular * (exponent > 0.0 ? pow(nh, exponent) : 1.0);
+    }
+    sum += light.color.rgb * factor * term;
+  }
+  return clamp(sum, 0.0, 1.0);
+}
+)glsl";
+
+constexpr const char* surfaceVertexSource = R"glsl(
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec4 color;
+layout(location = 3) in vec2 texCoord;
+uniform mat4 model;
+uniform mat3 normalMatrix;
+uniform mat4 viewProjection;
+uniform mat3 textureTransform;
+out vec3 worldPosition;
+out vec3 worldNormal;
+out vec4 vertexColor;
+out vec2 vertexTexCoord;
+void main() {
+  vec4 w = model * vec4(position, 1.0);
+  worldPosition = w.xyz;
+  worldNormal = normalMatrix * normal;
+  vertexColor = color;
+  vertexTexCoord = (textureTransform * vec3(texCoord, 1.0)).xy;
+  gl_Position = viewProjection * w;
+}
+)glsl";
+
+constexpr const char* surfaceFragmentSource = R"glsl(
+in vec3 worldPosition;
+in vec3 worldNormal;
+in vec4 vertexColor;
+in vec2 vertexTexCoord;
+uniform vec3 cameraPosition;
+uniform int lit;
+uniform int triangles;
+uniform int hasNormals;
+uniform int hasColors;
+uniform int textureComponents;
+uniform vec3 diffuseColor;
+uniform vec3 emissiveColor;
+uniform vec3 specularColor;
+uniform float ambientIntensity;
+uniform float shininess;
+uniform float transparency;
+uniform ivec4 lists;  // light offset, count, clip offset, count
+layout(binding = 0) uniform sampler2D surfaceTexture;
+
+vec4 surfaceColor() {
+  vec3 diffuse = hasColors != 0 ? vertexColor.rgb : (lit != 0 ? diffuseColor : vec3(1.0));
+  float alpha = (hasColors != 0 ? vertexColor.a : 1.0) * (1.0 - transparency);
+  if (textureComponents > 0) {
+    vec4 t = texture(surfaceTexture, vertexTexCoord);
+    // VRML97 §4.14: 1/2-component textures modulate, 3/4 replace; alpha replaces.
+    diffuse = textureComponents <= 2 ? diffuse * t.r : t.rgb;
+    if (textureComponents == 2 || textureComponents == 4) alpha = t.a;
+  }
+  if (triangles == 0) return vec4(hasColors != 0 ? vertexColor.rgb : (lit != 0 ? emissiveColor : vec3(1.0)), alpha);
+  if (lit == 0) return vec4(diffuse, alpha);
+  vec3 n = hasNormals != 0 ? normalize(worldNormal)
+                           : normalize(cross(dFdx(worldPosition), dFdy(worldPosition)));
+  vec3 v = normalize(cameraPosition - worldPosition);
+  if (dot(n, v) < 0.0) n = -n;  // two-sided lighting
+  return vec4(vrmlLighting(worldPosition, n, v, diffuse, specularColor, shininess,
+                           ambientIntensity, emissiveColor, lists.x, lists.y), alpha);
+}
+)glsl";
+
+constexpr const char* opaqueMainSource = R"glsl(
+layout(location = 0) out vec4 fragColor;
+layout(location = 1) out float fragDistance;
+void main() {
+  if (!clipKeeps(worldPosition, lists.z, lists.w)) discard;
+  fragColor = vec4(surfaceColor().rgb, 1.0);
+  fragDistance = distance(worldPosition, cameraPosition);
+}
+)glsl";
+
+// Per-pixel linked lists: a head image of node indices and a node pool, one node per
+// fragment {rg half, b+alpha half, distance, next}.
+constexpr const char* captureMainSource = R"glsl(
+layout(early_fragment_tests) in;
+layout(binding = 0, r32ui) uniform coherent uimage2D headImage;
+layout(std430, binding = 4) buffer NodeBuffer { uvec4 nodes[]; };
+layout(binding = 0, offset = 0) uniform atomic_uint nodeCounter;
+uniform uint nodeCapacity;
+void main() {
+  if (!clipKeeps(worldPosition, lists.z, lists.w)) return;
+  vec4 c = surfaceColor();
+  if (c.a <= 0.0) return;
+  uint index = atomicCounterIncrement(nodeCounter);
+  if (index >= nodeCapacity) return;
+  uint next = imageAtomicExchange(headImage, ivec2(gl_FragCoord.xy), index);
+  nodes[index] = uvec4(packHalf2x16(c.rg), packHalf2x16(vec2(c.b, clamp(c.a, 0.0, 1.0))),
+                       floatBitsToUint(distance(worldPosition, cameraPosition)), next);
+}
+)glsl";
+
+constexpr const char* fullscreenVertexSource = R"glsl(
+void main() {
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  gl_Position = vec4(2.0 * p - 1.0, 0.0, 1.0);
+}
+)glsl";
+
+constexpr const char* raycastSource = R"glsl(
+#define MAX_FRAGMENTS 32
+#define MAX_LIST_LENGTH 1024
+#define TRANSFER_SIZE 4096.0
+#define EARLY_TERMINATION 0.001
+
+struct VolumeData {
+  mat4 worldToIndex;
+  mat4 gradientToWorld;
+  vec4 dims;       // xyz voxels, w brick size
+  vec4 classify;   // x, y: texel -> normalised value; z extinction scale; w lit
+  vec4 specular;   // rgb, w shininess
+  vec4 material;   // x ambientIntensity
+  ivec4 lists;     // light offset, count, clip offset, count
+};
+layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
+layout(binding = 0, r32ui) uniform readonly uimage2D headImage;
+layout(std430, binding = 4) readonly buffer NodeBuffer { uvec4 nodes[]; };
+layout(binding = 0) uniform sampler2D opaqueColor;
+layout(binding = 1) uniform sampler2D opaqueDistance;
+#if VOLUME_COUNT > 0
+layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
+layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
+layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
+#endif
+uniform mat4 inverseViewProjection;
+uniform vec3 cameraPosition;
+uniform vec3 cameraForward;
+uniform float nearDistance;
+uniform float farDistance;
+uniform float stepLength;
+uniform vec2 viewportSize;
+uniform int skyCount;
+uniform float skyAngle[8];
+uniform vec3 skyColor[8];
+uniform int groundCount;
+uniform float groundAngle[8];
+uniform vec3 groundColor[8];
+layout(location = 0) out vec4 fragColor;
+
+vec3 gradientColor(float angle, int count, float angles[8], vec3 colors[8]) {
+  vec3 color = colors[max(count - 1, 0)];
+  bool found = count <= 1 || angle <= 0.0;
+  if (found) color = colors[0];
+  for (int i = 1; i < count && !found; ++i) {
+    float a0 = i == 1 ? 0.0 : angles[i - 2];
+    float a1 = angles[i - 1];
+    if (angle <= a1) {
+      color = mix(colors[i - 1], colors[i], (angle - a0) / max(a1 - a0, 1e-6));
+      found = true;
+    }
+  }
+  return color;
+}
+
+// VRML97 Background: sky angles from the zenith, ground angles from the nadir.
+vec3 background(vec3 dir) {
+  if (groundCount > 0) {
+    float fromNadir = acos(clamp(-dir.y, -1.0, 1.0));
+    float groundEnd = groundCount > 1 ? groundAngle[groundCount - 2] : 0.0;
+    if (fromNadir <= groundEnd) return gradientColor(fromNadir, groundCount, groundAngle, groundColor);
+  }
+  return gradientColor(acos(clamp(dir.y, -1.0, 1.0)), skyCount, skyAngle, skyColor);
+}
+
+vec3 radiance = vec3(0.0);
+float transmittance = 1.0;
+
+#if VOLUME_COUNT > 0
+vec3 rayOrigin[VOLUME_COUNT];
+vec3 rayStep[VOLUME_COUNT];
+float volumeEnter[VOLUME_COUNT];
+float volumeExit[VOLUME_COUNT];
+float raysEnter = 1e30;
+float raysExit = -1e30;
+
+void setupVolumes(vec3 dir, float tNear, float tFar) {
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    rayOrigin[v] = (volumes[v].worldToIndex * vec4(cameraPosition, 1.0)).xyz;
+    rayStep[v] = (volumes[v].worldToIndex * vec4(dir, 0.0)).xyz;
+    vec3 inv = 1.0 / rayStep[v];
+    vec3 t0 = (vec3(-0.5) - rayOrigin[v]) * inv;
+    vec3 t1 = (volumes[v].dims.xyz - 0.5 - rayOrigin[v]) * inv;
+    vec3 lo = min(t0, t1), hi = max(t0, t1);
+    volumeEnter[v] = max(max(max(lo.x, lo.y), lo.z), tNear);
+    volumeExit[v] = min(min(min(hi.x, hi.y), hi.z), tFar);
+    if (volumeExit[v] > volumeEnter[v]) {
+      raysEnter = min(raysEnter, volumeEnter[v]);
+      raysExit = max(raysExit, volumeExit[v]);
+    }
+  }
+}
+
+float texelValue(int v, vec3 coord) { return texture(voxels[v], coord).r; }
+
+// How far the ray may advance from t without meeting a sample that could be non-empty;
+// 0 when the sample at t itself may contribute.
+float emptyDistance(float t) {
+  float skip = 1e30;
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if (t < volumeEnter[v]) {
+      skip = min(skip, volumeEnter[v] - t);
+    } else if (t < volumeExit[v]) {
+      vec3 index = rayOrigin[v] + t * rayStep[v];
+      float brick = volumes[v].dims.w;
+      vec3 cell = floor((index + 0.5) / brick);
+      vec3 bound = mix(cell * brick - 0.5, (cell + 1.0) * brick - 0.5, greaterThan(rayStep[v], vec3(0.0)));
+      vec3 exits = (bound - index) / rayStep[v];
+      exits = mix(exits, vec3(1e30), equal(rayStep[v], vec3(0.0)));
+      bool occupied = texelFetch(occupancy[v], ivec3(cell), 0).r > 0.0;
+      skip = occupied ? 0.0 : min(skip, max(min(min(exits.x, exits.y), exits.z), 0.0));
+    }
+  }
+  return skip;
+}
+
+void integrate(float a, float b, vec3 dir) {
+  a = max(a, raysEnter);
+  b = min(b, raysExit);
+  int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
+  float delta = (b - a) / float(n);
+  int k = 0;
+  while (k < n && transmittance >= EARLY_TERMINATION) {
+    float t = a + (float(k) + 0.5) * delta;
+    float empty = emptyDistance(t);
+    if (empty > 0.0) {
+      k += max(int(min(floor(empty / delta), float(n))), 1);
+    } else {
+    vec3 world = cameraPosition + t * dir;
+    float sigma = 0.0;
+    vec3 emission = vec3(0.0);
+    for (int v = 0; v < VOLUME_COUNT; ++v) {
+      if (t >= volumeEnter[v] && t <= volumeExit[v] &&
+          clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) {
+      vec3 index = rayOrigin[v] + t * rayStep[v];
+      vec3 dims = volumes[v].dims.xyz;
+      vec3 coord = (index + 0.5) / dims;
+      vec4 cls = volumes[v].classify;
+      float value = clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
+      vec4 c = texture(transfer[v], (value * (TRANSFER_SIZE - 1.0) + 0.5) / TRANSFER_SIZE);
+      float s = -log(1.0 - min(c.a, 0.999999)) * cls.z;
+      vec3 color = c.rgb;
+      if (cls.w > 0.0 && s > 0.0) {
+        vec3 h = 1.0 / dims;
+        vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
+                      texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
+                      texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
+        vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
+        if (dot(gw, gw) > 1e-12) {
+          vec3 nrm = normalize(gw);
+          if (dot(nrm, -dir) < 0.0) nrm = -nrm;
+          color = vrmlLighting(world, nrm, -dir, color, volumes[v].specular.rgb, volumes[v].specular.w,
+                               volumes[v].material.x, vec3(0.0), volumes[v].lists.x, volumes[v].lists.y);
+        }
+      }
+      sigma += s;
+      emission += s * color;
+      }
+    }
+    if (sigma > 0.0) {
+      float stepTransmittance = exp(-sigma * delta);
+      radiance += transmittance * (emission / sigma) * (1.0 - stepTransmittance);
+      transmittance *= stepTransmittance;
+    }
+    ++k;
+    }
+  }
+}
+#else
+void setupVolumes(vec3 dir, float tNear, float tFar) {}
+void integrate(float a, float b, vec3 dir) {}
+#endif
+
+void main() {
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  vec2 ndc = gl_FragCoord.xy / viewportSize * 2.0 - 1.0;
+  vec4 farPoint = inverseViewProjection * vec4(ndc, 1.0, 1.0);
+  vec3 dir = normalize(farPoint.xyz / farPoint.w - cameraPosition);
+  float cosine = dot(dir, cameraForward);
+  float tNear = nearDistance / cosine;
+  float surface = texelFetch(opaqueDistance, pixel, 0).r;
+  bool hit = surface >= 0.0;
+  float tEnd = hit ? surface : farDistance / cosine;
+
+  // Gather this pixel's fragments, keeping the nearest MAX_FRAGMENTS in order.
+  float fragT[MAX_FRAGMENTS];
+  vec4 fragC[MAX_FRAGMENTS];
+  int count = 0;
+  uint node = imageLoad(headImage, pixel).r;
+  // The list walk has a fixed bound: on llvmpipe (Mesa 22.3) an unbounded while loop over
+  // the list makes the later sampling loops stop after one iteration.
+  for (int j = 0; j < MAX_LIST_LENGTH && node != 0xffffffffu; ++j) {
+    uvec4 f = nodes[node];
+    node = f.w;
+    float t = uintBitsToFloat(f.z);
+    if (count < MAX_FRAGMENTS || t < fragT[MAX_FRAGMENTS - 1]) {
+      int i = min(count, MAX_FRAGMENTS - 1);
+      for (; i > 0 && fragT[max(i - 1, 0)] > t; --i) {
+        fragT[i] = fragT[i - 1];
+        fragC[i] = fragC[i - 1];
+      }
+      fragT[i] = t;
+      fragC[i] = vec4(unpackHalf2x16(f.x), unpackHalf2x16(f.y));
+      count = min(count + 1, MAX_FRAGMENTS);
+    }
+  }
+
+  setupVolumes(dir, tNear, tEnd);
+  // The segments between consecutive fragments, the last one ending at tEnd.
+  float from = tNear;
+  for (int i = 0; i <= count && transmittance >= EARLY_TERMINATION; ++i) {
+    float to = i < count ? max(from, fragT[i]) : tEnd;
+    integrate(from, to, dir);
+    if (i < count) {
+      radiance += transmittance * fragC[i].a * fragC[i].rgb;
+      transmittance *= 1.0 - fragC[i].a;
+    }
+    from = to;
+  }
+  vec3 behind = hit ? texelFetch(opaqueColor, pixel, 0).rgb : background(dir);
+  fragColor = vec4(radiance + transmittance * behind, hit ? 1.0 : 1.0 - transmittance);
+}
+)glsl";
+
+constexpr const char* header = "#version 450 core\n";
+
+}  // namespace
+
+std::string surfaceVertexShader() {
+  return std::string(header) + surfaceVertexSource;
+}
+
+std::string surfaceFragmentShader(bool capture) {
+  return std::string(header) + commonSource + surfaceFragmentSource +
+         (capture ? captureMainSource : opaqueMainSource);
+}
+
+std::string fullscreenVertexShader() {
+  return std::string(header) + fullscreenVertexSource;
+}
+
+std::string raycastFragmentShader(int volumeCount) {
+  return std::string(header) + "#define VOLUME_COUNT " + std::to_string(volumeCount) + "\n" +
+         commonSource + raycastSource;
+}
+
+}  // namespace volscene::gl
