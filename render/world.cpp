@@ -94,11 +94,45 @@ RenderResult World::render(const RenderSettings& settings) {
       result.image = renderReference(list, settings.width, settings.height, options);
       return result;
     }
-    default:
-      result.error = "method \"" + std::string(renderMethodName(settings.method)) +
-                     "\" is not built into this version";
-      return result;
+    case RenderMethod::raycast:
+    case RenderMethod::slices3d:
+    case RenderMethod::slices2d:
+      return renderGl(list, settings);
+    case RenderMethod::shearwarp:
+      break;
   }
+  result.error = "method \"" + std::string(renderMethodName(settings.method)) +
+                 "\" is not built into this version";
+  return result;
+}
+
+RenderResult World::renderGl(const RenderList& list, const RenderSettings& settings) {
+  RenderResult result;
+  if (settings.depth) {
+    result.error = "--depth is written by the reference method only";
+    return result;
+  }
+  if (!gl_) gl_ = GlRenderer::createHeadless(settings.width, settings.height, diagnostics_);
+  if (!gl_) {
+    result.error = "no OpenGL 4.5 context could be made";
+    return result;
+  }
+  if ((gl_->width() != settings.width || gl_->height() != settings.height) &&
+      !gl_->resize(settings.width, settings.height)) {
+    result.error = "the GL framebuffer could not be resized";
+    return result;
+  }
+  GlRenderOptions options;
+  options.method = settings.method == RenderMethod::slices3d   ? GlMethod::slices3d
+                   : settings.method == RenderMethod::slices2d ? GlMethod::slices2d
+                                                               : GlMethod::raycast;
+  options.step = settings.step;
+  options.preIntegrated = settings.preIntegrated;
+  GlImage frame = gl_->render(list, options, diagnostics_);
+  result.image = RgbaImage(frame.width, frame.height);
+  for (int y = 0; y < frame.height; ++y)
+    for (int x = 0; x < frame.width; ++x) result.image.at(x, y) = frame.at(x, y);
+  return result;
 }
 
 Camera orbitCamera(const Camera& camera, glm::vec3 centre, float degrees) {

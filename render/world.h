@@ -8,6 +8,7 @@
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
 #include "parser/parser.h"
+#include "render/gl/gl_renderer.h"
 #include "render/image.h"
 #include "runtime/traversal.h"
 #include "runtime/volume_cache.h"
@@ -24,9 +25,11 @@ std::optional<RenderMethod> renderMethodFromName(std::string_view name);
 struct RenderSettings {
   int width = 512;
   int height = 512;
-  RenderMethod method = RenderMethod::reference;
+  RenderMethod method = RenderMethod::raycast;
   /// Sample step in units of the smallest voxel spacing (SPEC §6).
   float step = 1.0f;
+  /// Pre-integrated classification, for the methods that have it.
+  bool preIntegrated = false;
   /// Worker threads for the CPU methods; 0: all cores.
   int threads = 0;
   /// The camera turned this many degrees about the vertical axis through the world's
@@ -66,11 +69,14 @@ class World {
 
  private:
   World() = default;
+  RenderResult renderGl(const RenderList& list, const RenderSettings& settings);
 
   std::unique_ptr<Scene> scene_;
   Diagnostics diagnostics_;
   VolumeCache volumes_;
   TraversalResources resources_;
+  /// The GL renderer, made on the first frame a GL method draws.
+  std::unique_ptr<GlRenderer> gl_;
 };
 
 /// `camera` turned `degrees` about the vertical axis through `centre`.

@@ -143,16 +143,19 @@ Shape {
   geometry Volume { url "constant.nrrd" valueRange 0 255 }
 })"));
   ASSERT_TRUE(world->ok()) << world->diagnostics().str();
-  RenderSettings settings;
-  settings.width = settings.height = 9;
-  RenderResult result = world->render(settings);
-  ASSERT_EQ(result.error, "");
   const double sigma = -std::log(1.0 - 0.3) / 0.5;
   const double alpha = 1.0 - std::exp(-sigma * 2.0);
-  glm::vec4 centre = result.image.at(4, 4);
-  EXPECT_NEAR(centre.r, 0.2 * alpha, 1.0 / 255);
-  EXPECT_NEAR(centre.g, 0.6 * alpha, 1.0 / 255);
-  EXPECT_NEAR(centre.b, 1.0 * alpha, 1.0 / 255);
+  for (RenderMethod method : {RenderMethod::reference, RenderMethod::raycast}) {
+    RenderSettings settings;
+    settings.width = settings.height = 9;
+    settings.method = method;
+    RenderResult result = world->render(settings);
+    ASSERT_EQ(result.error, "") << renderMethodName(method);
+    glm::vec4 centre = result.image.at(4, 4);
+    EXPECT_NEAR(centre.r, 0.2 * alpha, 1.0 / 255) << renderMethodName(method);
+    EXPECT_NEAR(centre.g, 0.6 * alpha, 1.0 / 255) << renderMethodName(method);
+    EXPECT_NEAR(centre.b, 1.0 * alpha, 1.0 / 255) << renderMethodName(method);
+  }
 }
 
 TEST_F(WorldTest, AMissingVolumeIsALocatedError) {
@@ -222,6 +225,7 @@ VolumeData {
   ASSERT_TRUE(world->ok()) << world->diagnostics().str();
   RenderSettings settings;
   settings.width = settings.height = 9;
+  settings.method = RenderMethod::reference;
   RenderResult result = world->render(settings);
   ASSERT_EQ(result.error, "");
   const double alpha = 1.0 - std::exp(2.0 * std::log(1.0 - 0.3) / 0.5);
