@@ -14,6 +14,9 @@
 #include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
 #include <thread>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 extern char** environ;
 
@@ -408,6 +411,14 @@ class Xvfb {
 
 TEST(GlWindow, RendersTheConstantBoxInAHiddenGlfwWindow) {
   if (!gl::glfwAvailable()) GTEST_SKIP() << "built without GLFW";
+#if defined(__SANITIZE_ADDRESS__)
+  // GLX allocates per-process state in libraries that glfwTerminate unloads, so
+  // LeakSanitizer can neither free nor name them.
+  struct LeakCheckOff {
+    LeakCheckOff() { __lsan_disable(); }
+    ~LeakCheckOff() { __lsan_enable(); }
+  } mesaGlxLeaks;
+#endif
   std::unique_ptr<Xvfb> server;
   const char* existing = std::getenv("DISPLAY");
   if (existing == nullptr || *existing == '\0') {
