@@ -83,10 +83,10 @@ endif()
 # (example data is made, not shipped): build/worlds/NAME.wrl reads build/worlds/data/*.nrrd.
 if(TARGET volscene_cli)
   set(VOLSCENE_WORLDS_DIR ${PROJECT_BINARY_DIR}/worlds)
-  file(GLOB VOLSCENE_WORLD_FILES CONFIGURE_DEPENDS worlds/*.wrl worlds/*.x3dv)
+  file(GLOB_RECURSE VOLSCENE_WORLD_FILES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/worlds
+       worlds/*.wrl worlds/*.x3dv)
   foreach(world ${VOLSCENE_WORLD_FILES})
-    get_filename_component(name ${world} NAME)
-    configure_file(${world} ${VOLSCENE_WORLDS_DIR}/${name} COPYONLY)
+    configure_file(worlds/${world} ${VOLSCENE_WORLDS_DIR}/${world} COPYONLY)
   endforeach()
   # name kind dims
   set(VOLSCENE_WORLD_VOLUMES

@@ -112,6 +112,11 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
     result.error = "--depth is written by the reference method only";
     return result;
   }
+  if (settings.method != RenderMethod::raycast) {
+    result.error = "method \"" + std::string(renderMethodName(settings.method)) +
+                   "\" is not built into this version";
+    return result;
+  }
   if (!gl_) gl_ = GlRenderer::createHeadless(settings.width, settings.height, diagnostics_);
   if (!gl_) {
     result.error = "no OpenGL 4.5 context could be made";
@@ -123,15 +128,16 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
     return result;
   }
   GlRenderOptions options;
-  options.method = settings.method == RenderMethod::slices3d   ? GlMethod::slices3d
-                   : settings.method == RenderMethod::slices2d ? GlMethod::slices2d
-                                                               : GlMethod::raycast;
+  options.method = GlMethod::raycast;
   options.step = settings.step;
   options.preIntegrated = settings.preIntegrated;
   GlImage frame = gl_->render(list, options, diagnostics_);
   result.image = RgbaImage(frame.width, frame.height);
+  // The colour is already composited over the background; the image is opaque, as the
+  // reference's is.
   for (int y = 0; y < frame.height; ++y)
-    for (int x = 0; x < frame.width; ++x) result.image.at(x, y) = frame.at(x, y);
+    for (int x = 0; x < frame.width; ++x)
+      result.image.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1.0f);
   return result;
 }
 

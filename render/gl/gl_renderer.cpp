@@ -676,14 +676,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   glm::vec3 forward = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
   glm::mat4 viewProjection = camera.projectionMatrix(size.x, size.y) * camera.viewMatrix();
 
-  // Lights: those listed in no object's scopedLights light everything.
+  // Global lights light everything; scoped ones only the objects that list them.
   std::vector<bool> scoped(list.lights.size(), false);
-  auto markScoped = [&](const std::vector<uint32_t>& indices) {
-    for (uint32_t i : indices)
-      if (i < scoped.size()) scoped[i] = true;
-  };
-  for (const SurfaceBatch& b : list.surfaces) markScoped(b.scopedLights);
-  for (const VolumeInstance& v : list.volumes) markScoped(v.scopedLights);
+  for (size_t i = 0; i < list.lights.size(); ++i) scoped[i] = !list.lights[i].global;
   std::vector<LightGpu> lightData;
   for (const Light& l : list.lights) {
     // The headlight points where the viewer looks, whatever the traversal stored.

@@ -1,0 +1,46 @@
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "render/world.h"
+
+namespace volscene {
+
+/// What `volscene bench` measures: each world with each method over a range of steps.
+struct BenchOptions {
+  std::vector<std::string> worlds;
+  int width = 256;
+  int height = 256;
+  std::vector<RenderMethod> methods{RenderMethod::raycast, RenderMethod::slices3d,
+                                    RenderMethod::slices2d, RenderMethod::shearwarp};
+  std::vector<float> steps{2.0f, 1.0f, 0.5f, 0.25f};
+  /// Timed frames after one warm-up frame; the median is reported.
+  int frames = 5;
+  int threads = 0;
+};
+
+/// One measured configuration.
+struct BenchRow {
+  std::string world;
+  RenderMethod method = RenderMethod::reference;
+  float step = 1.0f;
+  double firstMs = 0.0;
+  double medianMs = 0.0;
+  /// Against the reference image of the same world and size; +inf for the reference itself.
+  double psnr = 0.0;
+  /// Empty, or why this configuration has no figures (a method not built, say).
+  std::string error;
+};
+
+/// Renders every world with every method and step; `progress` gets one line per row.
+std::vector<BenchRow> runBench(const BenchOptions& options,
+                               const std::function<void(const std::string&)>& progress);
+
+/// Writes DIR/results.csv, DIR/results.md and one speed-against-accuracy chart per world
+/// (DIR/<world>.svg: milliseconds per frame, log scale, against PSNR, one curve per method).
+/// Returns an error message, empty on success.
+std::string writeBenchResults(const std::vector<BenchRow>& rows, const std::string& dir);
+
+}  // namespace volscene

@@ -1,0 +1,68 @@
+// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N]`: speed against
+// accuracy for every method, as tables and charts.
+#include "render/bench.h"
+
+#include <charconv>
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+#include "tools/commands.h"
+
+namespace volscene {
+
+int runBenchCommand(int argc, char** argv) {
+  BenchOptions options;
+  std::string out;
+  for (int i = 0; i < argc; ++i) {
+    std::string_view arg = argv[i];
+    if (arg == "--out" && i + 1 < argc) {
+      out = argv[++i];
+    } else if (arg == "--quick") {
+      // About a minute: one size down, three steps, two timed frames.
+      options.width = options.height = 128;
+      options.steps = {2.0f, 1.0f, 0.5f};
+      options.frames = 2;
+    } else if (arg == "--frames" && i + 1 < argc) {
+      std::string_view v = argv[++i];
+      if (std::from_chars(v.data(), v.data() + v.size(), options.frames).ec != std::errc() ||
+          options.frames < 1) {
+        std::fprintf(stderr, "volscene bench: --frames wants a count >= 1\n");
+        return 2;
+      }
+    } else if (arg == "--size" && i + 1 < argc) {
+      std::string_view v = argv[++i];
+      size_t x = v.find('x');
+      if (x == std::string_view::npos ||
+          std::from_chars(v.data(), v.data() + x, options.width).ec != std::errc() ||
+          std::from_chars(v.data() + x + 1, v.data() + v.size(), options.height).ec !=
+              std::errc() ||
+          options.width <= 0 || options.height <= 0) {
+        std::fprintf(stderr, "volscene bench: --size wants WxH\n");
+        return 2;
+      }
+    } else if (arg.starts_with("-")) {
+      std::fprintf(stderr, "volscene bench: unknown option %s\n", argv[i]);
+      return 2;
+    } else {
+      options.worlds.emplace_back(arg);
+    }
+  }
+  if (out.empty() || options.worlds.empty()) {
+    std::fprintf(stderr,
+                 "usage: volscene bench WORLD... --out DIR [--quick] [--size WxH] [--frames N]\n");
+    return 2;
+  }
+  auto rows = runBench(
+      options, [](const std::string& line) { std::fprintf(stderr, "bench: %s\n", line.c_str()); });
+  std::string error = writeBenchResults(rows, out);
+  if (!error.empty()) {
+    std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("wrote %s/results.csv, %s/results.md and one chart per world\n", out.c_str(),
+              out.c_str());
+  return 0;
+}
+
+}  // namespace volscene
