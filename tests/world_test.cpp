@@ -234,5 +234,67 @@ VolumeData {
   EXPECT_EQ(world->volumeReads(), 0u);  // made from the node, no file
 }
 
+// A constant 2-wide volume under a Clip whose box keeps (or cuts) a slab 1 deep: the centre
+// pixel integrates exactly the kept length.
+class ClipModeTest : public WorldTest {
+ protected:
+  std::string clipWorld(const std::string& mode, const std::string& clipTranslation) {
+    writeConstantVolume("constant.nrrd", 255);
+    return writeWorld(R"(#VRML V2.0 utf8
+NavigationInfo { headlight FALSE }
+Viewpoint { position 0 0 6 fieldOfView 0.3 }
+Clip { mode ")" + mode +
+                      R"("
+  clipGeometry DEF Cutter Transform { translation )" +
+                      clipTranslation + R"( children Shape { geometry Box { size 4 4 1 } } }
+  children DEF Part Transform { children Shape {
+    appearance Appearance { texture TransferFunction { key [0 1] color [1 1 1, 1 1 1] opacity [0.5 0.5] unitDistance 1 } }
+    geometry Volume { url "constant.nrrd" valueRange 0 255 } } } })");
+  }
+  static float centre(World& world) {
+    RenderSettings settings;
+    settings.width = settings.height = 9;
+    settings.method = RenderMethod::reference;
+    RenderResult result = world.render(settings);
+    EXPECT_EQ(result.error, "");
+    return result.image.at(4, 4).r;
+  }
+  static float kept(double length) { return static_cast<float>(1.0 - std::pow(0.5, length)); }
+};
+
+TEST_F(ClipModeTest, InsideKeepsTheSlab) {
+  auto world = World::load(clipWorld("inside", "0 0 0"));
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  EXPECT_NEAR(centre(*world), kept(1.0), 1.0 / 255);
+}
+
+TEST_F(ClipModeTest, InsideIsAWindowThatDoesNotCarryTheData) {
+  auto world = World::load(clipWorld("inside", "0 0 1.5"));
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  // The window z 1 .. 2 overlaps the data (z -1 .. 1) nowhere along the centre ray.
+  EXPECT_NEAR(centre(*world), 0.0f, 1.0 / 255);
+}
+
+TEST_F(ClipModeTest, OutsideKeepsTheRest) {
+  auto world = World::load(clipWorld("outside", "0 0 0.75"));
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  // The slab covers z 0.25 .. 1.25, so z -1 .. 0.25 (1.25 long) is kept.
+  EXPECT_NEAR(centre(*world), kept(1.25), 1.0 / 255);
+}
+
+TEST_F(ClipModeTest, AttachCarriesTheKeptPieceWithTheClipGeometry) {
+  auto world = World::load(clipWorld("attach", "0 0 0"));
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  EXPECT_NEAR(centre(*world), kept(1.0), 1.0 / 255);
+  // Moving the cutter 1.5 toward the viewer takes the slab with it, out past the data's
+  // own box (z -1 .. 1): an `inside` window there would hold no data and show nothing.
+  Node* cutter = world->scene().namedNodes.at("Cutter");
+  cutter->set("translation", glm::vec3(0, 0, 1.5f));
+  EXPECT_NEAR(centre(*world), kept(1.0), 1.0 / 255);
+  // Sideways out of the view, the piece leaves the centre ray.
+  cutter->set("translation", glm::vec3(3, 0, 0));
+  EXPECT_NEAR(centre(*world), 0.0f, 1.0 / 255);
+}
+
 }  // namespace
 }  // namespace volscene
