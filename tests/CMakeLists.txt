@@ -8,6 +8,10 @@ target_compile_definitions(volscene_tests PRIVATE
   VOLSCENE_CORPUS_DIR="${VOLSCENE_CORPUS_DIR}"
   VOLSCENE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VOLSCENE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+# The example-world test reads build/worlds with its generated volumes.
+if(TARGET worlds)
+  add_dependencies(volscene_tests worlds)
+endif()
 # Mesa's OSMesa/llvmpipe keep allocations for the process's lifetime.
 gtest_discover_tests(volscene_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
