@@ -155,6 +155,9 @@ void registerVrml97Types(NodeRegistry& r) {
       x3d({"resumeTime", SFTime, exposedField, 0.0}),
       x3d({"elapsedTime", SFTime, eventOut}),
       x3d({"isPaused", SFBool, eventOut}),
+      // X3D 4.0's X3DSoundSourceNode.
+      x3d({"enabled", SFBool, exposedField, true}),
+      x3d({"gain", SFFloat, exposedField, 1.0}),
   }, "Sound", 1});
 
   r.add({"Sound", NodeOrigin::vrml97, R::child, {
@@ -169,6 +172,9 @@ void registerVrml97Types(NodeRegistry& r) {
       {"source", SFNode, exposedField, {}, R::other},
       {"spatialize", SFBool, field, true},
       meta,
+      // X3D 4.0's X3DSoundNode.
+      x3d({"description", SFString, exposedField}),
+      x3d({"enabled", SFBool, exposedField, true}),
   }, "Sound", 1});
 
   // Lights.

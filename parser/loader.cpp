@@ -5,6 +5,7 @@
 
 #include "nodes/proto.h"
 #include "parser/load_context.h"
+#include "parser/tokenizer.h"
 
 namespace volscene {
 namespace {
@@ -162,6 +163,12 @@ Scene* loadFromUrls(LoadContext& context, Scene& owner, const std::vector<std::s
       }
       auto text = readWorldFile(path.string(), context.options, diagnostics, where);
       if (!text) continue;
+      // A url in another format (X3D XML, glTF, VRML 1.0) is a choice among alternatives,
+      // like a missing file: the next url is tried.
+      if (Header header = readHeader(*text); !header.error.empty()) {
+        diagnostics.warning(where, what + ": skipping url " + inQuotes(url) + ": " + header.error);
+        continue;
+      }
       auto loaded = std::make_unique<Scene>();
       context.fileStack.push_back(key);
       parseInto(context, *text, path.string(), *loaded);

@@ -129,18 +129,6 @@ bool isCompatible(FieldAccess body, FieldAccess interface) {
   return body == FieldAccess::exposedField || body == interface;
 }
 
-// The Script fields the standard defines, used when the registry has no Script table.
-std::vector<FieldDecl> scriptBuiltinFields(const NodeRegistry& registry) {
-  if (auto type = registry.find("Script")) return type->fields;
-  return {
-      {"url", MFString, FieldAccess::exposedField, std::vector<std::string>{}},
-      {"directOutput", SFBool, FieldAccess::field, false},
-      {"mustEvaluate", SFBool, FieldAccess::field, false},
-      {"metadata", SFNode, FieldAccess::exposedField, static_cast<Node*>(nullptr),
-       NodeRole::metadata},
-  };
-}
-
 class Parser;
 
 // Deep-copies template nodes (a PROTO body or the defaults of its interface), keeping
@@ -185,6 +173,9 @@ class Parser {
     Scope* parent = nullptr;  // for PROTO lookup only: DEF names do not cross scopes
     std::map<std::string, Node*, std::less<>>* names = nullptr;
     std::map<std::string, Node*, std::less<>> ownNames;
+    // A PROTO interface default may USE the names DEF'd before the PROTO, as Castle Game
+    // Engine reads it; its own DEFs stay its own.
+    const std::map<std::string, Node*, std::less<>>* outerNames = nullptr;
     std::unordered_map<std::string, ProtoDefinition*> protos;
     std::unordered_set<std::string> skippedNames;  // DEFs of skipped unknown nodes
     ProtoDefinition* proto = nullptr;              // the PROTO whose body this is: IS is allowed
@@ -227,6 +218,9 @@ class Parser {
 
   // Statements.
   bool parseStatement(std::vector<Node*>* rootNodes);
+  /// Reads a PROTO, EXTERNPROTO or ROUTE statement that `keyword` starts, where a node
+  /// body or MFNode list holds one; false when `keyword` starts none.
+  bool parseDeclaration(const Token& keyword);
   void parseHeaderStatement(const Token& keyword);
   void parseProto(const Token& keyword);
   void parseExternProto(const Token& keyword);
@@ -427,16 +421,20 @@ ProtoDefinition* Parser::findProto(std::string_view name) const {
 Parser::NodeResult Parser::parseUse(const Token& keyword) {
   Token name;
   if (!expectIdentifier(name, "a node name after USE")) return {nullptr, false};
-  auto it = scope_->names->find(name.text);
-  if (it == scope_->names->end()) {
+  Node* node = nullptr;
+  if (auto it = scope_->names->find(name.text); it != scope_->names->end())
+    node = it->second;
+  else if (scope_->outerNames)
+    if (auto outer = scope_->outerNames->find(name.text); outer != scope_->outerNames->end())
+      node = outer->second;
+  if (!node) {
     if (!scope_->skippedNames.count(std::string(name.text)))
       error(name, "USE of undefined name " + inQuotes(name.text) +
                       " (DEF names do not cross PROTO or field-default scopes)");
     return {nullptr, true};
   }
-  Node* node = it->second;
   if (std::find(open_.begin(), open_.end(), node) != open_.end() &&
-      !(open_.back()->type().origin == NodeOrigin::script)) {
+      !open_.back()->type().userFields) {
     error(keyword,
           "USE " + inQuotes(name.text) + " inside its own DEF would make the scene graph a cycle");
     return {nullptr, true};
@@ -490,18 +488,18 @@ Parser::NodeResult Parser::parseNode(const std::string& where, NodeRole accepts)
       return {nullptr, false};
     }
     type = proto->type;
-  } else if (typeToken.text == "Script") {
-    scriptType = std::make_shared<NodeType>();
-    scriptType->name = "Script";
-    scriptType->origin = NodeOrigin::script;
-    scriptType->roles = NodeRole::child;
-    scriptType->component = "Scripting";
-    scriptType->componentLevel = 1;
-    scriptType->fields = scriptBuiltinFields(context_.registry);
+  } else if (auto known = context_.registry.find(typeToken.text); known && known->userFields) {
+    // Script and the shader nodes declare fields of their own: each node gets its own type.
+    scriptType = std::make_shared<NodeType>(*known);
+    // A VRML97 Script may declare a field of a name X3D gave the type (metadata, say).
+    if (!x3d_) std::erase_if(scriptType->fields, [](const FieldDecl& d) { return d.x3dOnly; });
+    if (known->name == "Script") {
+      scriptType->origin = NodeOrigin::script;
+      context_.diagnostics.warnOnce("Script", at(typeToken), "Script nodes are parsed but not run");
+    }
     type = scriptType;
-    context_.diagnostics.warnOnce("Script", at(typeToken), "Script nodes are parsed but not run");
   } else {
-    type = context_.registry.find(typeToken.text);
+    type = std::move(known);
   }
   if (!type) {
     std::string message = "unknown node type " + inQuotes(typeToken.text) + " skipped";
@@ -562,18 +560,7 @@ void Parser::parseNodeBody(Node* node, const std::shared_ptr<NodeType>& scriptTy
       }
       continue;
     }
-    if (t.text == "PROTO") {
-      parseProto(t);
-      continue;
-    }
-    if (t.text == "EXTERNPROTO") {
-      parseExternProto(t);
-      continue;
-    }
-    if (t.text == "ROUTE") {
-      parseRoute(t);
-      continue;
-    }
+    if (parseDeclaration(t)) continue;
     if (scriptType && isAccessKeyword(t.text)) {
       parseScriptDeclaration(node, scriptType, t);
       continue;
@@ -611,30 +598,38 @@ void Parser::parseNodeBody(Node* node, const std::shared_ptr<NodeType>& scriptTy
 
 void Parser::parseScriptDeclaration(Node* node, const std::shared_ptr<NodeType>& scriptType,
                                     const Token& keyword) {
+  const std::string& owner = scriptType->name;
   FieldAccess access = *fieldAccessFromName(keyword.text);
   if (access == FieldAccess::exposedField && !x3d_)
-    error(keyword, "Script: " + inQuotes(keyword.text) +
-                       " is not allowed in a VRML97 Script (use field, eventIn or eventOut)");
+    error(keyword, owner + ": " + inQuotes(keyword.text) + " is not allowed in a VRML97 " + owner +
+                       " (use field, eventIn or eventOut)");
   Token typeToken;
   Token name;
-  if (!expectIdentifier(typeToken, "Script: a field type") ||
-      !expectIdentifier(name, "Script: a field name"))
+  if (!expectIdentifier(typeToken, owner + ": a field type") ||
+      !expectIdentifier(name, owner + ": a field name"))
     return resync(node->type());
   auto type = fieldTypeFromName(typeToken.text);
   if (!type) {
-    error(typeToken, "Script: unknown field type " + inQuotes(typeToken.text));
+    error(typeToken, owner + ": unknown field type " + inQuotes(typeToken.text));
     return resync(node->type());
   }
   FieldDecl decl{std::string(name.text), *type, access, defaultValueOf(*type)};
   if (int same = scriptType->findExactField(decl.name);
-      same >= 0 && peekIs("IS") && scriptType->fields[static_cast<size_t>(same)].type == *type &&
+      same >= 0 && scriptType->fields[static_cast<size_t>(same)].type == *type &&
       scriptType->fields[static_cast<size_t>(same)].access == access) {
-    // Declaring a field again only to add another IS binds it twice, as X3D browsers allow.
-    tokens_.next();
-    parseIs(node, same, name);
+    // Declaring a field again to add another IS, or to give it a value besides its IS,
+    // means the same field, as X3D browsers read it.
+    if (peekIs("IS")) {
+      tokens_.next();
+      parseIs(node, same, name);
+    } else if (access == FieldAccess::field || access == FieldAccess::exposedField) {
+      if (!parseValue(node->value(static_cast<size_t>(same)), decl.type, NodeRole::none,
+                      owner + "." + decl.name))
+        resync(node->type());
+    }
     return;
   }
-  if (!addDeclaration(*scriptType, decl, name, "Script")) {
+  if (!addDeclaration(*scriptType, decl, name, owner)) {
     if (peekIs("IS")) {
       tokens_.next();
       tokens_.next();
@@ -651,7 +646,7 @@ void Parser::parseScriptDeclaration(Node* node, const std::shared_ptr<NodeType>&
     return;
   }
   if (access == FieldAccess::field || access == FieldAccess::exposedField) {
-    const std::string where = "Script." + decl.name;
+    const std::string where = owner + "." + decl.name;
     if (!parseValue(node->value(static_cast<size_t>(index)), decl.type, NodeRole::none, where))
       resync(node->type());
   }
@@ -715,6 +710,19 @@ void Parser::parseFile() {
   while (!aborted() && !peekKind(TokenKind::end)) parseStatement(&scene_.rootNodes);
   for (auto& [name, def] : top.protos) scene_.namedProtos[name] = def;
   scope_ = nullptr;
+}
+
+bool Parser::parseDeclaration(const Token& keyword) {
+  if (keyword.kind != TokenKind::identifier) return false;
+  if (keyword.text == "PROTO")
+    parseProto(keyword);
+  else if (keyword.text == "EXTERNPROTO")
+    parseExternProto(keyword);
+  else if (keyword.text == "ROUTE")
+    parseRoute(keyword);
+  else
+    return false;
+  return true;
 }
 
 // One statement of a file or PROTO body; nodes go to `rootNodes`.
@@ -887,6 +895,7 @@ bool Parser::parseInterface(ProtoDefinition& def, bool external) {
     if (hasValue) {
       // Each default is a scope of its own for DEF/USE, and a template like the body.
       ScopeGuard guard(*this, nullptr, &def.routes);
+      guard.scope.outerNames = guard.scope.parent->names;
       ++templateDepth_;
       const std::string where = type.name + "." + decl.name;
       if (!parseValue(decl.defaultValue, decl.type, NodeRole::none, where)) resync(type);
@@ -1372,6 +1381,11 @@ bool Parser::parseValue(FieldValue& out, FieldType type, NodeRole accepts,
         if (bracketed && peekKind(TokenKind::end)) {
           error(tokens_.peek(), where + ": expected \"]\", got end of file");
           return false;
+        }
+        // Castle Game Engine and others read declarations among a list's nodes.
+        if (bracketed && (peekIs("PROTO") || peekIs("EXTERNPROTO") || peekIs("ROUTE"))) {
+          parseDeclaration(tokens_.next());
+          continue;
         }
         Node* node = nullptr;
         if (!readNodeValue(node, accepts, where)) {

@@ -1,5 +1,6 @@
 #include "parser/tokenizer.h"
 
+#include <algorithm>
 #include <array>
 #include <optional>
 
@@ -167,22 +168,26 @@ Header readHeader(std::string_view text) {
     return header;
   }
   std::string_view line = text.substr(0, text.find_first_of("\r\n"));
-  auto rest = [&](std::string_view prefix) -> std::optional<std::string_view> {
-    if (!line.starts_with(prefix)) return std::nullopt;
-    return line.substr(prefix.size());
-  };
-  // After "utf8" only blanks or a comment separated by blanks may follow.
-  auto endsCleanly = [](std::string_view tail) {
-    return tail.empty() || tail[0] == ' ' || tail[0] == '\t';
-  };
-  if (auto tail = rest("#VRML V2.0 utf8"); tail && endsCleanly(*tail)) {
+  // The first three blank-separated words; browsers take any run of blanks between them,
+  // and anything after "utf8" is a comment.
+  std::array<std::string_view, 3> words;
+  std::string_view tail = line;
+  for (std::string_view& word : words) {
+    const size_t start = std::min(tail.find_first_not_of(" \t"), tail.size());
+    tail.remove_prefix(start);
+    word = tail.substr(0, tail.find_first_of(" \t"));
+    tail.remove_prefix(word.size());
+  }
+  const bool blankFirst = line.starts_with(' ') || line.starts_with('\t');
+  if (!blankFirst && words[0] == "#VRML" && words[1] == "V2.0" && words[2] == "utf8") {
     header.version = "2.0";
     return header;
   }
   static constexpr std::array<std::string_view, 6> x3dVersions = {"3.0", "3.1", "3.2",
                                                                   "3.3", "4.0", "4.1"};
   for (std::string_view version : x3dVersions) {
-    if (auto tail = rest("#X3D V" + std::string(version) + " utf8"); tail && endsCleanly(*tail)) {
+    if (!blankFirst && words[0] == "#X3D" && words[1].size() == 4 && words[1][0] == 'V' &&
+        words[1].substr(1) == version && words[2] == "utf8") {
       header.x3d = true;
       header.version = std::string(version);
       return header;

@@ -177,6 +177,16 @@ TEST(ParseHeader, EncodingsAndVersions) {
             "c.x3dv:2:20: error: COMPONENT Grouping: level 100 is above the highest, 3");
 }
 
+TEST(ParseHeader, RunsOfBlanksBetweenTheWordsAreRead) {
+  auto r = parseWorld("#VRML    V2.0\tutf8 made by hand\nBox {}\n", "blanks.wrl");
+  EXPECT_TRUE(r.ok()) << r.diagnostics.str();
+  EXPECT_EQ(r.scene->rootNodes.size(), 1u);
+  auto joined = parseWorld("#VRMLV2.0utf8\nBox {}\n", "joined.wrl");
+  EXPECT_FALSE(joined.ok());
+  auto noUtf8 = parseWorld("#X3D V3.0\nBox {}\n", "bare.x3dv");
+  EXPECT_FALSE(noUtf8.ok());
+}
+
 TEST(ParseDefUse, UseSharesTheNode) {
   auto r = parse("DEF B Box { size 1 2 3 }\nShape { geometry USE B }");
   ASSERT_TRUE(r.ok()) << r.diagnostics.str();
@@ -191,6 +201,23 @@ TEST(ParseDefUse, NamesDoNotCrossProtoScopes) {
             "field-default scopes)");
   auto inner = parse("PROTO P [] { DEF G Group {} }\nGroup { children USE G }");
   EXPECT_FALSE(inner.ok());
+}
+
+TEST(ParseDefUse, InterfaceDefaultsMayUseEarlierNamesButNotEachOthers) {
+  auto r = parse(
+      "DEF M Material { diffuseColor 1 1 0 }\n"
+      "PROTO P [ exposedField SFNode m USE M ] { Appearance { material IS m } }\n"
+      "Shape { appearance P {} }");
+  ASSERT_TRUE(r.ok()) << r.diagnostics.str();
+  const Node* appearance = renderedNode(root(r, 1)->get<Node*>("appearance"));
+  ASSERT_NE(appearance, nullptr);
+  const Node* material = appearance->get<Node*>("material");
+  ASSERT_NE(material, nullptr);
+  EXPECT_EQ(material->get<glm::vec3>("diffuseColor"), glm::vec3(1.0f, 1.0f, 0.0f));
+  auto other = parse("PROTO Q [ field SFNode a DEF G Group {} field SFNode b USE G ] { Group {} }");
+  EXPECT_EQ(only(other),
+            "test.wrl:2:60: error: USE of undefined name \"G\" (DEF names do not cross PROTO or "
+            "field-default scopes)");
 }
 
 TEST(ParseDefUse, CycleThroughChildrenIsAnErrorButScriptsMaySelfRefer) {
@@ -326,6 +353,69 @@ TEST(ParseScript, DeclaredInterfaceBecomesItsType) {
   EXPECT_FALSE(exposed.ok());
 }
 
+TEST(ParseScript, ShaderNodesDeclareFieldsAsScriptsDo) {
+  auto r = parseWorld(
+      "#X3D V3.2 utf8\n"
+      "ComposedShader { language \"GLSL\" inputOutput SFFloat scale 2 initializeOnly SFVec3f c 1 2 "
+      "3 }\n"
+      "PackagedShader { inputOnly SFTime t }\n",
+      "s.x3dv");
+  ASSERT_TRUE(r.ok()) << r.diagnostics.str();
+  const Node* shader = root(r);
+  EXPECT_EQ(shader->type().origin, NodeOrigin::x3d);
+  EXPECT_EQ(shader->get<float>("scale"), 2.0f);
+  EXPECT_EQ(shader->get<glm::vec3>("c"), glm::vec3(1.0f, 2.0f, 3.0f));
+  EXPECT_GE(root(r, 1)->type().findExactField("t"), 0);
+  // VRML97 has no exposedField in a declared interface, for shaders as for Scripts.
+  auto vrml = parse("ComposedShader { exposedField SFFloat scale 2 }");
+  EXPECT_EQ(only(vrml),
+            "test.wrl:2:18: error: ComposedShader: \"exposedField\" is not allowed in a VRML97 "
+            "ComposedShader (use field, eventIn or eventOut)");
+}
+
+TEST(ParseScript, Vrml97ScriptMayDeclareANameX3dAdded) {
+  auto r = parse("Script { field SFNode metadata NULL eventIn SFBool set_url }");
+  EXPECT_NE(r.diagnostics.str().find("conflicts with exposedField \"url\""), std::string::npos)
+      << r.diagnostics.str();
+  EXPECT_EQ(r.diagnostics.errorCount(), 1u) << r.diagnostics.str();
+  const NodeType& type = root(r)->type();
+  const int metadata = type.findExactField("metadata");
+  ASSERT_GE(metadata, 0);
+  EXPECT_EQ(type.fields[static_cast<size_t>(metadata)].access, FieldAccess::field);
+}
+
+TEST(ParseScript, RedeclaringAFieldGivesItAValueBesideItsIs) {
+  auto r = parseWorld(
+      "#X3D V3.3 utf8\n"
+      "PROTO P [ inputOutput SFFloat v 5 ] {\n"
+      "  Script { inputOutput SFFloat in IS v inputOutput SFFloat in 1 }\n"
+      "}\n"
+      "P {}\n",
+      "r.x3dv");
+  ASSERT_TRUE(r.ok()) << r.diagnostics.str();
+  const Node* script = renderedNode(root(r));
+  ASSERT_NE(script, nullptr);
+  EXPECT_EQ(script->type().fields.size(),
+            NodeRegistry::builtin().find("Script")->fields.size() + 1);
+  EXPECT_EQ(script->get<float>("in"), 5.0f);  // the instance's value, through IS
+}
+
+TEST(ParseProto, DeclarationsInsideANodeList) {
+  auto r = parseWorld(
+      "#X3D V3.2 utf8\n"
+      "Transform { children [\n"
+      "  PROTO Light [ inputOutput SFBool on TRUE ] { DirectionalLight { on IS on } }\n"
+      "  DEF L Light {}\n"
+      "  DEF T TimeSensor {}\n"
+      "  ROUTE T.isActive TO L.set_on\n"
+      "] }\n",
+      "list.x3dv");
+  ASSERT_TRUE(r.ok()) << r.diagnostics.str();
+  EXPECT_EQ(root(r)->get<std::vector<Node*>>("children").size(), 2u);
+  EXPECT_EQ(r.scene->routes.size(), 1u);
+  EXPECT_EQ(r.scene->namedProtos.count("Light"), 1u);
+}
+
 TEST(ParseLimits, NestingDepth) {
   std::string deep;
   for (int i = 0; i < 100000; ++i) deep += "Group { children ";
@@ -404,20 +494,6 @@ class ParseFiles : public ::testing::Test {
   fs::path dir_;
 };
 
-// The builtin types plus an Inline, which this branch's tables do not have yet.
-const NodeRegistry& registryWithInline() {
-  static const NodeRegistry registry = [] {
-    NodeRegistry r;
-    for (const auto& type : NodeRegistry::builtin().types()) r.add(*type);
-    r.add({"Inline",
-           NodeOrigin::vrml97,
-           NodeRole::child,
-           {{"url", FieldType::MFString, FieldAccess::exposedField}}});
-    return r;
-  }();
-  return registry;
-}
-
 TEST_F(ParseFiles, GzipIsDetectedByContent) {
   std::string path = writeGzip("world.wrl", "#VRML V2.0 utf8\nBox { size 1 1 1 }\n");
   auto r = loadWorld(path);
@@ -458,9 +534,7 @@ TEST_F(ParseFiles, InlinesLoadAndCyclesAreReported) {
   std::string top = write("top.wrl",
                           "#VRML V2.0 utf8\nInline { url \"leaf.wrl\" }\n"
                           "Inline { url \"leaf.wrl\" }\nInline { url \"a.wrl\" }\n");
-  ParseOptions options;
-  options.registry = &registryWithInline();
-  auto r = loadWorld(top, options);
+  auto r = loadWorld(top);
   ASSERT_EQ(r.scene->inlineScenes.size(), 3u);  // leaf twice, and a
   const Scene* leaf = r.scene->inlineScenes.at(root(r));
   EXPECT_EQ(leaf, r.scene->inlineScenes.at(root(r, 1)));  // read once
@@ -475,6 +549,22 @@ TEST_F(ParseFiles, InlinesLoadAndCyclesAreReported) {
   EXPECT_NE(cycle.message.find("top.wrl -> a.wrl -> b.wrl -> a.wrl"), std::string::npos)
       << cycle.message;
   EXPECT_NE(r.diagnostics.str().find("only local files are read"), std::string::npos);
+}
+
+TEST_F(ParseFiles, InlineOfAnotherFormatIsSkippedWithAWarning) {
+  write("model.x3d", "<?xml version=\"1.0\"?>\n<X3D/>\n");
+  write("model.wrl", "#VRML V2.0 utf8\nBox {}\n");
+  std::string top =
+      write("top.wrl", "#VRML V2.0 utf8\nInline { url [\"model.x3d\" \"model.wrl\"] }\n");
+  auto r = loadWorld(top);
+  EXPECT_TRUE(r.ok()) << r.diagnostics.str();
+  ASSERT_EQ(r.scene->inlineScenes.size(), 1u);
+  EXPECT_EQ(r.scene->inlineScenes.begin()->second->rootNodes.size(), 1u);
+  ASSERT_EQ(r.diagnostics.warningCount(), 1u) << r.diagnostics.str();
+  EXPECT_EQ(r.diagnostics.all()[0].location.line, 2u);
+  EXPECT_NE(r.diagnostics.all()[0].message.find("skipping url \"model.x3d\": unsupported encoding"),
+            std::string::npos)
+      << r.diagnostics.str();
 }
 
 TEST_F(ParseFiles, MissingFileIsALocatedError) {
