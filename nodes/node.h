@@ -131,6 +131,9 @@ public:
   /// For a PROTO instance: which fields of its own body copies are IS'd to which of its
   /// fields, so the runtime can forward events both ways.
   std::vector<IsBinding> isBindings;
+  /// Bumped each time the event runtime sets one of this node's fields, so caches keyed by
+  /// node (tessellated meshes) can tell that it changed.
+  uint64_t revision = 0;
 
   /// Replaces the type by one that extends it with fields appended (a Script's declared
   /// interface, read after the node was DEF'd); existing values keep their indices.

@@ -45,8 +45,16 @@ std::optional<RenderMethod> renderMethodFromName(std::string_view name) {
 }
 
 std::unique_ptr<World> World::load(const std::string& path, const ParseOptions& options) {
+  return assemble(loadWorld(path, options));
+}
+
+std::unique_ptr<World> World::parse(std::string_view text, std::string fileName,
+                                    const ParseOptions& options) {
+  return assemble(parseWorld(text, std::move(fileName), options));
+}
+
+std::unique_ptr<World> World::assemble(ParseResult parsed) {
   std::unique_ptr<World> world(new World());
-  ParseResult parsed = loadWorld(path, options);
   world->scene_ = std::move(parsed.scene);
   world->diagnostics_ = std::move(parsed.diagnostics);
   World* self = world.get();
@@ -62,13 +70,40 @@ std::unique_ptr<World> World::load(const std::string& path, const ParseOptions& 
     if (inserted) it->second = loadTexture(file, diagnostics);
     return it->second;
   };
+  world->events_ = std::make_unique<EventRuntime>(*world->scene_, world->diagnostics_, 0.0);
   return world;
 }
 
 World::~World() = default;
 
-RenderList World::renderList(const TraversalOptions& options) {
-  return buildRenderList(*scene_, options, resources_, diagnostics_);
+std::string World::setTime(double t) { return events_->setTime(t); }
+
+std::string World::advanceTime(double seconds) { return events_->setTime(events_->now() + seconds); }
+
+std::string World::sendEvent(std::string_view node, std::string_view field, const FieldValue& value) {
+  return events_->sendEvent(node, field, value);
+}
+
+FieldRead World::readField(std::string_view node, std::string_view field) const {
+  return events_->readField(node, field);
+}
+
+void World::pointer(const PointerInput& input) {
+  if (!haveFrame_) renderList({});
+  events_->pointer(input, lastList_, lastSeen_);
+}
+
+RenderList World::renderList(const TraversalOptions& options, int width, int height) {
+  TraversalOptions frame = options;
+  events_->applyBindings(frame);
+  frame.interacting = frame.interacting || events_->sensorActive();
+  lastSeen_ = {};
+  frame.observations = &lastSeen_;
+  RenderList list = buildRenderList(*scene_, frame, resources_, diagnostics_);
+  events_->observeFrame(list, lastSeen_, width, height);
+  lastList_ = list;
+  haveFrame_ = true;
+  return list;
 }
 
 RenderResult World::render(const RenderSettings& settings) {
@@ -77,7 +112,7 @@ RenderResult World::render(const RenderSettings& settings) {
     result.error = "image size must be positive";
     return result;
   }
-  RenderList list = renderList(settings.traversal);
+  RenderList list = renderList(settings.traversal, settings.width, settings.height);
   if (settings.orbitDegrees != 0.0f) {
     Bounds box = list.bounds();
     list.camera = orbitCamera(list.camera, box.empty() ? glm::vec3(0.0f) : box.centre(),

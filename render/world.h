@@ -9,6 +9,7 @@
 #include "parser/diagnostics.h"
 #include "parser/parser.h"
 #include "render/image.h"
+#include "runtime/events.h"
 #include "runtime/traversal.h"
 #include "runtime/volume_cache.h"
 
@@ -49,6 +50,9 @@ class World {
 public:
   /// Loads the world file at `path`; its parse diagnostics are in diagnostics().
   static std::unique_ptr<World> load(const std::string& path, const ParseOptions& options = {});
+  /// Parses a world held in memory; `fileName` names it and anchors relative urls.
+  static std::unique_ptr<World> parse(std::string_view text, std::string fileName,
+                                      const ParseOptions& options = {});
   ~World();
 
   const Scene& scene() const { return *scene_; }
@@ -57,8 +61,24 @@ public:
   const Diagnostics& diagnostics() const { return diagnostics_; }
   bool ok() const { return !diagnostics_.hasErrors(); }
 
-  /// The render list of one frame.
-  RenderList renderList(const TraversalOptions& options);
+  /// World time in seconds: 0 when loaded.
+  double time() const { return events_->now(); }
+  /// Runs the event cascade at world time `t` (not before time()); empty, or why not.
+  std::string setTime(double t);
+  /// Moves world time on by `seconds` and runs the cascade there.
+  std::string advanceTime(double seconds);
+  /// Sends an event to the node DEF'd as `node` (field "set_x", "x" or an eventIn); the
+  /// value's type must be the field's. Empty on success, else the reason.
+  std::string sendEvent(std::string_view node, std::string_view field, const FieldValue& value);
+  /// Reads a field, exposedField or eventOut (its latest event) of the node DEF'd as `node`.
+  FieldRead readField(std::string_view node, std::string_view field) const;
+  /// The pointing device moved or its button changed, over the last frame built.
+  void pointer(const PointerInput& input);
+  EventRuntime& events() { return *events_; }
+
+  /// The render list of one frame, for an image of width x height pixels (for the
+  /// VisibilitySensor's frustum); the environmental sensors and LODs then send their events.
+  RenderList renderList(const TraversalOptions& options, int width = 1, int height = 1);
   /// Renders one frame with `settings.method`.
   RenderResult render(const RenderSettings& settings);
   /// How many volume files were actually read so far.
@@ -66,11 +86,17 @@ public:
 
 private:
   World() = default;
+  static std::unique_ptr<World> assemble(ParseResult parsed);
 
   std::unique_ptr<Scene> scene_;
   Diagnostics diagnostics_;
   VolumeCache volumes_;
   TraversalResources resources_;
+  std::unique_ptr<EventRuntime> events_;
+  /// The last frame, which pointer input picks against.
+  RenderList lastList_;
+  TraversalObservations lastSeen_;
+  bool haveFrame_ = false;
 };
 
 /// `camera` turned `degrees` about the vertical axis through `centre`.

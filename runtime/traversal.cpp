@@ -17,7 +17,8 @@ namespace {
 // The node types the traversal treats specially, looked up once per type name.
 enum class Kind {
   other, group, transform, billboard, switchNode, lod, inlineNode, shape, directionalLight,
-  pointLight, spotLight, clip, multiVolume, segmentalReplacer, volumeLod,
+  pointLight, spotLight, clip, multiVolume, segmentalReplacer, volumeLod, environmentSensor,
+  pointingSensor,
 };
 
 Kind kindOf(const NodeType& type) {
@@ -32,6 +33,9 @@ Kind kindOf(const NodeType& type) {
       {"PointLight", Kind::pointLight}, {"SpotLight", Kind::spotLight},
       {"Clip", Kind::clip},            {"MultiVolume", Kind::multiVolume},
       {"SegmentalReplacer", Kind::segmentalReplacer}, {"VolumeLOD", Kind::volumeLod},
+      {"ProximitySensor", Kind::environmentSensor}, {"VisibilitySensor", Kind::environmentSensor},
+      {"TouchSensor", Kind::pointingSensor},      {"PlaneSensor", Kind::pointingSensor},
+      {"CylinderSensor", Kind::pointingSensor},   {"SphereSensor", Kind::pointingSensor},
   };
   auto it = kinds.find(type.name);
   return it == kinds.end() ? Kind::other : it->second;
@@ -101,9 +105,9 @@ Camera cameraOf(const Node& viewpoint, const glm::mat4& model) {
 // child of every group (bindables are bound by file order, not by what a Switch shows).
 struct Bindables {
   std::vector<ViewpointInfo> viewpoints;
-  const Node* navigationInfo = nullptr;
-  const Node* background = nullptr;
-  std::pair<const Node*, glm::mat4> fog{nullptr, glm::mat4(1.0f)};
+  std::vector<const Node*> navigationInfos;
+  std::vector<const Node*> backgrounds;
+  std::vector<std::pair<const Node*, glm::mat4>> fogs;
 
   void collect(const Node* node, const glm::mat4& model, int depth) {
     node = renderedNode(node);
@@ -114,9 +118,9 @@ struct Bindables {
                             cameraOf(*node, model)});
       return;
     }
-    if (type == "NavigationInfo" && !navigationInfo) navigationInfo = node;
-    if (type == "Background" && !background) background = node;
-    if (type == "Fog" && !fog.first) fog = {node, model};
+    if (type == "NavigationInfo") navigationInfos.push_back(node);
+    if (type == "Background") backgrounds.push_back(node);
+    if (type == "Fog") fogs.emplace_back(node, model);
     if (!hasRole(node->type().roles, NodeRole::child)) return;
     glm::mat4 inner = kindOf(node->type()) == Kind::transform ? model * transformMatrix(*node) : model;
     for (std::string_view field : {"children", "choice", "level"})
@@ -217,6 +221,7 @@ private:
     std::vector<uint32_t> scopedLights;
     std::vector<uint32_t> clipRegions;
     int32_t sortedGroup = -1;
+    int32_t pointingGroup = -1;
     uint64_t path = 0;
     const Scene* scene = nullptr;
     int depth = 0;
@@ -239,9 +244,14 @@ private:
                              "no Viewpoint named \"" + options_.viewpoint + "\"; using the first");
       if (!bound && !bindables.viewpoints.empty()) bound = &bindables.viewpoints[0];
     }
+    if (options_.boundViewpoint)
+      for (const ViewpointInfo& v : bindables.viewpoints)
+        if (v.node == options_.boundViewpoint) bound = &v;
     if (bound) list_.camera = bound->camera;
     headlight_ = true;
-    if (const Node* nav = bindables.navigationInfo) {
+    const Node* nav = options_.boundNavigationInfo;
+    if (!nav && !bindables.navigationInfos.empty()) nav = bindables.navigationInfos[0];
+    if (nav) {
       headlight_ = fieldOr(*nav, "headlight", true);
       const auto avatar = fieldOr(*nav, "avatarSize", std::vector<float>{0.25f, 1.6f, 0.75f});
       if (!avatar.empty() && avatar[0] > 0.0f) list_.camera.nearDistance = avatar[0] * 0.5f;
@@ -251,13 +261,18 @@ private:
   }
 
   void bindEnvironment(const Bindables& bindables) {
-    if (const Node* bg = bindables.background) {
+    const Node* bg = options_.boundBackground;
+    if (!bg && !bindables.backgrounds.empty()) bg = bindables.backgrounds[0];
+    if (bg) {
       list_.background.skyColor = fieldOr(*bg, "skyColor", list_.background.skyColor);
       list_.background.skyAngle = fieldOr(*bg, "skyAngle", list_.background.skyAngle);
       list_.background.groundColor = fieldOr(*bg, "groundColor", list_.background.groundColor);
       list_.background.groundAngle = fieldOr(*bg, "groundAngle", list_.background.groundAngle);
     }
-    if (const auto& [fog, model] = bindables.fog; fog) {
+    std::pair<const Node*, glm::mat4> bound{nullptr, glm::mat4(1.0f)};
+    for (const auto& entry : bindables.fogs)
+      if (!bound.first || entry.first == options_.boundFog) bound = entry;
+    if (const auto& [fog, model] = bound; fog) {
       list_.fog.color = fieldOr(*fog, "color", list_.fog.color);
       list_.fog.exponential = fieldOr(*fog, "fogType", std::string("LINEAR")) == "EXPONENTIAL";
       list_.fog.visibilityRange = fieldOr(*fog, "visibilityRange", 0.0f) * meanScale(model);
@@ -291,6 +306,19 @@ private:
       if (light && kindOf(light->type()) == Kind::directionalLight &&
           !fieldOr(*light, "global", false) && addLight(*light, state.model, false))
         inner.scopedLights.push_back(static_cast<uint32_t>(list_.lights.size() - 1));
+    }
+    if (TraversalObservations* seen = options_.observations) {
+      // The sensors among these children take over from those of the groups above.
+      std::vector<TraversalObservations::Placed> sensors;
+      for (const Node* child : children) {
+        const Node* sensor = renderedNode(child);
+        if (sensor && kindOf(sensor->type()) == Kind::pointingSensor)
+          sensors.push_back({sensor, state.model});
+      }
+      if (!sensors.empty()) {
+        seen->pointingGroups.push_back(std::move(sensors));
+        inner.pointingGroup = static_cast<int32_t>(seen->pointingGroups.size() - 1);
+      }
     }
     for (size_t i = 0; i < children.size(); ++i) {
       State childState = inner;
@@ -335,6 +363,10 @@ private:
         traverseChildren(nodesOf(*node, "children"), state);
         break;
       case Kind::segmentalReplacer: traverseReplacer(*node, state); break;
+      case Kind::environmentSensor:
+        if (options_.observations) options_.observations->environmentSensors.push_back({node, state.model});
+        break;
+      case Kind::pointingSensor:
       case Kind::other: break;
     }
   }
@@ -373,6 +405,8 @@ private:
     const auto& levels = levelsOf(node);
     if (levels.empty()) return;
     size_t chosen = std::min(static_cast<size_t>(std::max(level, 0)), levels.size() - 1);
+    if (options_.observations)
+      options_.observations->levels.emplace_back(&node, static_cast<int32_t>(chosen));
     traverseChildren({levels[chosen]}, state);
   }
 
@@ -567,14 +601,32 @@ private:
     batch.scopedLights = state.scopedLights;
     batch.clipRegions = state.clipRegions;
     list_.surfaces.push_back(std::move(batch));
+    if (options_.observations) {
+      options_.observations->surfaceGroups.resize(list_.surfaces.size(), -1);
+      options_.observations->surfaceGroups.back() = state.pointingGroup;
+    }
   }
 
+  // A mesh is made again when the geometry node, or a node it holds (Coordinate, Normal,
+  // an IsoSurface's Volume), was changed by an event since it was made.
   std::shared_ptr<const Mesh> meshOf(const Node& geometry, const State& state) {
-    auto cached = resources_.meshes.find(&geometry);
-    if (cached != resources_.meshes.end()) return cached->second;
-    auto mesh = tessellateNode(geometry, *state.scene, diagnostics_);
-    resources_.meshes.emplace(&geometry, mesh);
-    return mesh;
+    const uint64_t revision = deepRevision(geometry, 0);
+    auto& cached = resources_.meshes[&geometry];
+    if (!cached.mesh || cached.revision != revision)
+      cached = {revision, tessellateNode(geometry, *state.scene, diagnostics_)};
+    return cached.mesh;
+  }
+
+  // Revisions only grow, so their sum over a node and the nodes it holds changes
+  // whenever any of them does.
+  static uint64_t deepRevision(const Node& node, int depth) {
+    uint64_t sum = node.revision;
+    if (depth >= 4) return sum;
+    for (size_t i = 0; i < node.valueCount(); ++i) {
+      const Node* const* one = std::get_if<Node*>(&node.value(i));
+      if (const Node* held = one ? renderedNode(*one) : nullptr) sum += deepRevision(*held, depth + 1);
+    }
+    return sum;
   }
 
   void addVolume(const Node& node, const Node* material, const Node* texture, const State& state) {
@@ -647,6 +699,17 @@ std::vector<ViewpointInfo> listViewpoints(const Scene& scene) {
   Bindables bindables;
   for (const Node* node : scene.rootNodes) bindables.collect(node, glm::mat4(1.0f), 0);
   return bindables.viewpoints;
+}
+
+BindableNodes listBindables(const Scene& scene) {
+  Bindables bindables;
+  for (const Node* node : scene.rootNodes) bindables.collect(node, glm::mat4(1.0f), 0);
+  BindableNodes out;
+  for (const ViewpointInfo& v : bindables.viewpoints) out.viewpoints.push_back(v.node);
+  out.navigationInfos = std::move(bindables.navigationInfos);
+  out.backgrounds = std::move(bindables.backgrounds);
+  for (const auto& [fog, model] : bindables.fogs) out.fogs.push_back(fog);
+  return out;
 }
 
 RenderList buildRenderList(const Scene& scene, const TraversalOptions& options,

@@ -21,11 +21,35 @@ struct TraversalResources {
   std::function<std::shared_ptr<const TextureImage>(const std::string& path, Diagnostics&)>
       loadTexture;
 
-  /// Tessellated geometry by node, kept across frames.
-  std::map<const Node*, std::shared_ptr<const Mesh>> meshes;
+  /// Tessellated geometry by node, kept across frames, with the revisions (Node::revision
+  /// summed over the node and the nodes its fields hold) it was made from.
+  struct CachedMesh {
+    uint64_t revision = 0;
+    std::shared_ptr<const Mesh> mesh;
+  };
+  std::map<const Node*, CachedMesh> meshes;
   /// Clip geometry transforms recorded when an `attach` Clip was first seen, by the clip
   /// shape's node path.
   std::map<uint64_t, glm::mat4> attachedAt;
+};
+
+/// What a traversal saw that the event runtime reacts to: where the environmental and
+/// pointing sensors are, and which LOD levels were shown.
+struct TraversalObservations {
+  /// A sensor node as reached in this frame, with its local-to-world transform.
+  struct Placed {
+    const Node* node = nullptr;
+    glm::mat4 model{1.0f};
+  };
+  /// ProximitySensor and VisibilitySensor nodes, once per path that reaches them.
+  std::vector<Placed> environmentSensors;
+  /// LOD and VolumeLOD nodes with the index of the level they showed.
+  std::vector<std::pair<const Node*, int32_t>> levels;
+  /// Pointing sensors that the same geometry enables: the sensors among the children of
+  /// the innermost group above it that has any (VRML97 §4.6.7.5).
+  std::vector<std::vector<Placed>> pointingGroups;
+  /// For each RenderList::surfaces entry: its index into pointingGroups, or -1.
+  std::vector<int32_t> surfaceGroups;
 };
 
 /// Choices that come from the viewer rather than the world.
@@ -36,6 +60,14 @@ struct TraversalOptions {
   /// True while the user navigates or a pointing sensor is active (VolumeLOD's
   /// interactionLevel applies).
   bool interacting = false;
+  /// Bindable nodes bound by events (the event runtime's stack tops); each one set
+  /// replaces the file-order (or `viewpoint`) choice.
+  const Node* boundViewpoint = nullptr;
+  const Node* boundNavigationInfo = nullptr;
+  const Node* boundBackground = nullptr;
+  const Node* boundFog = nullptr;
+  /// When set, receives what the event runtime needs from this frame.
+  TraversalObservations* observations = nullptr;
 };
 
 /// A Viewpoint found in the world, with its world transform.
@@ -48,6 +80,13 @@ struct ViewpointInfo {
 
 /// Every Viewpoint of the world in file order (not those inside Inlines).
 std::vector<ViewpointInfo> listViewpoints(const Scene& scene);
+
+/// The bindable nodes of the world by type, each list in file order (not those inside
+/// Inlines): the first of each is bound at load (VRML97 §4.6.10).
+struct BindableNodes {
+  std::vector<const Node*> viewpoints, navigationInfos, backgrounds, fogs;
+};
+BindableNodes listBindables(const Scene& scene);
 
 /// Traverses the world once into the render list of one frame: the camera from the bound
 /// Viewpoint, lights, background, fog, every visible surface tessellated and every visible

@@ -1,5 +1,5 @@
 // `volscene render WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S]
-//  [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]` (SPEC §7).
+//  [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]` (SPEC §7).
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -37,7 +37,7 @@ std::string framePath(const std::string& pattern, int frame) {
 int usage(const char* message) {
   std::fprintf(stderr,
                "volscene render: %s\nusage: volscene render WORLD -o OUT [--size WxH] "
-               "[--viewpoint NAME|N] [--method M] [--step S] [--frames N [--orbit DEG]] "
+               "[--viewpoint NAME|N] [--method M] [--step S] [--time T] [--frames N [--orbit DEG]] "
                "[--depth OUT.exr] [--threads N]\n",
                message);
   return 2;
@@ -50,6 +50,7 @@ int runRender(int argc, char** argv) {
   RenderSettings settings;
   int frames = 1;
   float orbit = 0.0f;
+  double time = 0.0;
   for (int i = 0; i < argc; ++i) {
     std::string_view arg = argv[i];
     bool hasValue = i + 1 < argc;
@@ -81,7 +82,7 @@ int runRender(int argc, char** argv) {
       if (!parseNumber(value, settings.threads) || settings.threads < 0)
         return usage("--threads wants a count");
     } else if (arg == "--time") {
-      return usage("--time needs the event runtime, which this version does not have yet");
+      if (!parseNumber(value, time) || !(time >= 0.0)) return usage("--time wants seconds >= 0");
     } else if (arg.starts_with("-")) {
       return usage(("unknown option " + std::string(arg)).c_str());
     } else if (worldPath.empty()) {
@@ -105,8 +106,15 @@ int runRender(int argc, char** argv) {
 
   std::vector<double> frameMs;
   DepthImage depth;
+  // Frame k shows world time T + k/30 s.
+  constexpr double frameSeconds = 1.0 / 30.0;
   for (int frame = 0; frame < frames; ++frame) {
     const auto frameStart = frame == 0 ? start : Clock::now();
+    std::string timeError = world->setTime(time + frameSeconds * frame);
+    if (!timeError.empty()) {
+      std::fprintf(stderr, "volscene render: %s\n", timeError.c_str());
+      return 1;
+    }
     settings.orbitDegrees = orbit * static_cast<float>(frame);
     settings.depth = depthPath.empty() ? nullptr : &depth;
     RenderResult result = world->render(settings);
