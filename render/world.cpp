@@ -76,11 +76,16 @@ std::unique_ptr<World> World::assemble(ParseResult parsed) {
 
 World::~World() = default;
 
-std::string World::setTime(double t) { return events_->setTime(t); }
+std::string World::setTime(double t) {
+  return events_->setTime(t);
+}
 
-std::string World::advanceTime(double seconds) { return events_->setTime(events_->now() + seconds); }
+std::string World::advanceTime(double seconds) {
+  return events_->setTime(events_->now() + seconds);
+}
 
-std::string World::sendEvent(std::string_view node, std::string_view field, const FieldValue& value) {
+std::string World::sendEvent(std::string_view node, std::string_view field,
+                             const FieldValue& value) {
   return events_->sendEvent(node, field, value);
 }
 

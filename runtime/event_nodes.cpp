@@ -3,9 +3,8 @@
 // level_changed.
 #include <algorithm>
 #include <cmath>
-#include <limits>
-
 #include <glm/gtc/quaternion.hpp>
+#include <limits>
 
 #include "runtime/events_internal.h"
 #include "runtime/interpolate.h"
@@ -143,7 +142,9 @@ void EventRuntime::Impl::tick(TimeSensor& s) {
   const double pausing = s.paused ? now - s.pausedAt : 0.0;
   double end = stop > s.start ? stop : std::numeric_limits<double>::infinity();
   // Without loop the run ends with the current cycle (loop may have been turned off).
-  if (!loop) end = std::min(end, s.start + s.pausedTotal + pausing + cycle * static_cast<double>(s.cycle + 1));
+  if (!loop)
+    end =
+        std::min(end, s.start + s.pausedTotal + pausing + cycle * static_cast<double>(s.cycle + 1));
   if (now >= end) {
     const double elapsed = (s.paused ? s.pausedAt : end) - s.start - s.pausedTotal;
     s.active = s.paused = false;
@@ -164,7 +165,8 @@ void EventRuntime::Impl::tick(TimeSensor& s) {
   emitRunning(elapsed);
 }
 
-bool EventRuntime::Impl::accepts(Node* node, EventKind kind, int32_t field, const FieldValue& value) {
+bool EventRuntime::Impl::accepts(Node* node, EventKind kind, int32_t field,
+                                 const FieldValue& value) {
   if (kind != EventKind::timeSensor) return true;
   TimeSensor& s = timeSensor(node);
   if (!s.active) return true;
@@ -198,24 +200,38 @@ void EventRuntime::Impl::interpolate(Node* node, EventKind kind, float fraction)
     result->resize(per);
     const size_t first = span->index * per;
     for (size_t i = 0; i < per; ++i)
-      (*result)[i] = span->weight == 0.0f ? values[first + i]
-                                          : blend(values[first + i], values[first + per + i], span->weight);
+      (*result)[i] = span->weight == 0.0f
+                         ? values[first + i]
+                         : blend(values[first + i], values[first + per + i], span->weight);
     emit(node, out, *result, false);
   };
   auto linear = [](const auto& a, const auto& b, float w) { return a + (b - a) * w; };
   switch (kind) {
-    case EventKind::scalarInterpolator: single(listOf<float>(*node, "keyValue"), linear); break;
+    case EventKind::scalarInterpolator:
+      single(listOf<float>(*node, "keyValue"), linear);
+      break;
     case EventKind::positionInterpolator:
     // VRML97 interpolates colours in RGB, as browsers do.
-    case EventKind::colorInterpolator: single(listOf<glm::vec3>(*node, "keyValue"), linear); break;
-    case EventKind::position2DInterpolator: single(listOf<glm::vec2>(*node, "keyValue"), linear); break;
+    case EventKind::colorInterpolator:
+      single(listOf<glm::vec3>(*node, "keyValue"), linear);
+      break;
+    case EventKind::position2DInterpolator:
+      single(listOf<glm::vec2>(*node, "keyValue"), linear);
+      break;
     case EventKind::orientationInterpolator:
       single(listOf<Rotation>(*node, "keyValue"), slerpRotation);
       break;
-    case EventKind::coordinateInterpolator: several(listOf<glm::vec3>(*node, "keyValue"), linear); break;
-    case EventKind::coordinate2DInterpolator: several(listOf<glm::vec2>(*node, "keyValue"), linear); break;
-    case EventKind::normalInterpolator: several(listOf<glm::vec3>(*node, "keyValue"), slerpDirection); break;
-    default: break;
+    case EventKind::coordinateInterpolator:
+      several(listOf<glm::vec3>(*node, "keyValue"), linear);
+      break;
+    case EventKind::coordinate2DInterpolator:
+      several(listOf<glm::vec2>(*node, "keyValue"), linear);
+      break;
+    case EventKind::normalInterpolator:
+      several(listOf<glm::vec3>(*node, "keyValue"), slerpDirection);
+      break;
+    default:
+      break;
   }
 }
 
@@ -266,8 +282,9 @@ void EventRuntime::Impl::react(Node* node, EventKind kind, int32_t field, const 
     case EventKind::booleanSequencer:
     case EventKind::integerSequencer: {
       const auto& key = listOf<float>(*node, "key");
-      const size_t count = kind == EventKind::booleanSequencer ? listOf<bool>(*node, "keyValue").size()
-                                                               : listOf<int32_t>(*node, "keyValue").size();
+      const size_t count = kind == EventKind::booleanSequencer
+                               ? listOf<bool>(*node, "keyValue").size()
+                               : listOf<int32_t>(*node, "keyValue").size();
       const size_t n = std::min(key.size(), count);
       if (n == 0) return;
       const int64_t current = sequencerAt.try_emplace(node, -1).first->second;
@@ -312,14 +329,17 @@ void EventRuntime::Impl::react(Node* node, EventKind kind, int32_t field, const 
       if (flag && named(*node, field, "set_bind"))
         bind(node, static_cast<size_t>(kind) - static_cast<size_t>(EventKind::viewpoint), *flag);
       return;
-    default: break;
+    default:
+      break;
   }
   // Grouping nodes' addChildren/removeChildren edit `children` (VRML97 §6.52).
   const auto* nodes = std::get_if<std::vector<Node*>>(&value);
   const bool add = nodes && named(*node, field, "addChildren");
   if (!nodes || !(add || named(*node, field, "removeChildren"))) return;
   const int32_t children = fieldIndex(*node, "children");
-  auto* list = children < 0 ? nullptr : std::get_if<std::vector<Node*>>(&node->value(static_cast<size_t>(children)));
+  auto* list = children < 0
+                   ? nullptr
+                   : std::get_if<std::vector<Node*>>(&node->value(static_cast<size_t>(children)));
   if (!list) return;
   for (Node* child : *nodes) {
     auto at = std::find(list->begin(), list->end(), child);
@@ -360,30 +380,35 @@ void EventRuntime::Impl::bind(Node* node, size_t stack, bool on) {
 // ---------------------------------------------------------------------------------------
 // Environmental sensors and LOD levels
 
-void EventRuntime::Impl::observeEnvironment(const RenderList& list, const TraversalObservations& seen,
-                                            int width, int height) {
+void EventRuntime::Impl::observeEnvironment(const RenderList& list,
+                                            const TraversalObservations& seen, int width,
+                                            int height) {
   const Camera& camera = list.camera;
-  const glm::mat4 viewProjection = camera.projectionMatrix(std::max(width, 1), std::max(height, 1)) *
-                                   camera.viewMatrix();
+  const glm::mat4 viewProjection =
+      camera.projectionMatrix(std::max(width, 1), std::max(height, 1)) * camera.viewMatrix();
   // A node used in several places counts as inside (visible) if any of its uses is.
   std::unordered_map<const Node*, const TraversalObservations::Placed*> firstInside;
   std::vector<const Node*> order;
   for (const auto& placed : seen.environmentSensors) {
     const Node& n = *placed.node;
     if (!firstInside.try_emplace(placed.node, nullptr).second && firstInside[placed.node]) continue;
-    if (std::find(order.begin(), order.end(), placed.node) == order.end()) order.push_back(placed.node);
+    if (std::find(order.begin(), order.end(), placed.node) == order.end())
+      order.push_back(placed.node);
     const glm::vec3 centre = valueOr(n, "center", glm::vec3(0.0f));
     const glm::vec3 half = valueOr(n, "size", glm::vec3(0.0f)) * 0.5f;
-    if (!valueOr(n, "enabled", true) || !(half.x > 0.0f && half.y > 0.0f && half.z > 0.0f)) continue;
+    if (!valueOr(n, "enabled", true) || !(half.x > 0.0f && half.y > 0.0f && half.z > 0.0f))
+      continue;
     bool inside = false;
     if (kindOf(n) == EventKind::proximitySensor) {
-      const glm::vec3 local = glm::vec3(glm::inverse(placed.model) * glm::vec4(camera.position, 1.0f));
+      const glm::vec3 local =
+          glm::vec3(glm::inverse(placed.model) * glm::vec4(camera.position, 1.0f));
       inside = glm::all(glm::lessThanEqual(glm::abs(local - centre), half));
     } else {
       // Visible unless all eight corners lie beyond one plane of the frustum.
       std::array<int, 6> outside{};
       for (int c = 0; c < 8; ++c) {
-        glm::vec3 corner = centre + half * glm::vec3(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
+        glm::vec3 corner =
+            centre + half * glm::vec3(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
         glm::vec4 clip = viewProjection * placed.model * glm::vec4(corner, 1.0f);
         for (int axis = 0; axis < 3; ++axis) {
           outside[static_cast<size_t>(2 * axis)] += clip[axis] < -clip.w;
@@ -410,8 +435,10 @@ void EventRuntime::Impl::observeEnvironment(const RenderList& list, const Traver
     state.inside = inside != nullptr;
     if (!inside || kindOf(*node) != EventKind::proximitySensor) continue;
     // The viewer in the sensor's frame, sent when it moves or turns there.
-    const glm::vec3 position = glm::vec3(glm::inverse(inside->model) * glm::vec4(camera.position, 1.0f));
-    const glm::quat orientation = glm::normalize(glm::conjugate(rotationOf(inside->model)) * camera.orientation);
+    const glm::vec3 position =
+        glm::vec3(glm::inverse(inside->model) * glm::vec4(camera.position, 1.0f));
+    const glm::quat orientation =
+        glm::normalize(glm::conjugate(rotationOf(inside->model)) * camera.orientation);
     if (entering || position != state.position) emitNamed(node, "position_changed", position);
     if (entering || orientation != state.orientation)
       emitNamed(node, "orientation_changed", toRotation(orientation));

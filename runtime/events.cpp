@@ -14,7 +14,9 @@ bool emitsOutput(FieldAccess access) {
   return access == FieldAccess::eventOut || access == FieldAccess::exposedField;
 }
 
-std::string quoted(std::string_view text) { return "\"" + std::string(text) + "\""; }
+std::string quoted(std::string_view text) {
+  return "\"" + std::string(text) + "\"";
+}
 
 std::string describe(const Node& node) {
   return node.type().name + (node.name().empty() ? "" : " " + quoted(node.name()));
@@ -79,12 +81,15 @@ void EventRuntime::Impl::collect(Scene& from, std::vector<const Scene*>& scenesS
 void EventRuntime::Impl::collectNode(Node* node, int depth) {
   if (!node || depth > 1024 || !visited.emplace(node, true).second) return;
   switch (kindOf(*node)) {
-    case EventKind::timeSensor: timeSensor(node); break;
+    case EventKind::timeSensor:
+      timeSensor(node);
+      break;
     case EventKind::script:
       diagnostics.warnOnce("script-not-run", node->location(),
                            "Script nodes are not run: their events go nowhere");
       break;
-    default: break;
+    default:
+      break;
   }
   for (const IsBinding& b : node->isBindings) {
     const FieldAccess outer = node->type().fields[static_cast<size_t>(b.protoField)].access;
@@ -95,7 +100,8 @@ void EventRuntime::Impl::collectNode(Node* node, int depth) {
   for (Node* body : node->protoBody) collectNode(body, depth + 1);
   for (size_t i = 0; i < node->valueCount(); ++i) {
     const FieldValue& v = node->value(i);
-    if (Node* const* one = std::get_if<Node*>(&v)) collectNode(*one, depth + 1);
+    if (Node* const* one = std::get_if<Node*>(&v))
+      collectNode(*one, depth + 1);
     else if (const auto* many = std::get_if<std::vector<Node*>>(&v))
       for (Node* child : *many) collectNode(child, depth + 1);
   }
@@ -104,7 +110,8 @@ void EventRuntime::Impl::collectNode(Node* node, int depth) {
 // Routes grouped by their eventOut, so an event finds its routes with one lookup.
 void EventRuntime::Impl::buildRoutes() {
   std::stable_sort(routes.begin(), routes.end(), [](const Route& a, const Route& b) {
-    return a.fromNode != b.fromNode ? std::less<>()(a.fromNode, b.fromNode) : a.fromField < b.fromField;
+    return a.fromNode != b.fromNode ? std::less<>()(a.fromNode, b.fromNode)
+                                    : a.fromField < b.fromField;
   });
   targets.reserve(routes.size());
   for (const Route& r : routes) {
@@ -221,12 +228,15 @@ EventRuntime::EventRuntime(Scene& scene, Diagnostics& diagnostics, double time)
 
 EventRuntime::~EventRuntime() = default;
 
-double EventRuntime::now() const { return impl_->now; }
+double EventRuntime::now() const {
+  return impl_->now;
+}
 
 std::string EventRuntime::setTime(double time) {
   Impl& s = *impl_;
   if (!(time >= s.now))
-    return "world time cannot go back from " + std::to_string(s.now) + " to " + std::to_string(time);
+    return "world time cannot go back from " + std::to_string(s.now) + " to " +
+           std::to_string(time);
   s.now = time;
   s.beginCascade();
   // Sensors added to the list while ticking (none today) are ticked next time.
@@ -248,7 +258,8 @@ std::string EventRuntime::sendEvent(Node& node, std::string_view field, const Fi
   const int32_t index = node.type().findField(field);
   if (index < 0) return describe(node) + " has no field " + quoted(field);
   const FieldDecl& decl = node.type().fields[static_cast<size_t>(index)];
-  if (!acceptsInput(decl.access) || (field.ends_with("_changed") && decl.access == FieldAccess::exposedField))
+  if (!acceptsInput(decl.access) ||
+      (field.ends_with("_changed") && decl.access == FieldAccess::exposedField))
     return describe(node) + ": " + quoted(field) + " is " +
            (decl.access == FieldAccess::field ? "a field" : "an eventOut") +
            ", not an eventIn: it cannot receive events";
@@ -293,14 +304,16 @@ void EventRuntime::applyBindings(TraversalOptions& options) const {
 }
 
 const Node* EventRuntime::bound(std::string_view bindableType) const {
-  constexpr std::string_view names[bindableKinds] = {"Viewpoint", "NavigationInfo", "Background", "Fog"};
+  constexpr std::string_view names[bindableKinds] = {"Viewpoint", "NavigationInfo", "Background",
+                                                     "Fog"};
   for (size_t k = 0; k < bindableKinds; ++k)
-    if (names[k] == bindableType) return impl_->stacks[k].empty() ? nullptr : impl_->stacks[k].back();
+    if (names[k] == bindableType)
+      return impl_->stacks[k].empty() ? nullptr : impl_->stacks[k].back();
   return nullptr;
 }
 
-void EventRuntime::observeFrame(const RenderList& list, const TraversalObservations& seen, int width,
-                                int height) {
+void EventRuntime::observeFrame(const RenderList& list, const TraversalObservations& seen,
+                                int width, int height) {
   Impl& s = *impl_;
   s.beginCascade();
   s.observeEnvironment(list, seen, width, height);
@@ -313,8 +326,12 @@ void EventRuntime::pointer(const PointerInput& input, const RenderList& list,
   impl_->pointer(input, list, seen);
 }
 
-bool EventRuntime::sensorActive() const { return !impl_->grabs.empty(); }
+bool EventRuntime::sensorActive() const {
+  return !impl_->grabs.empty();
+}
 
-uint64_t EventRuntime::eventCount() const { return impl_->delivered; }
+uint64_t EventRuntime::eventCount() const {
+  return impl_->delivered;
+}
 
 }  // namespace volscene

@@ -39,7 +39,7 @@ struct FieldRead {
 /// Each timestamp's events form one cascade in which every ROUTE carries at most one
 /// event, so loops of routes end.
 class EventRuntime {
-public:
+ public:
   /// Binds the first Viewpoint, NavigationInfo, Background and Fog in file order and
   /// evaluates the TimeSensors at `time`: the world's initialization. Warns once per
   /// world that Script nodes are not run.
@@ -73,10 +73,12 @@ public:
   /// Reacts to what one frame's traversal saw: ProximitySensor enter/exit, position and
   /// orientation; VisibilitySensor against the camera's frustum for a width x height
   /// image; LOD and VolumeLOD level_changed when the shown level changes.
-  void observeFrame(const RenderList& list, const TraversalObservations& seen, int width, int height);
+  void observeFrame(const RenderList& list, const TraversalObservations& seen, int width,
+                    int height);
   /// Drives the pointing sensors (TouchSensor, PlaneSensor, CylinderSensor, SphereSensor)
   /// from the pointer, picking the surfaces of the frame `list` that `seen` describes.
-  void pointer(const PointerInput& input, const RenderList& list, const TraversalObservations& seen);
+  void pointer(const PointerInput& input, const RenderList& list,
+               const TraversalObservations& seen);
   /// True while a pointing sensor is dragged (VolumeLOD's interactionLevel applies).
   bool sensorActive() const;
 
@@ -85,7 +87,7 @@ public:
 
   struct Impl;
 
-private:
+ private:
   std::unique_ptr<Impl> impl_;
 };
 

@@ -15,12 +15,34 @@ namespace volscene {
 
 /// What a node does when events reach it, decided once per node type.
 enum class EventKind : uint8_t {
-  other, timeSensor, scalarInterpolator, positionInterpolator, position2DInterpolator,
-  colorInterpolator, orientationInterpolator, coordinateInterpolator,
-  coordinate2DInterpolator, normalInterpolator, booleanSequencer, integerSequencer,
-  booleanToggle, booleanTrigger, booleanFilter, integerTrigger, timeTrigger, viewpoint,
-  navigationInfo, background, fog, proximitySensor, visibilitySensor, touchSensor,
-  planeSensor, cylinderSensor, sphereSensor, script,
+  other,
+  timeSensor,
+  scalarInterpolator,
+  positionInterpolator,
+  position2DInterpolator,
+  colorInterpolator,
+  orientationInterpolator,
+  coordinateInterpolator,
+  coordinate2DInterpolator,
+  normalInterpolator,
+  booleanSequencer,
+  integerSequencer,
+  booleanToggle,
+  booleanTrigger,
+  booleanFilter,
+  integerTrigger,
+  timeTrigger,
+  viewpoint,
+  navigationInfo,
+  background,
+  fog,
+  proximitySensor,
+  visibilitySensor,
+  touchSensor,
+  planeSensor,
+  cylinderSensor,
+  sphereSensor,
+  script,
 };
 
 /// The four bindable stacks, in EventKind order from viewpoint.
@@ -117,7 +139,8 @@ struct EventRuntime::Impl {
   void observeLevels(const TraversalObservations& seen);
 
   // pointing.cpp
-  void pointer(const PointerInput& input, const RenderList& list, const TraversalObservations& seen);
+  void pointer(const PointerInput& input, const RenderList& list,
+               const TraversalObservations& seen);
   void drag(Grab& grab, glm::vec3 origin, glm::vec3 direction);
   void release(Grab& grab, bool stillOver);
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/quaternion.hpp>
 
 namespace volscene {
@@ -14,7 +13,8 @@ std::optional<KeySpan> findKeySpan(const std::vector<float>& key, size_t count, 
   if (!(fraction > key.front())) return KeySpan{0, 0.0f};
   if (fraction >= key[count - 1]) return KeySpan{count - 1, 0.0f};
   // key[i] <= fraction < key[i + 1], so the span has positive width.
-  const size_t next = static_cast<size_t>(std::upper_bound(key.begin(), end, fraction) - key.begin());
+  const size_t next =
+      static_cast<size_t>(std::upper_bound(key.begin(), end, fraction) - key.begin());
   const size_t i = next - 1;
   return KeySpan{i, (fraction - key[i]) / (key[next] - key[i])};
 }
@@ -22,7 +22,8 @@ std::optional<KeySpan> findKeySpan(const std::vector<float>& key, size_t count, 
 size_t sequencerIndex(const std::vector<float>& key, size_t count, float fraction) {
   count = std::min(count, key.size());
   auto end = key.begin() + static_cast<std::ptrdiff_t>(count);
-  const size_t next = static_cast<size_t>(std::upper_bound(key.begin(), end, fraction) - key.begin());
+  const size_t next =
+      static_cast<size_t>(std::upper_bound(key.begin(), end, fraction) - key.begin());
   return next == 0 ? 0 : next - 1;
 }
 
@@ -65,7 +66,8 @@ glm::vec3 slerpDirection(glm::vec3 a, glm::vec3 b, float weight) {
     const float length = glm::length(mixed);
     return length > 0.0f ? mixed / length : a;
   }
-  return glm::normalize((std::sin((1.0f - weight) * angle) * a + std::sin(weight * angle) * b) / sine);
+  return glm::normalize((std::sin((1.0f - weight) * angle) * a + std::sin(weight * angle) * b) /
+                        sine);
 }
 
 }  // namespace volscene

@@ -5,10 +5,9 @@
 // answers without a world.
 
 #include <cstddef>
+#include <glm/glm.hpp>
 #include <optional>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "nodes/field.h"
 

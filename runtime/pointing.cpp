@@ -3,10 +3,9 @@
 // the drag and the release.
 #include <algorithm>
 #include <cmath>
-#include <optional>
-
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtx/quaternion.hpp>
+#include <optional>
 
 #include "runtime/events_internal.h"
 
@@ -52,7 +51,8 @@ std::optional<Hit> pick(const RenderList& list, glm::vec3 origin, glm::vec3 dire
 
 glm::quat toQuat(const Rotation& r) {
   const float length = glm::length(r.axis);
-  return length > 0.0f ? glm::angleAxis(r.angle, r.axis / length) : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
+  return length > 0.0f ? glm::angleAxis(r.angle, r.axis / length)
+                       : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
 }
 
 Rotation toRotation(const glm::quat& q) {
@@ -87,7 +87,9 @@ glm::vec3 onCylinder(glm::vec3 o, glm::vec3 d, float radius) {
 }
 
 // The angle of a point about the y axis, 0 along +z, as a rotation about +y turns +z.
-float angleAboutY(glm::vec3 p) { return std::atan2(p.x, p.z); }
+float angleAboutY(glm::vec3 p) {
+  return std::atan2(p.x, p.z);
+}
 
 template <class T>
 T valueOr(const Node& node, std::string_view name, T fallback) {
@@ -101,11 +103,13 @@ void EventRuntime::Impl::pointer(const PointerInput& input, const RenderList& li
                                  const TraversalObservations& seen) {
   beginCascade();
   const std::optional<Hit> hit = pick(list, input.origin, input.direction);
-  const int32_t group = hit && hit->surface < seen.surfaceGroups.size() ? seen.surfaceGroups[hit->surface] : -1;
+  const int32_t group =
+      hit && hit->surface < seen.surfaceGroups.size() ? seen.surfaceGroups[hit->surface] : -1;
   static const std::vector<TraversalObservations::Placed> none;
   const auto& sensors = group >= 0 ? seen.pointingGroups[static_cast<size_t>(group)] : none;
   auto isOverNow = [&](const Node* node) {
-    return std::any_of(sensors.begin(), sensors.end(), [&](const auto& p) { return p.node == node; });
+    return std::any_of(sensors.begin(), sensors.end(),
+                       [&](const auto& p) { return p.node == node; });
   };
 
   // isOver, and the TouchSensor's hit while the pointer is over its geometry.
@@ -174,7 +178,8 @@ void EventRuntime::Impl::drag(Grab& grab, glm::vec3 origin, glm::vec3 direction)
       const glm::vec2 hi = valueOr(*node, "maxPosition", glm::vec2(-1.0f));
       // A limit applies on an axis whose minimum is not above its maximum.
       for (int axis = 0; axis < 2; ++axis)
-        if (lo[axis] <= hi[axis]) translation[axis] = std::clamp(translation[axis], lo[axis], hi[axis]);
+        if (lo[axis] <= hi[axis])
+          translation[axis] = std::clamp(translation[axis], lo[axis], hi[axis]);
       emitNamed(node, "trackPoint_changed", p);
       emitNamed(node, "translation_changed", translation);
       grab.last = translation;
@@ -218,7 +223,8 @@ void EventRuntime::Impl::drag(Grab& grab, glm::vec3 origin, glm::vec3 direction)
       grab.last = rotation;
       break;
     }
-    default: return;
+    default:
+      return;
   }
   grab.moved = true;
 }

@@ -364,7 +364,8 @@ private:
         break;
       case Kind::segmentalReplacer: traverseReplacer(*node, state); break;
       case Kind::environmentSensor:
-        if (options_.observations) options_.observations->environmentSensors.push_back({node, state.model});
+        if (options_.observations)
+          options_.observations->environmentSensors.push_back({node, state.model});
         break;
       case Kind::pointingSensor:
       case Kind::other: break;
@@ -624,7 +625,8 @@ private:
     if (depth >= 4) return sum;
     for (size_t i = 0; i < node.valueCount(); ++i) {
       const Node* const* one = std::get_if<Node*>(&node.value(i));
-      if (const Node* held = one ? renderedNode(*one) : nullptr) sum += deepRevision(*held, depth + 1);
+      if (const Node* held = one ? renderedNode(*one) : nullptr)
+        sum += deepRevision(*held, depth + 1);
     }
     return sum;
   }
