@@ -3,6 +3,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "render/cpu/reference.h"
+#include "render/cpu/shearwarp.h"
 
 namespace volscene {
 namespace {
@@ -92,6 +93,13 @@ RenderResult World::render(const RenderSettings& settings) {
       options.step = settings.step;
       options.depth = settings.depth;
       result.image = renderReference(list, settings.width, settings.height, options);
+      return result;
+    }
+    case RenderMethod::shearwarp: {
+      ShearWarpOptions options;
+      options.threads = settings.threads;
+      options.depth = settings.depth;
+      result.image = renderShearWarp(list, settings.width, settings.height, options, &shearWarp_);
       return result;
     }
     default:

@@ -8,6 +8,7 @@
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
 #include "parser/parser.h"
+#include "render/cpu/shearwarp.h"
 #include "render/image.h"
 #include "runtime/traversal.h"
 #include "runtime/volume_cache.h"
@@ -46,7 +47,7 @@ struct RenderResult {
 /// A world loaded for rendering: its scene, the caches that live across frames (volumes
 /// read once, meshes tessellated once), and the renderers.
 class World {
-public:
+ public:
   /// Loads the world file at `path`; its parse diagnostics are in diagnostics().
   static std::unique_ptr<World> load(const std::string& path, const ParseOptions& options = {});
   ~World();
@@ -64,13 +65,15 @@ public:
   /// How many volume files were actually read so far.
   size_t volumeReads() const { return volumes_.readCount(); }
 
-private:
+ private:
   World() = default;
 
   std::unique_ptr<Scene> scene_;
   Diagnostics diagnostics_;
   VolumeCache volumes_;
   TraversalResources resources_;
+  /// Classified volumes of the `shearwarp` method, kept from frame to frame.
+  ShearWarpCache shearWarp_;
 };
 
 /// `camera` turned `degrees` about the vertical axis through `centre`.

@@ -60,16 +60,9 @@ struct VolumeSpan {
   int layer = 0;
 };
 
-struct Fragment {
-  double t = 0.0;
-  glm::dvec3 color{0.0};
-  double alpha = 0.0;
-  uint64_t order = 0;  ///< ties at equal t: batch and triangle, slices after surfaces
-};
-
 struct Scratch {
   std::vector<BvhHit> hits;
-  std::vector<Fragment> fragments;
+  std::vector<SurfaceFragment> fragments;
   std::vector<VolumeSpan> spans;
   std::vector<double> bounds;
   std::vector<VolumeSpan*> active;
@@ -300,7 +293,7 @@ glm::dvec4 classify(const Frame& frame, const PreparedVolume& v, const glm::dvec
 }
 
 /// Colour and opacity of a surface hit, by the VRML97 lit and unlit colour tables.
-Fragment shadeSurface(const Frame& frame, const Ray& ray, const BvhHit& hit) {
+SurfaceFragment shadeSurface(const Frame& frame, const Ray& ray, const BvhHit& hit) {
   const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
   const PreparedBatch& prepared = frame.batches[tri.batch];
   const SurfaceBatch& batch = *prepared.batch;
@@ -389,7 +382,7 @@ VolumeSpan spanFor(const Frame& frame, const PreparedVolume& v, const Ray& ray) 
 
 /// Adds the `slice k` rectangles the ray crosses before tEnd as fragments.
 void addSliceFragments(const Frame& frame, const Ray& ray, double tNear, double tEnd,
-                       std::vector<Fragment>& fragments) {
+                       std::vector<SurfaceFragment>& fragments) {
   for (size_t s = 0; s < frame.slices.size(); ++s) {
     const PreparedVolume& v = frame.slices[s];
     int axis = std::clamp(v.instance->sliceAxis, 0, 2);
@@ -482,30 +475,22 @@ void integrateInterval(const Frame& frame, double ta, double tb, Scratch& scratc
     }
 }
 
-glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth) {
-  double ndcX = 2.0 * (x + 0.5) / frame.width - 1.0;
-  double ndcY = 1.0 - 2.0 * (y + 0.5) / frame.height;
-  auto unproject = [&](double z) {
-    glm::dvec4 p = frame.clipToWorld * glm::dvec4(ndcX, ndcY, z, 1.0);
-    return glm::dvec3(p) / p.w;
-  };
-  glm::dvec3 nearPoint = unproject(-1.0), farPoint = unproject(1.0);
-  Ray ray{frame.eye, glm::normalize(farPoint - nearPoint)};
-  // The ray runs between the near and far planes, as the GL methods clip it.
-  double tNear = glm::length(nearPoint - frame.eye), tFar = glm::length(farPoint - frame.eye);
-
-  scratch.hits.clear();
-  frame.bvh.intersectAll(ray, tNear, tFar, scratch.hits);
-  std::sort(scratch.hits.begin(), scratch.hits.end(), [&](const BvhHit& a, const BvhHit& b) {
+/// The surface and `slice k` fragments on the ray in (tNear, tFar), in compositing order, up
+/// to the first opaque one, whose t goes to tEnd (else tFar). True when one is opaque.
+bool collectFragments(const Frame& frame, const Ray& ray, double tNear, double tFar,
+                      std::vector<BvhHit>& hits, std::vector<SurfaceFragment>& fragments,
+                      double& tEnd) {
+  hits.clear();
+  frame.bvh.intersectAll(ray, tNear, tFar, hits);
+  std::sort(hits.begin(), hits.end(), [&](const BvhHit& a, const BvhHit& b) {
     if (a.t != b.t) return a.t < b.t;
     const BvhTriangle &ta = frame.bvh.triangle(a.triangle), &tb = frame.bvh.triangle(b.triangle);
     return std::pair(ta.batch, ta.index) < std::pair(tb.batch, tb.index);
   });
-  auto& fragments = scratch.fragments;
   fragments.clear();
-  double tEnd = tFar;
+  tEnd = tFar;
   bool opaque = false;
-  for (const BvhHit& hit : scratch.hits) {
+  for (const BvhHit& hit : hits) {
     const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
     const PreparedBatch& prepared = frame.batches[tri.batch];
     glm::dvec3 geometric = glm::cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
@@ -521,9 +506,28 @@ glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float
     }
   }
   addSliceFragments(frame, ray, tNear, tEnd, fragments);
-  std::sort(fragments.begin(), fragments.end(), [](const Fragment& a, const Fragment& b) {
-    return a.t != b.t ? a.t < b.t : a.order < b.order;
-  });
+  std::sort(fragments.begin(), fragments.end(),
+            [](const SurfaceFragment& a, const SurfaceFragment& b) {
+              return a.t != b.t ? a.t < b.t : a.order < b.order;
+            });
+  return opaque;
+}
+
+glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth) {
+  double ndcX = 2.0 * (x + 0.5) / frame.width - 1.0;
+  double ndcY = 1.0 - 2.0 * (y + 0.5) / frame.height;
+  auto unproject = [&](double z) {
+    glm::dvec4 p = frame.clipToWorld * glm::dvec4(ndcX, ndcY, z, 1.0);
+    return glm::dvec3(p) / p.w;
+  };
+  glm::dvec3 nearPoint = unproject(-1.0), farPoint = unproject(1.0);
+  Ray ray{frame.eye, glm::normalize(farPoint - nearPoint)};
+  // The ray runs between the near and far planes, as the GL methods clip it.
+  double tNear = glm::length(nearPoint - frame.eye), tFar = glm::length(farPoint - frame.eye);
+
+  auto& fragments = scratch.fragments;
+  double tEnd = tFar;
+  bool opaque = collectFragments(frame, ray, tNear, tFar, scratch.hits, fragments, tEnd);
 
   auto& bounds = scratch.bounds;
   bounds.assign({tNear, tEnd});
@@ -540,7 +544,7 @@ glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float
       if (r < frame.clips.size()) frame.clips[r].crossings(line, span.t0, span.t1, bounds);
     scratch.spans.push_back(span);
   }
-  for (const Fragment& f : fragments) bounds.push_back(f.t);
+  for (const SurfaceFragment& f : fragments) bounds.push_back(f.t);
   std::sort(bounds.begin(), bounds.end());
   bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
 
@@ -598,6 +602,25 @@ RgbaImage renderReference(const RenderList& list, int width, int height,
   work();
   for (std::thread& t : pool) t.join();
   return image;
+}
+
+struct SurfaceTracer::Impl {
+  Frame frame;
+};
+
+SurfaceTracer::SurfaceTracer(const RenderList& list)
+    : impl_(std::make_unique<Impl>(Impl{prepareFrame(list, 1, 1, {})})) {}
+
+SurfaceTracer::~SurfaceTracer() = default;
+
+bool SurfaceTracer::empty() const {
+  return impl_->frame.bvh.size() == 0 && impl_->frame.slices.empty();
+}
+
+bool SurfaceTracer::trace(const Ray& ray, double tNear, double tFar, std::vector<BvhHit>& hits,
+                          std::vector<SurfaceFragment>& fragments) const {
+  double tEnd = tFar;
+  return collectFragments(impl_->frame, ray, tNear, tFar, hits, fragments, tEnd);
 }
 
 }  // namespace volscene

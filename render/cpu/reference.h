@@ -4,6 +4,10 @@
 // exact ray–triangle hits, trilinear interpolation, post-classification and a step of 1/8
 // of the smallest voxel spacing. Every other method is measured against it.
 
+#include <memory>
+#include <vector>
+
+#include "render/cpu/bvh.h"
 #include "render/image.h"
 #include "runtime/render_list.h"
 
@@ -24,5 +28,36 @@ struct ReferenceOptions {
 /// (the background is opaque). Empty when a side is not positive.
 RgbaImage renderReference(const RenderList& list, int width, int height,
                           const ReferenceOptions& options = {});
+
+/// A surface or `slice k` fragment on a ray: shaded, fogged and kept by its clip regions.
+struct SurfaceFragment {
+  double t = 0.0;
+  glm::dvec3 color{0.0};
+  double alpha = 0.0;
+  uint64_t order = 0;  ///< ties at equal t: batch and triangle, slices after surfaces
+};
+
+/// The surfaces and `slice k` rectangles of a render list prepared as the reference prepares
+/// them, for CPU methods that composite volumes their own way (shear-warp). Read-only after
+/// construction, so many threads may trace at once; `list` must outlive it.
+class SurfaceTracer {
+ public:
+  explicit SurfaceTracer(const RenderList& list);
+  ~SurfaceTracer();
+  SurfaceTracer(const SurfaceTracer&) = delete;
+  SurfaceTracer& operator=(const SurfaceTracer&) = delete;
+
+  /// True when there is no surface and no slice to hit.
+  bool empty() const;
+  /// The fragments on `ray` (unit direction) with tNear < t < tFar, in compositing order, up
+  /// to and including the first opaque one. `hits` is scratch space. True when the last
+  /// fragment is opaque.
+  bool trace(const Ray& ray, double tNear, double tFar, std::vector<BvhHit>& hits,
+             std::vector<SurfaceFragment>& fragments) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace volscene
