@@ -327,6 +327,37 @@ TEST(ShearWarpVolumes, SideBySideVolumesAreExactOverlappingOnesMeasured) {
   EXPECT_LT(error, 0.3f);                // … but both volumes are there
 }
 
+TEST(ShearWarpPerSample, LitVolumeFogAndClipFollowTheReference) {
+  VolumeInstance v = generated(GeneratedVolume::blobs, 48);
+  v.material = SurfaceMaterial{};
+  v.material->specularColor = glm::vec3(0.5f);
+  v.material->shininess = 0.3f;
+  RenderList lit = scene(v, orbiting(35.0f));
+  Light headlight;
+  headlight.headlight = true;
+  lit.lights.push_back(headlight);
+  EXPECT_GT(accuracy(lit, "lit blobs 48^3, headlight, 35 deg"), 42.0);
+
+  RenderList fogged = scene(generated(GeneratedVolume::blobs, 48), orbiting(35.0f));
+  fogged.fog.visibilityRange = 8.0f;
+  fogged.fog.color = glm::vec3(0.2f, 0.3f, 0.6f);
+  EXPECT_GT(accuracy(fogged, "fogged blobs 48^3, 35 deg"), 50.0);
+
+  RenderList clipped = scene(generated(GeneratedVolume::blobs, 48), orbiting(35.0f));
+  ClipRegion region;
+  ClipShape shape;
+  shape.size = glm::vec3(1.2f);  // a box of side 1.2 about the origin
+  region.shapes.push_back(shape);
+  clipped.clipRegions.push_back(region);
+  clipped.volumes[0].clipRegions = {0};
+  double db = accuracy(clipped, "blobs 48^3 clipped to a box, 35 deg");
+  EXPECT_GT(db, 38.0);
+  // The clip removes something: the unclipped image is another one.
+  RgbaImage kept = shearWarp(clipped);
+  clipped.volumes[0].clipRegions.clear();
+  EXPECT_LT(psnr(kept, shearWarp(clipped)), 30.0);
+}
+
 TEST(ShearWarpRobustness, ViewerInsideAndDegenerateInputGiveFiniteImages) {
   VolumeInstance v = generated(GeneratedVolume::blobs, 32);
   expectFinite(shearWarp(scene(v, orbiting(30.0f, 0.3f)), 32));   // inside the box
