@@ -3,6 +3,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "render/cpu/reference.h"
+#include "render/cpu/shearwarp.h"
 
 namespace volscene {
 namespace {

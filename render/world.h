@@ -9,6 +9,7 @@
 #include "parser/diagnostics.h"
 #include "parser/parser.h"
 #include "render/gl/gl_renderer.h"
+#include "render/cpu/shearwarp.h"
 #include "render/image.h"
 #include "runtime/events.h"
 #include "runtime/traversal.h"
@@ -103,6 +104,8 @@ class World {
   RenderList lastList_;
   TraversalObservations lastSeen_;
   bool haveFrame_ = false;
+  /// Classified volumes of the `shearwarp` method, kept from frame to frame.
+  ShearWarpCache shearWarp_;
 };
 
 /// `camera` turned `degrees` about the vertical axis through `centre`.
