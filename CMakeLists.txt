@@ -79,6 +79,10 @@ if(VOLSCENE_TOOL_SOURCES)
   target_link_libraries(volscene_cli PRIVATE volscene volscene_warnings)
 endif()
 
+# The embedding example: a program that uses only the public header volscene.h.
+add_executable(volscene_embed_example tools/example/embed_example.cpp)
+target_link_libraries(volscene_embed_example PRIVATE volscene volscene_warnings)
+
 # The example worlds are copied into the build folder beside the volumes generated for them
 # (example data is made, not shipped): build/worlds/NAME.wrl reads build/worlds/data/*.nrrd.
 if(TARGET volscene_cli)

@@ -15,3 +15,11 @@ endif()
 # Mesa's OSMesa/llvmpipe keep allocations for the process's lifetime.
 gtest_discover_tests(volscene_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
+# The embedding example moves the attached clip box of clip-modes.wrl and renders three frames.
+add_test(NAME EmbedExample.MovesTheClipBoxAndRendersThreeFrames
+  COMMAND volscene_embed_example ${PROJECT_BINARY_DIR}/worlds/clip-modes.wrl Cutter
+          ${CMAKE_CURRENT_BINARY_DIR}/embed-frame-)
+set_tests_properties(EmbedExample.MovesTheClipBoxAndRendersThreeFrames PROPERTIES
+  PASS_REGULAR_EXPRESSION "frame 2: .*clip at x 0.30.*\\(changed\\)"
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
