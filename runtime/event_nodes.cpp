@@ -383,6 +383,7 @@ void EventRuntime::Impl::bind(Node* node, size_t stack, bool on) {
 void EventRuntime::Impl::observeEnvironment(const RenderList& list,
                                             const TraversalObservations& seen, int width,
                                             int height) {
+  if (seen.environmentSensors.empty()) return;
   const Camera& camera = list.camera;
   const glm::mat4 viewProjection =
       camera.projectionMatrix(std::max(width, 1), std::max(height, 1)) * camera.viewMatrix();

@@ -85,9 +85,8 @@ class EventRuntime {
   /// Events delivered to nodes since construction.
   uint64_t eventCount() const;
 
-  struct Impl;
-
  private:
+  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

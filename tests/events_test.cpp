@@ -173,14 +173,12 @@ ROUTE O.result TO Out2.set_translation)"));
   EXPECT_EQ(read<glm::vec3>(*world, "M", "where"), glm::vec3(5, 0, 0));
   send(*world, "O", "go", 0.25f);
   EXPECT_EQ(read<glm::vec3>(*world, "Out2", "translation"), glm::vec3(2.5f, 0, 0));
-  // Into an exposedField: the body's Transform is what renders.
+  // Into an exposedField: the body's Transform, which renders, moves.
   send(*world, "M", "set_where", glm::vec3(0, 7, 0));
-  RenderList list = world->renderList({});
-  (void)list;
-  const Node* body = renderedNode(world->scene().namedNodes.at("M"));
-  const Node* transform = std::get<std::vector<Node*>>(
-      body->value(static_cast<size_t>(body->type().findExactField("children"))))[0];
+  const Node* group = renderedNode(world->scene().namedNodes.at("M"));
+  const Node* transform = group->get<std::vector<Node*>>("children").at(0);
   EXPECT_EQ(transform->get<glm::vec3>("translation"), glm::vec3(0, 7, 0));
+  EXPECT_EQ(read<glm::vec3>(*world, "M", "where"), glm::vec3(0, 7, 0));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -451,6 +449,7 @@ Transform { translation 0 5 0 children DEF High Viewpoint { position 0 0 0 } })"
   EXPECT_FALSE(read<bool>(*world, "Near", "isBound"));
   EXPECT_TRUE(read<bool>(*world, "Far", "isBound"));
   EXPECT_EQ(read<double>(*world, "Far", "bindTime"), 1.0);
+  EXPECT_EQ(world->events().bound("Viewpoint"), world->scene().namedNodes.at("Far"));
   send(*world, "High", "set_bind", true);
   EXPECT_EQ(world->renderList({}).camera.position, glm::vec3(0, 5, 0));
   // Unbinding the top binds the one beneath it again.
