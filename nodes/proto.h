@@ -22,6 +22,10 @@ struct ProtoDefinition {
   std::vector<IsBinding> bindings;
   /// ROUTEs inside the body, between template nodes.
   std::vector<Route> routes;
+  /// PROTO and EXTERNPROTO declarations inside the body, in order (owned by the Scene).
+  std::vector<const ProtoDefinition*> declarations;
+  /// X3D IMPORT statements inside the body.
+  std::vector<ImportStatement> imports;
 
   /// EXTERNPROTO only: the urls as written, and the definition they resolved to (null when
   /// unresolved: instances then render nothing).

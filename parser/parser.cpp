@@ -229,6 +229,11 @@ class Parser {
   void parseImport(const Token& keyword);
   void parseExport(const Token& keyword);
   bool addDeclaration(NodeType& type, FieldDecl decl, const Token& at, const std::string& owner);
+  /// Makes a PROTO or EXTERNPROTO visible in the current scope.
+  void declare(ProtoDefinition* def) {
+    scope_->protos[def->type->name] = def;
+    if (scope_->proto) scope_->proto->declarations.push_back(def);
+  }
 
   // Nodes.
   struct NodeResult {
@@ -926,7 +931,7 @@ void Parser::parseProto(const Token& keyword) {
     return;
   }
   // Visible in its own body so that self-instantiation is reported, not unknown.
-  scope_->protos[def->type->name] = def;
+  declare(def);
   {
     ScopeGuard guard(*this, def, &def->routes);
     ++templateDepth_;
@@ -958,7 +963,7 @@ void Parser::parseExternProto(const Token& keyword) {
   const std::string where = "EXTERNPROTO " + def->type->name;
   if (!parseValue(urls, MFString, NodeRole::none, where)) return;
   def->urls = std::get<std::vector<std::string>>(urls);
-  scope_->protos[def->type->name] = def;
+  declare(def);
   // Unresolved instances render nothing, so they may stand anywhere.
   def->type->roles = static_cast<NodeRole>(0xFFFFu);
   if (options_.loadUrls && !def->urls.empty()) {
@@ -1057,8 +1062,9 @@ void Parser::parseImport(const Token& keyword) {
     tokens_.next();
     if (!expectIdentifier(local, "IMPORT: a local name after AS")) return;
   }
-  scene_.imports.push_back({std::string(inlineName.text), std::string(exported.text),
-                            std::string(local.text), at(keyword)});
+  (scope_->proto ? scope_->proto->imports : scene_.imports)
+      .push_back({std::string(inlineName.text), std::string(exported.text), std::string(local.text),
+                  at(keyword)});
   auto it = scope_->names->find(inlineName.text);
   if (it == scope_->names->end() && scope_->skippedNames.count(std::string(inlineName.text))) {
     scope_->skippedNames.insert(std::string(local.text));

@@ -1,24 +1,36 @@
-// `volscene check WORLD…`: parse and validate worlds, print their diagnostics and sizes.
+// `volscene check [--print] WORLD…`: parse and validate worlds, print their diagnostics and
+// sizes; with --print, the normalised world instead of the sizes.
 #include <cstdio>
+#include <cstring>
 
 #include "parser/parser.h"
+#include "parser/writer.h"
 #include "tools/commands.h"
 
 namespace volscene {
 
-/// Runs `volscene check FILE…`; returns 1 if any file has errors, 2 on bad usage.
+/// Runs `volscene check [--print] FILE…`; returns 1 if any file has errors, 2 on bad usage.
 int runCheck(int argc, char** argv) {
+  const bool print = argc > 0 && std::strcmp(argv[0], "--print") == 0;
+  if (print) {
+    --argc;
+    ++argv;
+  }
   if (argc < 1) {
-    std::fprintf(stderr, "usage: volscene check WORLD...\n");
+    std::fprintf(stderr, "usage: volscene check [--print] WORLD...\n");
     return 2;
   }
   int status = 0;
   for (int i = 0; i < argc; ++i) {
     ParseResult result = loadWorld(argv[i]);
-    std::fputs(result.diagnostics.str().c_str(), stdout);
-    std::printf("%s: %zu nodes, %zu routes, %zu errors, %zu warnings\n", argv[i],
-                result.scene->nodeCount(), result.scene->routes.size(),
-                result.diagnostics.errorCount(), result.diagnostics.warningCount());
+    // Diagnostics go to stderr with --print, so that stdout holds only the world.
+    std::fputs(result.diagnostics.str().c_str(), print ? stderr : stdout);
+    if (print)
+      std::fputs(writeWorld(*result.scene).c_str(), stdout);
+    else
+      std::printf("%s: %zu nodes, %zu routes, %zu errors, %zu warnings\n", argv[i],
+                  result.scene->nodeCount(), result.scene->routes.size(),
+                  result.diagnostics.errorCount(), result.diagnostics.warningCount());
     if (!result.ok()) status = 1;
   }
   return status;

@@ -13,7 +13,7 @@ struct Command {
 };
 
 constexpr Command commands[] = {
-    {"check", volscene::runCheck, "WORLD...            parse and validate; exit 1 on errors"},
+    {"check", volscene::runCheck, "[--print] WORLD... parse and validate; exit 1 on errors"},
     {"render", volscene::runRender,
      "WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S] [--frames N "
      "[--orbit DEG]] [--depth OUT.exr] [--threads N]"},

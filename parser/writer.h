@@ -1,0 +1,18 @@
+#pragma once
+
+#include <string>
+
+#include "nodes/scene.h"
+
+namespace volscene {
+
+/// Prints a scene in the encoding its header names: VRML97 (`#VRML V2.0 utf8`) or the X3D
+/// classic encoding (`#X3D V3.x utf8` with PROFILE, COMPONENT, UNIT, META, IMPORT and
+/// EXPORT). PROTO and EXTERNPROTO declarations are written with their bodies; instances
+/// with their field values (not their expanded bodies); a node referenced more than once
+/// is DEF'd once and USEd after; only values that differ from the default are written, and
+/// numbers in their shortest form that reads back to the same bits, so parsing the text
+/// gives the same graph.
+std::string writeWorld(const Scene& scene);
+
+}  // namespace volscene
