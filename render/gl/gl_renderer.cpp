@@ -24,6 +24,8 @@ constexpr int brickSize = 8;
 // Cache entries unused for this many frames are released.
 constexpr uint64_t cacheLifetime = 120;
 constexpr uint32_t noNode = 0xffffffffu;
+// Opacity is clamped below 1 before σ = −ln(1 − α), as the reference clamps it.
+constexpr double maxOpacity = 1.0 - 1.0 / 1048576.0;
 
 // std430 mirrors of the shader's buffers (gl_shaders.cpp).
 struct LightGpu {
@@ -112,7 +114,7 @@ struct GlRenderer::Impl {
   uint64_t frame = 0;
 
   GLuint surfaceProgram = 0, captureProgram = 0;
-  std::map<int, GLuint> raycastPrograms;
+  std::map<int, GLuint> raycastPrograms;  // by RaycastVariant::key()
   GLuint emptyVao = 0;
   // Frame targets: opaque colour and distance with depth, per-pixel list heads, output.
   GLuint opaqueFbo = 0, outputFbo = 0;
@@ -490,11 +492,15 @@ struct GlRenderer::Impl {
     bool rangeChanged = e.voxels != volume.data->voxels.get() || e.normalise != normalise;
     std::vector<float> opacity(transferSize);
     if (transferChanged || rangeChanged || e.occupancyTexture == 0) {
+      // Colour and extinction per unitDistance, so that no sample takes a logarithm.
       std::vector<glm::vec4> table(transferSize);
       for (int i = 0; i < transferSize; ++i) {
-        table[static_cast<size_t>(i)] =
+        glm::vec4 c =
             volume.transfer.evaluate(static_cast<float>(i) / static_cast<float>(transferSize - 1));
-        opacity[static_cast<size_t>(i)] = table[static_cast<size_t>(i)].a;
+        opacity[static_cast<size_t>(i)] = c.a;
+        double alpha = std::clamp(static_cast<double>(c.a), 0.0, maxOpacity);
+        table[static_cast<size_t>(i)] =
+            glm::vec4(glm::vec3(c), static_cast<float>(-std::log1p(-alpha)));
       }
       if (transferChanged) {
         if (e.transferTexture == 0) {
@@ -577,12 +583,12 @@ struct GlRenderer::Impl {
       }
   }
 
-  GLuint raycastProgram(int volumeCount, Diagnostics& diagnostics) {
-    auto it = raycastPrograms.find(volumeCount);
+  GLuint raycastProgram(const gl::RaycastVariant& variant, Diagnostics& diagnostics) {
+    auto it = raycastPrograms.find(variant.key());
     if (it != raycastPrograms.end()) return it->second;
-    GLuint p = compile(gl::fullscreenVertexShader(), gl::raycastFragmentShader(volumeCount),
+    GLuint p = compile(gl::fullscreenVertexShader(), gl::raycastFragmentShader(variant),
                        "ray casting", diagnostics);
-    raycastPrograms.emplace(volumeCount, p);
+    raycastPrograms.emplace(variant.key(), p);
     return p;
   }
 
@@ -781,14 +787,21 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     g.classify = glm::vec4(texelToValue, extinction, v.material ? 1.0f : 0.0f);
     if (v.material) {
       g.specular = glm::vec4(v.material->specularColor, v.material->shininess);
-      g.material = glm::vec4(v.material->ambientIntensity, 0.0f, 0.0f, 0.0f);
+      g.material = glm::vec4(v.material->ambientIntensity, v.material->emissiveColor);
     }
     g.lists = makeLists(v.scopedLights, v.clipRegions);
     volumeData.push_back(g);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
   }
   int volumeCount = static_cast<int>(volumeData.size());
-  GLuint raycast = raycastProgram(volumeCount, diagnostics);
+  gl::RaycastVariant variant;
+  variant.volumeCount = volumeCount;
+  variant.fragments = !translucent.empty();
+  for (const VolumeGpu& g : volumeData) {
+    variant.clipped = variant.clipped || g.lists.w > 0;
+    variant.lit = variant.lit || g.classify.w > 0.0f;
+  }
+  GLuint raycast = raycastProgram(variant, diagnostics);
   if (raycast == 0) return;
 
   upload(lightBuffer, lightData);
@@ -820,12 +833,11 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   gl.DepthMask(GL_FALSE);
   gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   gl.BindImageTexture(0, heads, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  stats.fragments = 0;
+  for (int attempt = 0; attempt < 2 && !translucent.empty(); ++attempt) {
     const GLuint zero = 0;
     gl.ClearTexImage(heads, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &noNode);
     gl.ClearNamedBufferData(counterBuffer, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-    stats.fragments = 0;
-    if (translucent.empty()) break;
     gl.ProgramUniform1ui(captureProgram, loc(captureProgram, "nodeCapacity"),
                          static_cast<GLuint>(nodeCapacity));
     drawSurfaces(list, translucent, captureProgram, viewProjection, diagnostics);

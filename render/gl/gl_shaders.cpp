@@ -189,7 +189,8 @@ constexpr const char* raycastSource = R"glsl(
 #define MAX_FRAGMENTS 32
 #define MAX_LIST_LENGTH 1024
 #define TRANSFER_SIZE 4096.0
-#define EARLY_TERMINATION 0.001
+// Below this transmittance whatever lies behind changes no 8-bit value by half a step.
+#define EARLY_TERMINATION (0.5 / 255.0)
 
 struct VolumeData {
   mat4 worldToIndex;
@@ -197,16 +198,19 @@ struct VolumeData {
   vec4 dims;       // xyz voxels, w brick size
   vec4 classify;   // x, y: texel -> normalised value; z extinction scale; w lit
   vec4 specular;   // rgb, w shininess
-  vec4 material;   // x ambientIntensity
+  vec4 material;   // x ambientIntensity, yzw emissiveColor
   ivec4 lists;     // light offset, count, clip offset, count
 };
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
+#if FRAGMENTS
 layout(binding = 0, r32ui) uniform readonly uimage2D headImage;
 layout(std430, binding = 4) readonly buffer NodeBuffer { uvec4 nodes[]; };
+#endif
 layout(binding = 0) uniform sampler2D opaqueColor;
 layout(binding = 1) uniform sampler2D opaqueDistance;
 #if VOLUME_COUNT > 0
 layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
+// Per entry: classified colour and extinction per unitDistance, -ln(1 - opacity).
 layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
 layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
 #endif
@@ -242,10 +246,10 @@ vec3 gradientColor(float angle, int count, float angles[8], vec3 colors[8]) {
 
 // VRML97 Background: sky angles from the zenith, ground angles from the nadir.
 vec3 background(vec3 dir) {
-  if (groundCount > 0) {
+  if (groundCount > 1) {
     float fromNadir = acos(clamp(-dir.y, -1.0, 1.0));
-    float groundEnd = groundCount > 1 ? groundAngle[groundCount - 2] : 0.0;
-    if (fromNadir <= groundEnd) return gradientColor(fromNadir, groundCount, groundAngle, groundColor);
+    if (fromNadir <= groundAngle[groundCount - 2])
+      return gradientColor(fromNadir, groundCount, groundAngle, groundColor);
   }
   return gradientColor(acos(clamp(dir.y, -1.0, 1.0)), skyCount, skyAngle, skyColor);
 }
@@ -254,21 +258,36 @@ vec3 radiance = vec3(0.0);
 float transmittance = 1.0;
 
 #if VOLUME_COUNT > 0
+// Per volume along this pixel's ray, t in world units from the eye: the index point
+// and texture coordinate at t = 0 and their change per unit t, and the box's [enter, exit].
 vec3 rayOrigin[VOLUME_COUNT];
 vec3 rayStep[VOLUME_COUNT];
+vec3 rayInverse[VOLUME_COUNT];
+vec3 coordOrigin[VOLUME_COUNT];
+vec3 coordStep[VOLUME_COUNT];
+vec4 classify[VOLUME_COUNT];
+ivec3 lastBrick[VOLUME_COUNT];
 float volumeEnter[VOLUME_COUNT];
 float volumeExit[VOLUME_COUNT];
+bool insideBox[VOLUME_COUNT];
 float raysEnter = 1e30;
 float raysExit = -1e30;
 
 void setupVolumes(vec3 dir, float tNear, float tFar) {
   for (int v = 0; v < VOLUME_COUNT; ++v) {
+    vec3 dims = volumes[v].dims.xyz;
     rayOrigin[v] = (volumes[v].worldToIndex * vec4(cameraPosition, 1.0)).xyz;
     rayStep[v] = (volumes[v].worldToIndex * vec4(dir, 0.0)).xyz;
-    vec3 inv = 1.0 / rayStep[v];
-    vec3 t0 = (vec3(-0.5) - rayOrigin[v]) * inv;
-    vec3 t1 = (volumes[v].dims.xyz - 0.5 - rayOrigin[v]) * inv;
+    // An axis the ray runs parallel to is never crossed.
+    rayInverse[v] = mix(1.0 / rayStep[v], vec3(1e30), equal(rayStep[v], vec3(0.0)));
+    coordOrigin[v] = (rayOrigin[v] + 0.5) / dims;
+    coordStep[v] = rayStep[v] / dims;
+    classify[v] = volumes[v].classify;
+    lastBrick[v] = textureSize(occupancy[v], 0) - 1;
+    vec3 t0 = (vec3(-0.5) - rayOrigin[v]) * rayInverse[v];
+    vec3 t1 = (dims - 0.5 - rayOrigin[v]) * rayInverse[v];
     vec3 lo = min(t0, t1), hi = max(t0, t1);
+    // A ray parallel to a slab gets both bounds at -1e30 or both at +1e30 outside it.
     volumeEnter[v] = max(max(max(lo.x, lo.y), lo.z), tNear);
     volumeExit[v] = min(min(min(hi.x, hi.y), hi.z), tFar);
     if (volumeExit[v] > volumeEnter[v]) {
@@ -278,57 +297,70 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
   }
 }
 
-float texelValue(int v, vec3 coord) { return texture(voxels[v], coord).r; }
-
-// How far the ray may advance from t without meeting a sample that could be non-empty;
-// 0 when the sample at t itself may contribute.
-float emptyDistance(float t) {
-  float skip = 1e30;
+// Whether a sample at t may be non-empty in some volume (its brick, widened by the
+// neighbours trilinear filtering reads, can reach an entry with opacity), which volumes
+// t lies in, and for how far along the ray both answers hold.
+bool occupiedAt(float t, out float holds) {
+  bool occupied = false;
+  holds = 1e30;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
+    insideBox[v] = t >= volumeEnter[v] && t < volumeExit[v];
     if (t < volumeEnter[v]) {
-      skip = min(skip, volumeEnter[v] - t);
-    } else if (t < volumeExit[v]) {
+      holds = min(holds, volumeEnter[v] - t);
+    } else if (insideBox[v]) {
       vec3 index = rayOrigin[v] + t * rayStep[v];
       float brick = volumes[v].dims.w;
       vec3 cell = floor((index + 0.5) / brick);
-      vec3 bound = mix(cell * brick - 0.5, (cell + 1.0) * brick - 0.5, greaterThan(rayStep[v], vec3(0.0)));
-      vec3 exits = (bound - index) / rayStep[v];
-      exits = mix(exits, vec3(1e30), equal(rayStep[v], vec3(0.0)));
-      bool occupied = texelFetch(occupancy[v], ivec3(cell), 0).r > 0.0;
-      skip = occupied ? 0.0 : min(skip, max(min(min(exits.x, exits.y), exits.z), 0.0));
+      vec3 bound = (cell + step(0.0, rayStep[v])) * brick - 0.5;
+      vec3 exits = (bound - index) * rayInverse[v];
+      holds = min(holds, max(min(min(min(exits.x, exits.y), exits.z), volumeExit[v] - t), 0.0));
+      ivec3 b = clamp(ivec3(cell), ivec3(0), lastBrick[v]);
+      occupied = occupied || texelFetch(occupancy[v], b, 0).r > 0.0;
     }
   }
-  return skip;
+  return occupied;
 }
 
+float texelValue(int v, vec3 coord) { return texture(voxels[v], coord).r; }
+
+// Emission-absorption over (a, b): equal steps no longer than stepLength, one sample at
+// each step's centre, whole empty bricks jumped.
 void integrate(float a, float b, vec3 dir) {
   a = max(a, raysEnter);
   b = min(b, raysExit);
   int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
   float delta = (b - a) / float(n);
+  float known = -1e30;  // the brick answer holds for samples before this t
+  bool occupied = false;
   int k = 0;
   while (k < n && transmittance >= EARLY_TERMINATION) {
     float t = a + (float(k) + 0.5) * delta;
-    float empty = emptyDistance(t);
-    if (empty > 0.0) {
-      k += max(int(min(floor(empty / delta), float(n))), 1);
-    } else {
-    vec3 world = cameraPosition + t * dir;
+    if (t >= known) {
+      float holds;
+      occupied = occupiedAt(t, holds);
+      known = t + holds;
+      if (!occupied) {
+        k = max(k + 1, int(min(ceil((known - a) / delta - 0.5), float(n))));
+        continue;
+      }
+    }
     float sigma = 0.0;
     vec3 emission = vec3(0.0);
     for (int v = 0; v < VOLUME_COUNT; ++v) {
-      if (t >= volumeEnter[v] && t <= volumeExit[v] &&
-          clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) {
-      vec3 index = rayOrigin[v] + t * rayStep[v];
-      vec3 dims = volumes[v].dims.xyz;
-      vec3 coord = (index + 0.5) / dims;
-      vec4 cls = volumes[v].classify;
+      if (!insideBox[v]) continue;
+#if CLIPPED
+      if (!clipKeeps(cameraPosition + t * dir, volumes[v].lists.z, volumes[v].lists.w)) continue;
+#endif
+      vec3 coord = coordOrigin[v] + t * coordStep[v];
+      vec4 cls = classify[v];
       float value = clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
-      vec4 c = texture(transfer[v], (value * (TRANSFER_SIZE - 1.0) + 0.5) / TRANSFER_SIZE);
-      float s = -log(1.0 - min(c.a, 0.999999)) * cls.z;
+      vec4 c = texture(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) +
+                                        0.5 / TRANSFER_SIZE);
+      float s = c.a * cls.z;
       vec3 color = c.rgb;
+#if LIT
       if (cls.w > 0.0 && s > 0.0) {
-        vec3 h = 1.0 / dims;
+        vec3 h = 1.0 / volumes[v].dims.xyz;
         vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
                       texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
                       texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
@@ -336,13 +368,16 @@ void integrate(float a, float b, vec3 dir) {
         if (dot(gw, gw) > 1e-12) {
           vec3 nrm = normalize(gw);
           if (dot(nrm, -dir) < 0.0) nrm = -nrm;
-          color = vrmlLighting(world, nrm, -dir, color, volumes[v].specular.rgb, volumes[v].specular.w,
-                               volumes[v].material.x, vec3(0.0), volumes[v].lists.x, volumes[v].lists.y);
+          vec3 world = cameraPosition + t * dir;
+          color = vrmlLighting(world, nrm, normalize(cameraPosition - world), color,
+                               volumes[v].specular.rgb, volumes[v].specular.w,
+                               volumes[v].material.x, volumes[v].material.yzw,
+                               volumes[v].lists.x, volumes[v].lists.y);
         }
       }
+#endif
       sigma += s;
       emission += s * color;
-      }
     }
     if (sigma > 0.0) {
       float stepTransmittance = exp(-sigma * delta);
@@ -350,7 +385,6 @@ void integrate(float a, float b, vec3 dir) {
       transmittance *= stepTransmittance;
     }
     ++k;
-    }
   }
 }
 #else
@@ -368,7 +402,9 @@ void main() {
   float surface = texelFetch(opaqueDistance, pixel, 0).r;
   bool hit = surface >= 0.0;
   float tEnd = hit ? surface : farDistance / cosine;
+  setupVolumes(dir, tNear, tEnd);
 
+#if FRAGMENTS
   // Gather this pixel's fragments, keeping the nearest MAX_FRAGMENTS in order.
   float fragT[MAX_FRAGMENTS];
   vec4 fragC[MAX_FRAGMENTS];
@@ -392,7 +428,6 @@ void main() {
     }
   }
 
-  setupVolumes(dir, tNear, tEnd);
   // The segments between consecutive fragments, the last one ending at tEnd.
   float from = tNear;
   for (int i = 0; i <= count && transmittance >= EARLY_TERMINATION; ++i) {
@@ -404,6 +439,9 @@ void main() {
     }
     from = to;
   }
+#else
+  integrate(tNear, tEnd, dir);
+#endif
   vec3 behind = hit ? texelFetch(opaqueColor, pixel, 0).rgb : background(dir);
   fragColor = vec4(radiance + transmittance * behind, hit ? 1.0 : 1.0 - transmittance);
 }
@@ -426,8 +464,13 @@ std::string fullscreenVertexShader() {
   return std::string(header) + fullscreenVertexSource;
 }
 
-std::string raycastFragmentShader(int volumeCount) {
-  return std::string(header) + "#define VOLUME_COUNT " + std::to_string(volumeCount) + "\n" +
+std::string raycastFragmentShader(const RaycastVariant& variant) {
+  auto define = [](const char* name, int value) {
+    return std::string("#define ") + name + " " + std::to_string(value) + "\n";
+  };
+  return std::string(header) + define("VOLUME_COUNT", variant.volumeCount) +
+         define("FRAGMENTS", variant.fragments ? 1 : 0) +
+         define("CLIPPED", variant.clipped ? 1 : 0) + define("LIT", variant.lit ? 1 : 0) +
          commonSource + raycastSource;
 }
 

@@ -14,8 +14,22 @@ std::string surfaceVertexShader();
 std::string surfaceFragmentShader(bool capture);
 /// Full-screen triangle.
 std::string fullscreenVertexShader();
-/// The ray caster: sorts the pixel's captured fragments and integrates `volumeCount`
-/// volumes between them, in front of the opaque surface or the background.
-std::string raycastFragmentShader(int volumeCount);
+/// What a ray casting shader is specialised for: the frame's volume count, whether it has
+/// translucent fragments to sort, clipped volumes and lit (Material) volumes.
+struct RaycastVariant {
+  int volumeCount = 0;
+  bool fragments = false;
+  bool clipped = false;
+  bool lit = false;
+
+  /// A key that tells variants apart.
+  int key() const {
+    return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0);
+  }
+};
+
+/// The ray caster: sorts the pixel's captured fragments and integrates the volumes
+/// between them, in front of the opaque surface or the background.
+std::string raycastFragmentShader(const RaycastVariant& variant);
 
 }  // namespace volscene::gl
