@@ -1,0 +1,267 @@
+// The GL ray caster against the CPU reference on small worlds: both evaluate the
+// compositing rule of SPEC §5, so their images must agree to within a stated PSNR.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "render/world.h"
+#include "runtime/volume_generate.h"
+#include "runtime/volume_write.h"
+
+namespace volscene {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int imageSize = 96;
+// The ray caster's step (in voxel spacings) for the comparisons; the reference keeps
+// its own 1/8.
+constexpr float raycastStep = 0.5f;
+// Each world's floor is about 5 dB below what raycast reaches on llvmpipe (Mesa 22.3);
+// the differences left are sample placement (the reference splits its steps at clip
+// crossings and samples 16 times as densely) and rasterised against exact surface edges.
+
+class GlVsReference : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("volscene-glref-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    writeVolume("blobs.nrrd", GeneratedVolume::blobs);
+    writeVolume("head.nrrd", GeneratedVolume::sheppLogan);
+    writeVolume("lobb.nrrd", GeneratedVolume::marschnerLobb);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  void writeVolume(const std::string& name, GeneratedVolume kind) {
+    auto volume = generateVolume(kind, glm::ivec3(32));
+    ASSERT_NE(volume, nullptr);
+    ASSERT_EQ(writeNrrd((dir_ / name).string(), *volume, false), "");
+  }
+
+  std::unique_ptr<World> load(const std::string& text) {
+    std::string path = (dir_ / "world.wrl").string();
+    std::ofstream(path) << text;
+    auto world = World::load(path);
+    EXPECT_TRUE(world && world->ok()) << (world ? world->diagnostics().str() : "no world");
+    return world;
+  }
+
+  RgbaImage render(World& world, RenderMethod method, float orbit = 0.0f) {
+    RenderSettings settings;
+    settings.width = settings.height = imageSize;
+    settings.method = method;
+    settings.step = method == RenderMethod::reference ? 1.0f : raycastStep;
+    settings.orbitDegrees = orbit;
+    RenderResult result = world.render(settings);
+    EXPECT_EQ(result.error, "") << renderMethodName(method);
+    return result.image;
+  }
+
+  /// Renders `text` both ways and checks the PSNR of raycast against reference; on
+  /// failure both images and their difference are kept in the test's folder.
+  void expectAgreement(const std::string& text, double floorDb) {
+    auto world = load(text);
+    ASSERT_TRUE(world && world->ok());
+    RgbaImage reference = render(*world, RenderMethod::reference);
+    RgbaImage raycast = render(*world, RenderMethod::raycast);
+    ASSERT_EQ(raycast.width, imageSize);
+    double db = psnr(raycast, reference);
+    EXPECT_GE(db, floorDb) << "images in " << dir_.string();
+    RecordProperty("psnr_db", std::to_string(db));
+    std::printf("  PSNR raycast (step %.2f) vs reference: %.2f dB (floor %.1f)\n",
+                static_cast<double>(raycastStep), db, floorDb);
+    if (db < floorDb) {
+      writeImage(reference, (dir_ / "reference.png").string());
+      writeImage(raycast, (dir_ / "raycast.png").string());
+      writeImage(differenceImage(raycast, reference, 16.0f), (dir_ / "difference.png").string());
+    }
+  }
+
+  fs::path dir_;
+};
+
+// The volume's classification, shared by most worlds: blue low values, orange high.
+constexpr const char* blobsShape = R"(
+Shape {
+  appearance Appearance {
+    texture TransferFunction {
+      key [0 0.1 0.5 1] color [0 0 0, 0.2 0.4 1, 1 0.6 0.2, 1 1 0.9] opacity [0 0.1 0.5 0.9]
+      unitDistance 0.2
+    }
+  }
+  geometry Volume { url "blobs.nrrd" }
+})";
+
+std::string world(const std::string& header, const std::string& body) {
+  return "#VRML V2.0 utf8\n" + header + "\n" + body + "\n";
+}
+
+constexpr const char* unlitView = R"(NavigationInfo { headlight FALSE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0.3 0.4 3.4 orientation -0.6 1 0 0.15 })";
+
+TEST_F(GlVsReference, VolumeAlone) {
+  expectAgreement(world(unlitView, blobsShape), 60.0);
+}
+
+TEST_F(GlVsReference, DenseVolumeOverASkyAndGroundGradient) {
+  expectAgreement(world(R"(NavigationInfo { headlight FALSE }
+Background {
+  skyColor [0.1 0.1 0.4, 0.4 0.5 0.8, 0.9 0.9 1] skyAngle [1.2 1.57]
+  groundColor [0.1 0.08 0.05, 0.3 0.25 0.2] groundAngle [1.4]
+}
+Viewpoint { position 0 0.8 3 orientation 1 0 0 -0.25 fieldOfView 1.0 })",
+                        R"(Shape {
+  appearance Appearance {
+    texture TransferFunction {
+      key [0 0.45 0.55 1] color [0 0 0, 0.1 0.3 0.9, 1 0.8 0.3, 1 1 1] opacity [0 0 0.6 0.2]
+      unitDistance 0.2
+    }
+  }
+  geometry Volume { url "lobb.nrrd" }
+})"),
+                  52.0);
+}
+
+TEST_F(GlVsReference, TranslucentSphereInsideAVolume) {
+  expectAgreement(world(unlitView, std::string(blobsShape) + R"(
+DirectionalLight { direction -0.3 -0.5 -1 }
+Transform { translation 0.15 0.1 0 children Shape {
+  appearance Appearance { material Material { diffuseColor 0.2 0.8 0.3 transparency 0.5 } }
+  geometry Sphere { radius 0.45 } } })"),
+                  60.0);
+}
+
+TEST_F(GlVsReference, IntersectingTranslucentPlanesThroughAVolume) {
+  expectAgreement(world(unlitView, std::string(blobsShape) + R"(
+Transform { rotation 0 1 0 0.5 children Shape {
+  appearance Appearance { material Material { emissiveColor 0.9 0.2 0.2 diffuseColor 0 0 0 transparency 0.6 } }
+  geometry IndexedFaceSet { solid FALSE coord Coordinate { point [-0.8 -0.8 0, 0.8 -0.8 0, 0.8 0.8 0, -0.8 0.8 0] }
+                            coordIndex [0 1 2 3 -1] } } }
+Transform { rotation 0 1 0 -0.5 children Shape {
+  appearance Appearance { material Material { emissiveColor 0.2 0.3 0.9 diffuseColor 0 0 0 transparency 0.4 } }
+  geometry IndexedFaceSet { solid FALSE coord Coordinate { point [-0.8 -0.8 0, 0.8 -0.8 0, 0.8 0.8 0, -0.8 0.8 0] }
+                            coordIndex [0 1 2 3 -1] } } })"),
+                  62.0);
+}
+
+TEST_F(GlVsReference, OpaqueBoxInsideAVolume) {
+  expectAgreement(world(R"(NavigationInfo { headlight TRUE }
+Background { skyColor 0 0 0 }
+Viewpoint { position 0 0.3 3.2 orientation 1 0 0 -0.1 })",
+                        R"(Shape {
+  appearance Appearance {
+    texture TransferFunction {
+      key [0 0.05 0.25 0.5 1] color [0 0 0, 0.3 0.3 0.4, 0.9 0.6 0.5, 1 0.9 0.8, 1 1 1]
+      opacity [0 0.05 0.2 0.5 0.8] unitDistance 0.2
+    }
+  }
+  geometry Volume { url "head.nrrd" }
+}
+Transform { translation -0.2 -0.15 0.1 rotation 0 1 0 0.6 children Shape {
+  appearance Appearance { material Material { diffuseColor 0.9 0.2 0.2 } }
+  geometry Box { size 0.4 0.4 0.4 } } })"),
+                  50.0);
+}
+
+TEST_F(GlVsReference, TwoOverlappingVolumes) {
+  expectAgreement(world(unlitView, std::string(blobsShape) + R"(
+Transform { translation 0.6 0.3 -0.2 rotation 0 0 1 0.4 scale 0.8 0.8 0.8 children Shape {
+  appearance Appearance {
+    texture TransferFunction {
+      key [0 0.3 1] color [0 0 0, 0.1 0.9 0.4, 0.9 1 0.9] opacity [0 0.3 0.6] unitDistance 0.2
+    }
+  }
+  geometry Volume { url "head.nrrd" } } })"),
+                  53.0);
+}
+
+TEST_F(GlVsReference, CameraInsideTheVolume) {
+  expectAgreement(world(R"(NavigationInfo { headlight FALSE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0.1 0.05 0.4 fieldOfView 1.2 })",
+                        blobsShape),
+                  58.0);
+}
+
+TEST_F(GlVsReference, VolumeClippedByARotatedBox) {
+  expectAgreement(world(unlitView, std::string(R"(Clip {
+  clipGeometry Transform { rotation 0 1 1 0.7 children Shape { geometry Box { size 1.1 1.1 1.1 } } }
+  children [)") + blobsShape + "]\n}"),
+                  48.0);
+}
+
+TEST_F(GlVsReference, LitVolumeWithAMaterial) {
+  expectAgreement(world(R"(NavigationInfo { headlight TRUE }
+Background { skyColor 0 0 0 }
+Viewpoint { position 0.3 0.4 3.4 orientation -0.6 1 0 0.15 }
+PointLight { location 2 2 2 color 1 0.9 0.8 intensity 0.7 ambientIntensity 0.2 })",
+                        R"(Shape {
+  appearance Appearance {
+    material Material { ambientIntensity 0.3 specularColor 0.6 0.6 0.6 shininess 0.2 }
+    texture TransferFunction {
+      key [0 0.1 0.5 1] color [0 0 0, 0.2 0.4 1, 1 0.6 0.2, 1 1 0.9] opacity [0 0.1 0.5 0.9]
+      unitDistance 0.2
+    }
+  }
+  geometry Volume { url "blobs.nrrd" }
+})"),
+                  50.0);
+}
+
+TEST_F(GlVsReference, TexturedSurfaceBehindAVolume) {
+  expectAgreement(world(R"(NavigationInfo { headlight TRUE }
+Background { skyColor 0 0 0 }
+Viewpoint { position 0.3 0.4 3.4 orientation -0.6 1 0 0.15 })",
+                        std::string(blobsShape) + R"(
+Transform { translation 0 0 -1.3 rotation 1 0 0 0.3 children Shape {
+  appearance Appearance {
+    material Material { }
+    texture PixelTexture { image 4 2 3 0xff0000 0x00ff00 0x0000ff 0xffffff
+                                       0xffff00 0x00ffff 0xff00ff 0x808080 }
+  }
+  geometry Box { size 2.4 2.4 0.2 } } })"),
+                  60.0);
+}
+
+TEST(GlVsReferenceOrbit, NoFrameIsBlackOrNaN) {
+  fs::path dir = fs::temp_directory_path() / "volscene-glref-orbit";
+  fs::create_directories(dir);
+  auto volume = generateVolume(GeneratedVolume::blobs, glm::ivec3(32));
+  ASSERT_EQ(writeNrrd((dir / "blobs.nrrd").string(), *volume, false), "");
+  std::string path = (dir / "world.wrl").string();
+  std::ofstream(path) << world(R"(NavigationInfo { headlight FALSE }
+Background { skyColor 0 0 0 }
+Viewpoint { position 0 0 1.6 fieldOfView 1.0 })",
+                               blobsShape);
+  auto w = World::load(path);
+  ASSERT_TRUE(w && w->ok()) << (w ? w->diagnostics().str() : "");
+  // Angles that put the view axis along and across the box's faces, edges and corners.
+  for (float degrees : {0.0f, 30.0f, 45.0f, 90.0f, 135.0f, 180.0f, 225.0f, 270.0f, 315.0f}) {
+    RenderSettings settings;
+    settings.width = settings.height = 48;
+    settings.orbitDegrees = degrees;
+    RenderResult result = w->render(settings);
+    ASSERT_EQ(result.error, "");
+    int nan = 0;
+    float brightest = 0.0f;
+    for (const glm::vec4& p : result.image.pixels) {
+      if (!std::isfinite(p.r) || !std::isfinite(p.g) || !std::isfinite(p.b)) ++nan;
+      brightest = std::max({brightest, p.r, p.g, p.b});
+    }
+    EXPECT_EQ(nan, 0) << degrees << " degrees";
+    EXPECT_GT(brightest, 0.2f) << degrees << " degrees";
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace volscene
