@@ -297,31 +297,41 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
   }
 }
 
-// Whether a sample at t may be non-empty in some volume (its brick, widened by the
-// neighbours trilinear filtering reads, can reach an entry with opacity), which volumes
-// t lies in, and for how far along the ray both answers hold.
-bool occupiedAt(float t, out float holds) {
+ivec3 brickAt(int v, vec3 index) {
+  return clamp(ivec3(floor((index + 0.5) / volumes[v].dims.w)), ivec3(0), lastBrick[v]);
+}
+
+// Whether a sample at t may be non-empty in some volume: its brick, widened by the
+// neighbours trilinear filtering reads, reaches a transfer entry with opacity.
+bool occupiedAt(float t) {
   bool occupied = false;
-  holds = 1e30;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
     insideBox[v] = t >= volumeEnter[v] && t < volumeExit[v];
-    if (t < volumeEnter[v]) {
-      holds = min(holds, volumeEnter[v] - t);
-    } else if (insideBox[v]) {
-      vec3 index = rayOrigin[v] + t * rayStep[v];
-      float brick = volumes[v].dims.w;
-      vec3 cell = floor((index + 0.5) / brick);
-      vec3 bound = (cell + step(0.0, rayStep[v])) * brick - 0.5;
-      vec3 exits = (bound - index) * rayInverse[v];
-      holds = min(holds, max(min(min(min(exits.x, exits.y), exits.z), volumeExit[v] - t), 0.0));
-      ivec3 b = clamp(ivec3(cell), ivec3(0), lastBrick[v]);
-      occupied = occupied || texelFetch(occupancy[v], b, 0).r > 0.0;
-    }
+    if (insideBox[v])
+      occupied = occupied || texelFetch(occupancy[v], brickAt(v, rayOrigin[v] + t * rayStep[v]), 0).r > 0.0;
   }
   return occupied;
 }
 
-float texelValue(int v, vec3 coord) { return texture(voxels[v], coord).r; }
+// From an empty sample at t, how far the ray runs before it may meet a non-empty one:
+// to the nearest exit from the current bricks or entry into a box.
+float emptyDistance(float t) {
+  float skip = 1e30;
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if (t < volumeEnter[v]) {
+      skip = min(skip, volumeEnter[v] - t);
+    } else if (insideBox[v]) {
+      vec3 index = rayOrigin[v] + t * rayStep[v];
+      float brick = volumes[v].dims.w;
+      vec3 bound = (floor((index + 0.5) / brick) + step(0.0, rayStep[v])) * brick - 0.5;
+      vec3 exits = (bound - index) * rayInverse[v];
+      skip = min(skip, max(min(min(min(exits.x, exits.y), exits.z), volumeExit[v] - t), 0.0));
+    }
+  }
+  return skip;
+}
+
+float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
 
 // Emission-absorption over (a, b): equal steps no longer than stepLength, one sample at
 // each step's centre, whole empty bricks jumped.
@@ -330,19 +340,14 @@ void integrate(float a, float b, vec3 dir) {
   b = min(b, raysExit);
   int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
   float delta = (b - a) / float(n);
-  float known = -1e30;  // the brick answer holds for samples before this t
-  bool occupied = false;
   int k = 0;
   while (k < n && transmittance >= EARLY_TERMINATION) {
     float t = a + (float(k) + 0.5) * delta;
-    if (t >= known) {
-      float holds;
-      occupied = occupiedAt(t, holds);
-      known = t + holds;
-      if (!occupied) {
-        k = max(k + 1, int(min(ceil((known - a) / delta - 0.5), float(n))));
-        continue;
-      }
+    // One fetch per sample; the jump is worked out only where a brick is empty, so that
+    // dense volumes pay little for the skipping.
+    if (!occupiedAt(t)) {
+      k = max(k + 1, int(min(ceil((t + emptyDistance(t) - a) / delta - 0.5), float(n))));
+      continue;
     }
     float sigma = 0.0;
     vec3 emission = vec3(0.0);
@@ -354,8 +359,8 @@ void integrate(float a, float b, vec3 dir) {
       vec3 coord = coordOrigin[v] + t * coordStep[v];
       vec4 cls = classify[v];
       float value = clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
-      vec4 c = texture(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) +
-                                        0.5 / TRANSFER_SIZE);
+      vec4 c = textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) +
+                                        0.5 / TRANSFER_SIZE, 0.0);
       float s = c.a * cls.z;
       vec3 color = c.rgb;
 #if LIT
