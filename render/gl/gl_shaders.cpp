@@ -189,8 +189,9 @@ constexpr const char* raycastSource = R"glsl(
 #define MAX_FRAGMENTS 32
 #define MAX_LIST_LENGTH 1024
 #define TRANSFER_SIZE 4096.0
-// Below this transmittance whatever lies behind changes no 8-bit value by half a step.
-#define EARLY_TERMINATION (0.5 / 255.0)
+// Below this transmittance what lies behind changes a pixel by at most a quarter of an
+// 8-bit step (1/255 stopped early enough to cost 0.5 dB against the reference).
+#define EARLY_TERMINATION 0.001
 
 struct VolumeData {
   mat4 worldToIndex;
