@@ -112,11 +112,6 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
     result.error = "--depth is written by the reference method only";
     return result;
   }
-  if (settings.method != RenderMethod::raycast) {
-    result.error = "method \"" + std::string(renderMethodName(settings.method)) +
-                   "\" is not built into this version";
-    return result;
-  }
   if (!gl_) gl_ = GlRenderer::createHeadless(settings.width, settings.height, diagnostics_);
   if (!gl_) {
     result.error = "no OpenGL 4.5 context could be made";
@@ -128,7 +123,9 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
     return result;
   }
   GlRenderOptions options;
-  options.method = GlMethod::raycast;
+  options.method = settings.method == RenderMethod::slices3d   ? GlMethod::slices3d
+                   : settings.method == RenderMethod::slices2d ? GlMethod::slices2d
+                                                               : GlMethod::raycast;
   options.step = settings.step;
   options.preIntegrated = settings.preIntegrated;
   GlImage frame = gl_->render(list, options, diagnostics_);

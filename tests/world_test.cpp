@@ -145,7 +145,8 @@ Shape {
   ASSERT_TRUE(world->ok()) << world->diagnostics().str();
   const double sigma = -std::log(1.0 - 0.3) / 0.5;
   const double alpha = 1.0 - std::exp(-sigma * 2.0);
-  for (RenderMethod method : {RenderMethod::reference, RenderMethod::raycast}) {
+  for (RenderMethod method : {RenderMethod::reference, RenderMethod::raycast,
+                              RenderMethod::slices3d, RenderMethod::slices2d}) {
     RenderSettings settings;
     settings.width = settings.height = 9;
     settings.method = method;

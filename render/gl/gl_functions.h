@@ -20,6 +20,7 @@ namespace volscene::gl {
   X(PFNGLDISABLEPROC, Disable)                                     \
   X(PFNGLDEPTHMASKPROC, DepthMask)                                 \
   X(PFNGLDEPTHFUNCPROC, DepthFunc)                                 \
+  X(PFNGLBLENDFUNCPROC, BlendFunc)                                 \
   X(PFNGLCOLORMASKPROC, ColorMask)                                 \
   X(PFNGLCULLFACEPROC, CullFace)                                   \
   X(PFNGLVIEWPORTPROC, Viewport)                                   \

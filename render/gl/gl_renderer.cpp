@@ -12,6 +12,7 @@
 
 #include "render/gl/gl_functions.h"
 #include "render/gl/gl_shaders.h"
+#include "render/gl/gl_slices.h"
 
 namespace volscene {
 namespace {
@@ -128,9 +129,11 @@ struct GlRenderer::Impl {
   std::unordered_map<const TextureImage*, TextureEntry> textures;
   std::unordered_map<const VoxelBuffer*, VoxelEntry> voxelTextures;
   std::unordered_map<uint64_t, ClassEntry> classes;
+  gl::SliceRenderer slices;
 
   ~Impl() {
     if (!platform || !platform->makeCurrent() || gl.DeleteProgram == nullptr) return;
+    slices.release(gl);
     for (auto& [key, e] : meshes) releaseMesh(e);
     for (auto& [key, e] : textures) gl.DeleteTextures(1, &e.texture);
     for (auto& [key, e] : voxelTextures) gl.DeleteTextures(1, &e.texture);
@@ -591,6 +594,7 @@ struct GlRenderer::Impl {
   void draw(const RenderList& list, const GlRenderOptions& options, Diagnostics& diagnostics);
   void drawSurfaces(const RenderList& list, const std::vector<DrawItem>& items, GLuint program,
                     const glm::mat4& viewProjection, Diagnostics& diagnostics);
+  MeshEntry* useBatch(const DrawItem& item, GLuint program, Diagnostics& diagnostics);
 };
 
 void GlRenderer::Impl::drawSurfaces(const RenderList& list, const std::vector<DrawItem>& items,
@@ -602,51 +606,59 @@ void GlRenderer::Impl::drawSurfaces(const RenderList& list, const std::vector<Dr
   gl.ProgramUniform3fv(program, loc(program, "cameraPosition"), 1,
                        glm::value_ptr(list.camera.position));
   for (const DrawItem& item : items) {
-    const SurfaceBatch& batch = *item.batch;
-    if (!batch.mesh || batch.mesh->positions.empty() || batch.mesh->indices.empty()) continue;
-    MeshEntry* mesh = meshFor(batch.mesh, diagnostics);
-    if (!mesh->valid) continue;
-    const SurfaceMaterial& m = batch.material;
-    glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(batch.modelMatrix)));
-    gl.ProgramUniformMatrix4fv(program, loc(program, "model"), 1, GL_FALSE,
-                               glm::value_ptr(batch.modelMatrix));
-    gl.ProgramUniformMatrix3fv(program, loc(program, "normalMatrix"), 1, GL_FALSE,
-                               glm::value_ptr(normalMatrix));
-    gl.ProgramUniformMatrix3fv(program, loc(program, "textureTransform"), 1, GL_FALSE,
-                               glm::value_ptr(batch.textureTransform));
-    gl.ProgramUniform1i(program, loc(program, "lit"), m.lit ? 1 : 0);
-    gl.ProgramUniform1i(program, loc(program, "triangles"),
-                        batch.mesh->primitive == Primitive::triangles ? 1 : 0);
-    gl.ProgramUniform1i(program, loc(program, "hasNormals"), mesh->hasNormals ? 1 : 0);
-    gl.ProgramUniform1i(program, loc(program, "hasColors"), mesh->hasColors ? 1 : 0);
-    bool textured = batch.texture && mesh->hasTexCoords && batch.texture->width > 0 &&
-                    batch.texture->height > 0 &&
-                    batch.texture->texels.size() == static_cast<size_t>(batch.texture->width) *
-                                                        static_cast<size_t>(batch.texture->height);
-    gl.ProgramUniform1i(program, loc(program, "textureComponents"),
-                        textured ? batch.texture->components : 0);
-    if (textured) gl.BindTextureUnit(0, textureFor(batch.texture));
-    gl.ProgramUniform3fv(program, loc(program, "diffuseColor"), 1, glm::value_ptr(m.diffuseColor));
-    gl.ProgramUniform3fv(program, loc(program, "emissiveColor"), 1,
-                         glm::value_ptr(m.emissiveColor));
-    gl.ProgramUniform3fv(program, loc(program, "specularColor"), 1,
-                         glm::value_ptr(m.specularColor));
-    gl.ProgramUniform1f(program, loc(program, "ambientIntensity"), m.ambientIntensity);
-    gl.ProgramUniform1f(program, loc(program, "shininess"), m.shininess);
-    gl.ProgramUniform1f(program, loc(program, "transparency"), m.lit ? m.transparency : 0.0f);
-    glm::ivec4 l = item.lists;
-    gl.ProgramUniform4i(program, loc(program, "lists"), l.x, l.y, l.z, l.w);
-    if (batch.mesh->solid && batch.mesh->primitive == Primitive::triangles)
-      gl.Enable(GL_CULL_FACE);
-    else
-      gl.Disable(GL_CULL_FACE);
-    GLenum mode = batch.mesh->primitive == Primitive::triangles ? GL_TRIANGLES
-                  : batch.mesh->primitive == Primitive::lines   ? GL_LINES
-                                                                : GL_POINTS;
-    gl.BindVertexArray(mesh->vao);
+    MeshEntry* mesh = useBatch(item, program, diagnostics);
+    if (mesh == nullptr) continue;
+    Primitive primitive = item.batch->mesh->primitive;
+    GLenum mode = primitive == Primitive::triangles ? GL_TRIANGLES
+                  : primitive == Primitive::lines   ? GL_LINES
+                                                    : GL_POINTS;
     gl.DrawElements(mode, mesh->count, GL_UNSIGNED_INT, nullptr);
   }
   gl.Disable(GL_CULL_FACE);
+}
+
+/// Sets one batch's uniforms and culling on `program` and binds its vertex array; null when
+/// it has nothing to draw.
+MeshEntry* GlRenderer::Impl::useBatch(const DrawItem& item, GLuint program,
+                                      Diagnostics& diagnostics) {
+  const SurfaceBatch& batch = *item.batch;
+  if (!batch.mesh || batch.mesh->positions.empty() || batch.mesh->indices.empty()) return nullptr;
+  MeshEntry* mesh = meshFor(batch.mesh, diagnostics);
+  if (!mesh->valid) return nullptr;
+  const SurfaceMaterial& m = batch.material;
+  glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(batch.modelMatrix)));
+  gl.ProgramUniformMatrix4fv(program, loc(program, "model"), 1, GL_FALSE,
+                             glm::value_ptr(batch.modelMatrix));
+  gl.ProgramUniformMatrix3fv(program, loc(program, "normalMatrix"), 1, GL_FALSE,
+                             glm::value_ptr(normalMatrix));
+  gl.ProgramUniformMatrix3fv(program, loc(program, "textureTransform"), 1, GL_FALSE,
+                             glm::value_ptr(batch.textureTransform));
+  gl.ProgramUniform1i(program, loc(program, "lit"), m.lit ? 1 : 0);
+  gl.ProgramUniform1i(program, loc(program, "triangles"),
+                      batch.mesh->primitive == Primitive::triangles ? 1 : 0);
+  gl.ProgramUniform1i(program, loc(program, "hasNormals"), mesh->hasNormals ? 1 : 0);
+  gl.ProgramUniform1i(program, loc(program, "hasColors"), mesh->hasColors ? 1 : 0);
+  bool textured = batch.texture && mesh->hasTexCoords && batch.texture->width > 0 &&
+                  batch.texture->height > 0 &&
+                  batch.texture->texels.size() == static_cast<size_t>(batch.texture->width) *
+                                                      static_cast<size_t>(batch.texture->height);
+  gl.ProgramUniform1i(program, loc(program, "textureComponents"),
+                      textured ? batch.texture->components : 0);
+  if (textured) gl.BindTextureUnit(0, textureFor(batch.texture));
+  gl.ProgramUniform3fv(program, loc(program, "diffuseColor"), 1, glm::value_ptr(m.diffuseColor));
+  gl.ProgramUniform3fv(program, loc(program, "emissiveColor"), 1, glm::value_ptr(m.emissiveColor));
+  gl.ProgramUniform3fv(program, loc(program, "specularColor"), 1, glm::value_ptr(m.specularColor));
+  gl.ProgramUniform1f(program, loc(program, "ambientIntensity"), m.ambientIntensity);
+  gl.ProgramUniform1f(program, loc(program, "shininess"), m.shininess);
+  gl.ProgramUniform1f(program, loc(program, "transparency"), m.lit ? m.transparency : 0.0f);
+  glm::ivec4 l = item.lists;
+  gl.ProgramUniform4i(program, loc(program, "lists"), l.x, l.y, l.z, l.w);
+  if (batch.mesh->solid && batch.mesh->primitive == Primitive::triangles)
+    gl.Enable(GL_CULL_FACE);
+  else
+    gl.Disable(GL_CULL_FACE);
+  gl.BindVertexArray(mesh->vao);
+  return mesh;
 }
 
 }  // namespace volscene
@@ -661,10 +673,10 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   }
   ++frame;
   ++stats.frames;
-  if (options.method != GlMethod::raycast)
-    diagnostics.warnOnce("gl-method", {},
-                         "GL: slices3d and slices2d are not implemented yet; drawn with raycast");
-  if (options.preIntegrated)
+  // The slicing methods share the opaque pass and draw their volumes and translucent
+  // surfaces over the background that a ray casting pass without either leaves.
+  bool slicing = options.method != GlMethod::raycast;
+  if (options.preIntegrated && !slicing)
     diagnostics.warnOnce("gl-preintegrated", {},
                          "GL: raycast has no pre-integration; post-classification is used");
   float step = options.step;
@@ -741,6 +753,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   // Volumes: one entry each in the volume buffer, their textures on consecutive units.
   std::vector<VolumeGpu> volumeData;
   std::vector<std::array<GLuint, 3>> volumeTextures;
+  std::vector<const VolumeInstance*> volumeInstances;
   float smallestSpacing = std::numeric_limits<float>::max();
   for (const VolumeInstance& v : list.volumes) {
     if (!v.data || !v.data->voxels) continue;
@@ -786,8 +799,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     g.lists = makeLists(v.scopedLights, v.clipRegions);
     volumeData.push_back(g);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
+    volumeInstances.push_back(&v);
   }
-  int volumeCount = static_cast<int>(volumeData.size());
+  int volumeCount = slicing ? 0 : static_cast<int>(volumeData.size());
   GLuint raycast = raycastProgram(volumeCount, diagnostics);
   if (raycast == 0) return;
 
@@ -825,7 +839,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     gl.ClearTexImage(heads, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &noNode);
     gl.ClearNamedBufferData(counterBuffer, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
     stats.fragments = 0;
-    if (translucent.empty()) break;
+    if (translucent.empty() || slicing) break;
     gl.ProgramUniform1ui(captureProgram, loc(captureProgram, "nodeCapacity"),
                          static_cast<GLuint>(nodeCapacity));
     drawSurfaces(list, translucent, captureProgram, viewProjection, diagnostics);
@@ -892,6 +906,29 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     diagnostics.warnOnce("gl-fog", {}, "GL: Fog is not implemented in the GL renderer");
   gl.BindVertexArray(emptyVao);
   gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  if (slicing) {
+    gl::SliceFrame f;
+    f.method = options.method;
+    f.step = step;
+    f.preIntegrated = options.preIntegrated;
+    f.list = &list;
+    f.size = size;
+    f.viewProjection = viewProjection;
+    f.output = output;
+    f.depth = depth;
+    f.opaqueDistance = opaqueDistance;
+    for (size_t v = 0; v < volumeInstances.size(); ++v)
+      f.volumes.push_back({volumeInstances[v], volumeTextures[v][0], volumeTextures[v][1]});
+    for (const DrawItem& item : translucent) f.translucent.push_back(item.batch);
+    f.bindSurface = [&](GLuint program, size_t i) {
+      MeshEntry* mesh = useBatch(translucent[i], program, diagnostics);
+      return mesh ? gl::SurfaceBinding{mesh->vao, mesh->buffers[4]} : gl::SurfaceBinding{};
+    };
+    f.compile = [&](const std::string& vertex, const std::string& fragment, const char* what) {
+      return compile(vertex, fragment, what, diagnostics);
+    };
+    slices.draw(gl, f, diagnostics);
+  }
   sweepCache();
 }
 

@@ -94,6 +94,13 @@ uniform mat4 model;
 uniform mat3 normalMatrix;
 uniform mat4 viewProjection;
 uniform mat3 textureTransform;
+#ifdef SLAB_CLIP
+// The slab between two planes perpendicular to slabAxis, as distances along it from the
+// camera (the slicing methods draw translucent surfaces one slab at a time).
+uniform vec3 slabAxis;
+uniform vec2 slabBounds;
+uniform vec3 slabOrigin;
+#endif
 out vec3 worldPosition;
 out vec3 worldNormal;
 out vec4 vertexColor;
@@ -105,6 +112,11 @@ void main() {
   vertexColor = color;
   vertexTexCoord = (textureTransform * vec3(texCoord, 1.0)).xy;
   gl_Position = viewProjection * w;
+#ifdef SLAB_CLIP
+  float along = dot(slabAxis, w.xyz - slabOrigin);
+  gl_ClipDistance[0] = along - slabBounds.x;
+  gl_ClipDistance[1] = slabBounds.y - along;
+#endif
 }
 )glsl";
 
@@ -185,12 +197,8 @@ void main() {
 }
 )glsl";
 
-constexpr const char* raycastSource = R"glsl(
-#define MAX_FRAGMENTS 32
-#define MAX_LIST_LENGTH 1024
-#define TRANSFER_SIZE 4096.0
-#define EARLY_TERMINATION 0.001
-
+// The volumes of a frame (VolumeGpu in gl_renderer.cpp), shared by ray casting and slicing.
+constexpr const char* volumeBufferSource = R"glsl(
 struct VolumeData {
   mat4 worldToIndex;
   mat4 gradientToWorld;
@@ -201,6 +209,14 @@ struct VolumeData {
   ivec4 lists;     // light offset, count, clip offset, count
 };
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
+)glsl";
+
+constexpr const char* raycastSource = R"glsl(
+#define MAX_FRAGMENTS 32
+#define MAX_LIST_LENGTH 1024
+#define TRANSFER_SIZE 4096.0
+#define EARLY_TERMINATION 0.001
+
 layout(binding = 0, r32ui) uniform readonly uimage2D headImage;
 layout(std430, binding = 4) readonly buffer NodeBuffer { uvec4 nodes[]; };
 layout(binding = 0) uniform sampler2D opaqueColor;
@@ -418,8 +434,20 @@ std::string surfaceVertexShader() {
 }
 
 std::string surfaceFragmentShader(bool capture) {
-  return std::string(header) + commonSource + surfaceFragmentSource +
-         (capture ? captureMainSource : opaqueMainSource);
+  return surfaceFragmentShaderWithMain(capture ? captureMainSource : opaqueMainSource);
+}
+
+std::string surfaceFragmentShaderWithMain(std::string_view mainSource) {
+  return std::string(header) + commonSource + surfaceFragmentSource + std::string(mainSource);
+}
+
+std::string slabSurfaceVertexShader() {
+  return std::string(header) + "#define SLAB_CLIP\n" + surfaceVertexSource;
+}
+
+std::string volumeShaderPrelude(int volumeCount) {
+  return std::string(header) + "#define VOLUME_COUNT " + std::to_string(volumeCount) + "\n" +
+         commonSource + volumeBufferSource;
 }
 
 std::string fullscreenVertexShader() {
@@ -427,8 +455,7 @@ std::string fullscreenVertexShader() {
 }
 
 std::string raycastFragmentShader(int volumeCount) {
-  return std::string(header) + "#define VOLUME_COUNT " + std::to_string(volumeCount) + "\n" +
-         commonSource + raycastSource;
+  return volumeShaderPrelude(volumeCount) + raycastSource;
 }
 
 }  // namespace volscene::gl

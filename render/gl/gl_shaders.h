@@ -4,6 +4,7 @@
 // gl_renderer.cpp (std430).
 
 #include <string>
+#include <string_view>
 
 namespace volscene::gl {
 
@@ -12,6 +13,12 @@ std::string surfaceVertexShader();
 /// Surface fragment shader; `capture` appends translucent fragments to per-pixel lists
 /// instead of writing colour.
 std::string surfaceFragmentShader(bool capture);
+/// Surface fragment shader with the caller's `main` (lights, clips and surfaceColor() defined).
+std::string surfaceFragmentShaderWithMain(std::string_view mainSource);
+/// Surface vertex shader that also clips to the slab uniforms slabAxis, slabBounds, slabOrigin.
+std::string slabSurfaceVertexShader();
+/// Version, VOLUME_COUNT, lights, clip regions and the volume buffer, for volume passes.
+std::string volumeShaderPrelude(int volumeCount);
 /// Full-screen triangle.
 std::string fullscreenVertexShader();
 /// The ray caster: sorts the pixel's captured fragments and integrates `volumeCount`

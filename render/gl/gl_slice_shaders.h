@@ -1,0 +1,17 @@
+#pragma once
+
+// GLSL sources of the slicing methods (gl_slices.cpp).
+
+#include <string>
+
+namespace volscene::gl {
+
+/// Slice proxy vertex shader: positions in NDC, each vertex carrying its slice's interval.
+std::string sliceVertexShader();
+/// One slice: per volume, one classified sample with the ray's path length through the
+/// slice's interval, composited as premultiplied colour and opacity.
+std::string sliceFragmentShader(int volumeCount);
+/// Translucent surface fragments as premultiplied colour, for "over" blending.
+std::string slabSurfaceFragmentShader();
+
+}  // namespace volscene::gl

@@ -1,0 +1,538 @@
+#include "render/gl/gl_slices.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/gl/gl_shaders.h"
+#include "render/gl/gl_slice_shaders.h"
+
+namespace volscene::gl {
+namespace {
+
+// More slices than this in one frame are spread wider (a tiny step on a large volume).
+constexpr size_t maxSlices = size_t{1} << 15;
+// Stands for an unbounded slab side; finite, as GLSL uniforms and clip distances need.
+constexpr float unbounded = 1e30f;
+
+/// One slice: its interval along the stack axis, as distances from the camera; the centre
+/// that bounds the slabs of translucent pieces (and, for object-aligned slices, the plane
+/// the samples lie on); and the volumes it samples.
+struct Slice {
+  float lo = 0.0f, hi = 0.0f, centre = 0.0f;
+  uint32_t mask = 0;
+  bool atCentre = false;
+};
+
+struct Stack {
+  glm::vec3 axis{0.0f, 0.0f, -1.0f};
+  std::vector<Slice> slices;
+};
+
+using Box = std::array<glm::vec3, 8>;
+
+Box boxOf(const VolumeInstance& v) {
+  glm::vec3 d = glm::vec3(v.data->dims) - 0.5f;
+  Box box;
+  for (size_t c = 0; c < 8; ++c) {
+    glm::vec3 index((c & 1) ? d.x : -0.5f, (c & 2) ? d.y : -0.5f, (c & 4) ? d.z : -0.5f);
+    box[c] = glm::vec3(v.indexToWorld * glm::vec4(index, 1.0f));
+  }
+  return box;
+}
+
+float smallestSpacing(const VolumeInstance& v) {
+  glm::mat3 axes(v.indexToWorld);
+  return std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
+}
+
+/// The vertices of `box` ∩ {lo <= dot(axis, p - origin) <= hi}, appended to `out`.
+void slabBoxVertices(const Box& box, glm::vec3 axis, glm::vec3 origin, float lo, float hi,
+                     std::vector<glm::vec3>& out) {
+  std::array<float, 8> along{};
+  for (size_t c = 0; c < 8; ++c) {
+    along[c] = glm::dot(axis, box[c] - origin);
+    if (along[c] >= lo && along[c] <= hi) out.push_back(box[c]);
+  }
+  for (size_t c = 0; c < 8; ++c)
+    for (size_t bit : {size_t{1}, size_t{2}, size_t{4}}) {
+      if (c & bit) continue;
+      size_t e = c | bit;
+      if (along[c] == along[e]) continue;
+      for (float bound : {lo, hi}) {
+        float s = (bound - along[c]) / (along[e] - along[c]);
+        if (s > 0.0f && s < 1.0f) out.push_back(glm::mix(box[c], box[e], s));
+      }
+    }
+}
+
+float cross2(glm::vec2 o, glm::vec2 a, glm::vec2 b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain).
+std::vector<glm::vec2> convexHull(std::vector<glm::vec2> points) {
+  std::sort(points.begin(), points.end(),
+            [](glm::vec2 a, glm::vec2 b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  if (points.size() < 3) return points;
+  std::vector<glm::vec2> hull(2 * points.size());
+  size_t k = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    while (k >= 2 && cross2(hull[k - 2], hull[k - 1], points[i]) <= 0.0f) --k;
+    hull[k++] = points[i];
+  }
+  for (size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross2(hull[k - 2], hull[k - 1], points[i]) <= 0.0f) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+/// slices3d: planes perpendicular to the view direction, `spacing` apart in eye depth from
+/// the camera, through the union of the boxes in front of the near plane.
+Stack viewAlignedStack(const Camera& camera, const std::vector<Box>& boxes, float spacing,
+                       Diagnostics& diagnostics) {
+  Stack stack;
+  stack.axis = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+  std::vector<glm::vec2> ranges;
+  glm::vec2 all(unbounded, -unbounded);
+  for (const Box& box : boxes) {
+    glm::vec2 r(unbounded, -unbounded);
+    for (const glm::vec3& p : box) {
+      float depth = glm::dot(stack.axis, p - camera.position);
+      r = {std::min(r.x, depth), std::max(r.y, depth)};
+    }
+    ranges.push_back(r);
+    all = {std::min(all.x, r.x), std::max(all.y, r.y)};
+  }
+  all.x = std::max(all.x, camera.nearDistance);
+  all.y = std::min(all.y, camera.farDistance);
+  if (!(all.y > all.x)) return stack;
+  double first = std::floor(all.x / spacing), last = std::ceil(all.y / spacing);
+  if (last - first > static_cast<double>(maxSlices)) {
+    diagnostics.warnOnce("gl-slice-count", {},
+                         "GL: more than " + std::to_string(maxSlices) +
+                             " slices in one frame; the slices are spread wider");
+    spacing = (all.y - all.x) / static_cast<float>(maxSlices);
+    first = std::floor(all.x / spacing);
+    last = first + static_cast<double>(maxSlices) + 1.0;
+  }
+  for (double k = first; k < last; ++k) {
+    Slice s;
+    s.lo = std::max(static_cast<float>(k * spacing), all.x);
+    s.hi = std::min(static_cast<float>((k + 1.0) * spacing), all.y);
+    if (!(s.hi > s.lo)) continue;
+    for (size_t v = 0; v < ranges.size(); ++v)
+      if (ranges[v].x < s.hi && ranges[v].y > s.lo) s.mask |= 1u << v;
+    s.centre = 0.5f * (s.lo + s.hi);
+    if (s.mask != 0) stack.slices.push_back(s);
+  }
+  return stack;
+}
+
+/// slices2d: per volume, the stack of slices perpendicular to the index axis most aligned
+/// with the view direction (the first volume's choice is the frame's stack axis), centred on
+/// the voxel centres along it (`step` > 1 merges slices, < 1 adds slices between them).
+Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& volumes,
+                         const std::vector<Box>& boxes, float step, Diagnostics& diagnostics) {
+  Stack stack;
+  glm::vec3 forward = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+  size_t budget = maxSlices;
+  for (size_t v = 0; v < volumes.size(); ++v) {
+    const VolumeInstance& volume = *volumes[v].instance;
+    glm::mat4 worldToIndex = glm::inverse(volume.indexToWorld);
+    // Index i as a function of world position: dot(gradient[i], p) + offset[i].
+    std::array<glm::vec3, 3> gradient;
+    for (int i = 0; i < 3; ++i)
+      gradient[static_cast<size_t>(i)] =
+          glm::vec3(worldToIndex[0][i], worldToIndex[1][i], worldToIndex[2][i]);
+    if (v == 0) {
+      size_t best = 0;
+      float bestCos = -1.0f;
+      for (size_t i = 0; i < 3; ++i) {
+        float c = std::abs(glm::dot(glm::normalize(gradient[i]), forward));
+        if (c > bestCos) {
+          bestCos = c;
+          best = i;
+        }
+      }
+      stack.axis = glm::normalize(gradient[best]);
+      if (glm::dot(stack.axis, forward) < 0.0f) stack.axis = -stack.axis;
+    }
+    int aligned = -1;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(glm::dot(glm::normalize(gradient[static_cast<size_t>(i)]), stack.axis)) >
+          1.0f - 1e-4f)
+        aligned = i;
+    size_t count = 0;
+    float first = 0.0f, width = 0.0f;
+    std::function<float(float)> toAlong;  // stack coordinate → distance along the axis
+    if (aligned >= 0) {
+      glm::vec3 g = gradient[static_cast<size_t>(aligned)];
+      float length = glm::length(g);
+      float sign = glm::dot(g, stack.axis) > 0.0f ? 1.0f : -1.0f;
+      float cameraIndex = glm::dot(g, camera.position) + worldToIndex[3][aligned];
+      float dims = static_cast<float>(volume.data->dims[aligned]);
+      count = static_cast<size_t>(std::max(1.0f, std::round(dims / step)));
+      first = -0.5f;
+      width = dims / static_cast<float>(count);
+      toAlong = [=](float index) { return sign * (index - cameraIndex) / length; };
+    } else {
+      diagnostics.warnOnce("gl-slices2d-aligned", {},
+                           "GL: slices2d: a volume whose axes are not parallel to the first "
+                           "volume's is sliced along the first volume's axis, trilinearly");
+      float lo = unbounded, hi = -unbounded;
+      for (const glm::vec3& p : boxes[v]) {
+        lo = std::min(lo, glm::dot(stack.axis, p - camera.position));
+        hi = std::max(hi, glm::dot(stack.axis, p - camera.position));
+      }
+      float spacing = step * smallestSpacing(volume);
+      count = static_cast<size_t>(std::max(1.0f, std::ceil((hi - lo) / spacing)));
+      first = lo;
+      width = (hi - lo) / static_cast<float>(count);
+      toAlong = [](float along) { return along; };
+    }
+    if (count > budget) {
+      diagnostics.warnOnce("gl-slice-count", {},
+                           "GL: more than " + std::to_string(maxSlices) +
+                               " slices in one frame; the slices are spread wider");
+      width *= static_cast<float>(count) / static_cast<float>(std::max<size_t>(budget, 1));
+      count = budget;
+    }
+    budget -= count;
+    for (size_t m = 0; m < count; ++m) {
+      float a = toAlong(first + static_cast<float>(m) * width);
+      float b = toAlong(first + static_cast<float>(m + 1) * width);
+      Slice s;
+      s.lo = std::min(a, b);
+      s.hi = std::max(a, b);
+      s.centre = toAlong(first + (static_cast<float>(m) + 0.5f) * width);
+      s.mask = 1u << v;
+      s.atCentre = aligned >= 0;
+      stack.slices.push_back(s);
+    }
+  }
+  return stack;
+}
+
+/// A translucent primitive's piece in one slab.
+struct Piece {
+  uint32_t slab;
+  float key;  // distance along the axis of the piece's middle; larger is drawn first
+  uint32_t item;
+  uint32_t primitive;
+  bool clipped;  // it crosses a slab bound
+};
+
+/// Consecutive pieces of one batch in one slab, drawn with one call.
+struct Run {
+  uint32_t item;
+  bool clipped;
+  size_t offset;  // into the frame's index buffer, in indices
+  GLsizei count;
+};
+
+GLenum drawMode(Primitive primitive) {
+  return primitive == Primitive::triangles ? GL_TRIANGLES
+         : primitive == Primitive::lines   ? GL_LINES
+                                           : GL_POINTS;
+}
+
+uint32_t primitiveSize(Primitive primitive) {
+  return primitive == Primitive::triangles ? 3u : primitive == Primitive::lines ? 2u : 1u;
+}
+
+}  // namespace
+
+GLuint SliceRenderer::sliceProgram(const SliceFrame& frame, int volumeCount) {
+  auto it = slicePrograms_.find(volumeCount);
+  if (it != slicePrograms_.end()) return it->second;
+  GLuint p = frame.compile(sliceVertexShader(), sliceFragmentShader(volumeCount), "slice");
+  slicePrograms_.emplace(volumeCount, p);
+  return p;
+}
+
+GLuint SliceRenderer::surfaceProgram(const SliceFrame& frame) {
+  if (surfaceProgram_ == 0)
+    surfaceProgram_ =
+        frame.compile(slabSurfaceVertexShader(), slabSurfaceFragmentShader(), "slab surface");
+  return surfaceProgram_;
+}
+
+void SliceRenderer::release(Functions& gl) {
+  for (auto& [count, p] : slicePrograms_) gl.DeleteProgram(p);
+  slicePrograms_.clear();
+  gl.DeleteProgram(surfaceProgram_);
+  gl.DeleteFramebuffers(1, &framebuffer_);
+  gl.DeleteVertexArrays(1, &vertexArray_);
+  GLuint buffers[] = {vertexBuffer_, indexBuffer_};
+  gl.DeleteBuffers(2, buffers);
+  surfaceProgram_ = framebuffer_ = vertexArray_ = vertexBuffer_ = indexBuffer_ = 0;
+}
+
+void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& diagnostics) {
+  const Camera& camera = frame.list->camera;
+  glm::vec3 forward = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
+  int volumeCount = static_cast<int>(frame.volumes.size());
+  if (frame.preIntegrated)
+    diagnostics.warnOnce("gl-slices-preintegrated", {},
+                         "GL: pre-integration is not implemented for the slicing methods; "
+                         "post-classification is used");
+  if (framebuffer_ == 0) {
+    gl.CreateFramebuffers(1, &framebuffer_);
+    gl.CreateVertexArrays(1, &vertexArray_);
+    GLuint buffers[2];
+    gl.CreateBuffers(2, buffers);
+    vertexBuffer_ = buffers[0];
+    indexBuffer_ = buffers[1];
+    gl.VertexArrayVertexBuffer(vertexArray_, 0, vertexBuffer_, 0, 7 * sizeof(float));
+    gl.VertexArrayAttribFormat(vertexArray_, 0, 3, GL_FLOAT, GL_FALSE, 0);
+    gl.VertexArrayAttribFormat(vertexArray_, 1, 4, GL_FLOAT, GL_FALSE, 3 * sizeof(float));
+    for (GLuint a : {0u, 1u}) {
+      gl.VertexArrayAttribBinding(vertexArray_, a, 0);
+      gl.EnableVertexArrayAttrib(vertexArray_, a);
+    }
+  }
+
+  // The stack of slices, in ascending order along its axis.
+  std::vector<Box> boxes;
+  float spacing = unbounded;
+  for (const SliceVolume& v : frame.volumes) {
+    boxes.push_back(boxOf(*v.instance));
+    spacing = std::min(spacing, smallestSpacing(*v.instance));
+  }
+  Stack stack;
+  stack.axis = forward;
+  if (volumeCount > 0)
+    stack = frame.method == GlMethod::slices2d
+                ? objectAlignedStack(camera, frame.volumes, boxes, frame.step, diagnostics)
+                : viewAlignedStack(camera, boxes, frame.step * spacing, diagnostics);
+  std::stable_sort(stack.slices.begin(), stack.slices.end(),
+                   [](const Slice& a, const Slice& b) { return a.centre < b.centre; });
+  std::vector<float> bounds;
+  for (const Slice& s : stack.slices) bounds.push_back(s.centre);
+  size_t slabCount = bounds.size() + 1;
+  auto slabLo = [&](size_t j) { return j == 0 ? -unbounded : bounds[j - 1]; };
+  auto slabHi = [&](size_t j) { return j == bounds.size() ? unbounded : bounds[j]; };
+
+  // Back to front: every slice and slab by its distance from the camera along the axis. A
+  // ray meets parallel planes in the order of that distance on its side of the camera, and
+  // sees nothing on the other side; the slab around the camera comes last.
+  struct Event {
+    float key;
+    bool slab;
+    size_t index;
+  };
+  std::vector<Event> events;
+  for (size_t s = 0; s < stack.slices.size(); ++s)
+    events.push_back({std::abs(stack.slices[s].centre), false, s});
+  for (size_t j = 0; j < slabCount; ++j) {
+    float lo = slabLo(j), hi = slabHi(j);
+    float key = lo >= 0.0f ? 0.5f * (lo + hi) : hi <= 0.0f ? -0.5f * (lo + hi) : 0.0f;
+    events.push_back({key, true, j});
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.key > b.key; });
+
+  // Translucent primitives into the slabs their extent along the axis crosses.
+  std::vector<Piece> pieces;
+  for (size_t i = 0; i < frame.translucent.size(); ++i) {
+    const SurfaceBatch& batch = *frame.translucent[i];
+    if (!batch.mesh) continue;
+    const Mesh& mesh = *batch.mesh;
+    std::vector<float> along(mesh.positions.size());
+    for (size_t p = 0; p < mesh.positions.size(); ++p)
+      along[p] =
+          glm::dot(stack.axis, glm::vec3(batch.modelMatrix * glm::vec4(mesh.positions[p], 1.0f)) -
+                                   camera.position);
+    uint32_t per = primitiveSize(mesh.primitive);
+    size_t primitives = mesh.indices.size() / per;
+    for (size_t p = 0; p < primitives; ++p) {
+      float lo = unbounded, hi = -unbounded;
+      bool valid = true;
+      for (uint32_t k = 0; k < per; ++k) {
+        uint32_t index = mesh.indices[p * per + k];
+        valid = valid && index < along.size();
+        if (valid) {
+          lo = std::min(lo, along[index]);
+          hi = std::max(hi, along[index]);
+        }
+      }
+      if (!valid) continue;
+      size_t j0 =
+          static_cast<size_t>(std::upper_bound(bounds.begin(), bounds.end(), lo) - bounds.begin());
+      size_t j1 =
+          static_cast<size_t>(std::lower_bound(bounds.begin(), bounds.end(), hi) - bounds.begin());
+      j1 = std::max(j1, j0);  // lying in a slab bound: the slab behind it
+      for (size_t j = j0; j <= j1; ++j) {
+        float middle = 0.5f * (std::max(lo, slabLo(j)) + std::min(hi, slabHi(j)));
+        pieces.push_back({static_cast<uint32_t>(j), std::abs(middle), static_cast<uint32_t>(i),
+                          static_cast<uint32_t>(p), j0 != j1});
+      }
+    }
+  }
+  std::sort(pieces.begin(), pieces.end(), [](const Piece& a, const Piece& b) {
+    if (a.slab != b.slab) return a.slab < b.slab;
+    if (a.key != b.key) return a.key > b.key;
+    return std::pair(a.item, a.primitive) < std::pair(b.item, b.primitive);
+  });
+  std::vector<uint32_t> indices;
+  std::vector<Run> runs;
+  std::vector<std::pair<size_t, size_t>> slabRuns(slabCount, {0, 0});
+  for (size_t k = 0; k < pieces.size();) {
+    uint32_t slab = pieces[k].slab;
+    slabRuns[slab].first = runs.size();
+    for (; k < pieces.size() && pieces[k].slab == slab; ++k) {
+      const Piece& piece = pieces[k];
+      const Mesh& mesh = *frame.translucent[piece.item]->mesh;
+      uint32_t per = primitiveSize(mesh.primitive);
+      if (runs.size() == slabRuns[slab].first || runs.back().item != piece.item ||
+          runs.back().clipped != piece.clipped)
+        runs.push_back({piece.item, piece.clipped, indices.size(), 0});
+      const uint32_t* source = mesh.indices.data() + size_t{piece.primitive} * per;
+      indices.insert(indices.end(), source, source + per);
+      runs.back().count += static_cast<GLsizei>(per);
+    }
+    slabRuns[slab].second = runs.size();
+  }
+
+  // Each slice's proxy: the convex hull on screen of its slab ∩ the boxes it samples,
+  // or the whole screen where that reaches behind the camera. Laid out in event order, so
+  // consecutive slices draw with one call (blending follows primitive order).
+  std::vector<float> vertices;
+  std::vector<std::pair<GLint, GLsizei>> sliceVertices(stack.slices.size(), {0, 0});
+  std::vector<glm::vec3> points;
+  std::vector<glm::vec2> screen;
+  const std::vector<glm::vec2> wholeScreen = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  for (const Event& e : events) {
+    if (e.slab) continue;
+    const Slice& s = stack.slices[e.index];
+    points.clear();
+    for (size_t v = 0; v < boxes.size(); ++v)
+      if (s.mask & (1u << v))
+        slabBoxVertices(boxes[v], stack.axis, camera.position, s.lo, s.hi, points);
+    screen.clear();
+    bool whole = false;
+    for (const glm::vec3& p : points) {
+      glm::vec4 clip = frame.viewProjection * glm::vec4(p, 1.0f);
+      whole = whole || clip.w < 1e-3f * camera.nearDistance;
+      if (!whole) screen.push_back(glm::vec2(clip) / clip.w);
+    }
+    std::vector<glm::vec2> hull = whole ? wholeScreen : convexHull(screen);
+    if (hull.size() < 3) continue;
+    sliceVertices[e.index] = {static_cast<GLint>(vertices.size() / 7),
+                              static_cast<GLsizei>(3 * (hull.size() - 2))};
+    float flags = static_cast<float>(s.mask) + (s.atCentre ? 256.0f : 0.0f);
+    for (size_t t = 1; t + 1 < hull.size(); ++t)
+      for (glm::vec2 corner : {hull[0], hull[t], hull[t + 1]})
+        vertices.insert(vertices.end(), {corner.x, corner.y, 0.0f, s.lo, s.hi, s.centre, flags});
+  }
+  if (vertices.empty() && pieces.empty()) return;
+
+  GLuint slices = volumeCount > 0 ? sliceProgram(frame, volumeCount) : 0;
+  GLuint surfaces = pieces.empty() ? 0 : surfaceProgram(frame);
+  if ((volumeCount > 0 && slices == 0) || (!pieces.empty() && surfaces == 0)) return;
+  auto bytes = [](const auto& v) {
+    return static_cast<GLsizeiptr>(std::max<size_t>(v.size(), 1) * sizeof(v[0]));
+  };
+  gl.NamedBufferData(vertexBuffer_, bytes(vertices), vertices.empty() ? nullptr : vertices.data(),
+                     GL_STREAM_DRAW);
+  gl.NamedBufferData(indexBuffer_, bytes(indices), indices.empty() ? nullptr : indices.data(),
+                     GL_STREAM_DRAW);
+
+  gl.NamedFramebufferTexture(framebuffer_, GL_COLOR_ATTACHMENT0, frame.output, 0);
+  gl.NamedFramebufferTexture(framebuffer_, GL_DEPTH_ATTACHMENT, frame.depth, 0);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  gl.Viewport(0, 0, frame.size.x, frame.size.y);
+  gl.Enable(GL_BLEND);
+  gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over", back to front
+  gl.DepthMask(GL_FALSE);
+  gl.DepthFunc(GL_LESS);
+
+  if (slices != 0) {
+    glm::mat4 inverseViewProjection = glm::inverse(frame.viewProjection);
+    auto loc = [&](const char* name) { return gl.GetUniformLocation(slices, name); };
+    gl.ProgramUniformMatrix4fv(slices, loc("inverseViewProjection"), 1, GL_FALSE,
+                               glm::value_ptr(inverseViewProjection));
+    gl.ProgramUniform3fv(slices, loc("cameraPosition"), 1, glm::value_ptr(camera.position));
+    gl.ProgramUniform3fv(slices, loc("cameraForward"), 1, glm::value_ptr(forward));
+    gl.ProgramUniform3fv(slices, loc("stackAxis"), 1, glm::value_ptr(stack.axis));
+    gl.ProgramUniform1f(slices, loc("nearDistance"), camera.nearDistance);
+    gl.ProgramUniform1f(slices, loc("farDistance"), camera.farDistance);
+    gl.ProgramUniform2f(slices, loc("viewportSize"), static_cast<float>(frame.size.x),
+                        static_cast<float>(frame.size.y));
+    gl.BindTextureUnit(1, frame.opaqueDistance);
+    for (int v = 0; v < volumeCount; ++v) {
+      gl.BindTextureUnit(static_cast<GLuint>(2 + v), frame.volumes[static_cast<size_t>(v)].voxels);
+      gl.BindTextureUnit(static_cast<GLuint>(2 + volumeCount + v),
+                         frame.volumes[static_cast<size_t>(v)].transfer);
+    }
+  }
+  if (surfaces != 0) {
+    auto loc = [&](const char* name) { return gl.GetUniformLocation(surfaces, name); };
+    gl.ProgramUniformMatrix4fv(surfaces, loc("viewProjection"), 1, GL_FALSE,
+                               glm::value_ptr(frame.viewProjection));
+    gl.ProgramUniform3fv(surfaces, loc("cameraPosition"), 1, glm::value_ptr(camera.position));
+    gl.ProgramUniform3fv(surfaces, loc("slabOrigin"), 1, glm::value_ptr(camera.position));
+    gl.ProgramUniform3fv(surfaces, loc("slabAxis"), 1, glm::value_ptr(stack.axis));
+  }
+  GLint slabBounds = surfaces != 0 ? gl.GetUniformLocation(surfaces, "slabBounds") : -1;
+
+  // Slices are drawn without the depth test: each sample's interval already ends at the
+  // opaque surface, and the slice straddling it keeps its front part.
+  GLint pendingFirst = 0;
+  GLsizei pendingCount = 0;
+  auto flushSlices = [&] {
+    if (pendingCount == 0) return;
+    gl.UseProgram(slices);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    gl.BindVertexArray(vertexArray_);
+    gl.DrawArrays(GL_TRIANGLES, pendingFirst, pendingCount);
+    pendingCount = 0;
+  };
+  std::vector<SurfaceBinding> borrowed(frame.translucent.size());
+  for (const Event& e : events) {
+    if (!e.slab) {
+      auto [first, count] = sliceVertices[e.index];
+      if (count == 0) continue;
+      if (pendingCount == 0) pendingFirst = first;
+      pendingCount += count;
+      continue;
+    }
+    auto [begin, end] = slabRuns[e.index];
+    if (begin == end) continue;
+    flushSlices();
+    gl.UseProgram(surfaces);
+    gl.Enable(GL_DEPTH_TEST);
+    for (size_t r = begin; r < end; ++r) {
+      const Run& run = runs[r];
+      SurfaceBinding binding = frame.bindSurface(surfaces, run.item);
+      if (binding.vertexArray == 0) continue;
+      borrowed[run.item] = binding;
+      gl.VertexArrayElementBuffer(binding.vertexArray, indexBuffer_);
+      float lo = run.clipped ? slabLo(e.index) : -unbounded;
+      float hi = run.clipped ? slabHi(e.index) : unbounded;
+      gl.ProgramUniform2f(surfaces, slabBounds, lo, hi);
+      for (GLenum plane : {GL_CLIP_DISTANCE0, GL_CLIP_DISTANCE1})
+        run.clipped ? gl.Enable(plane) : gl.Disable(plane);
+      gl.DrawElements(drawMode(frame.translucent[run.item]->mesh->primitive), run.count,
+                      GL_UNSIGNED_INT,
+                      reinterpret_cast<const void*>(run.offset * sizeof(uint32_t)));
+    }
+  }
+  flushSlices();
+
+  for (const SurfaceBinding& b : borrowed)
+    if (b.vertexArray != 0) gl.VertexArrayElementBuffer(b.vertexArray, b.elementBuffer);
+  gl.Disable(GL_CLIP_DISTANCE0);
+  gl.Disable(GL_CLIP_DISTANCE1);
+  gl.Disable(GL_CULL_FACE);
+  gl.Disable(GL_DEPTH_TEST);
+  gl.Disable(GL_BLEND);
+  gl.BindVertexArray(0);
+}
+
+}  // namespace volscene::gl

@@ -1,0 +1,81 @@
+#pragma once
+
+// The texture-slicing GL methods of SPEC §6: `slices3d` (view-aligned slabs through the
+// union of the volume boxes) and `slices2d` (object-aligned stacks at voxel centres), with
+// translucent surfaces drawn in the slab between consecutive slices (Kreeger & Kaufman).
+//
+// Both methods are one slab model: a stack of slices along one axis, each slice an interval
+// [lo, hi] of distance along the axis from the camera, composited back to front as one
+// sample per ray and volume with the ray's own path length through the interval (so the
+// opacity is corrected for the slab thickness and for the oblique path under perspective).
+// Translucent primitives are binned by their extent along the axis into the slabs between
+// consecutive slice centres, clipped to each slab with gl_ClipDistance and drawn between the
+// slices that bound it, back to front.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "parser/diagnostics.h"
+#include "render/gl/gl_functions.h"
+#include "render/gl/gl_renderer.h"
+#include "runtime/render_list.h"
+
+namespace volscene::gl {
+
+/// A volume as the slicing pass sees it; its position in SliceFrame::volumes is its index in
+/// the bound volume storage buffer.
+struct SliceVolume {
+  const VolumeInstance* instance = nullptr;
+  GLuint voxels = 0;
+  GLuint transfer = 0;
+};
+
+/// A translucent batch bound for drawing: the renderer's vertex array for its mesh and that
+/// mesh's own element buffer (the slab draws borrow the vertex array and restore it).
+struct SurfaceBinding {
+  GLuint vertexArray = 0;
+  GLuint elementBuffer = 0;
+};
+
+/// One frame to slice. The renderer has drawn the opaque surfaces (colour, ray distance,
+/// depth) and the background into `output` and bound the light, clip, index and volume
+/// storage buffers.
+struct SliceFrame {
+  GlMethod method = GlMethod::slices3d;
+  float step = 1.0f;
+  bool preIntegrated = false;
+  const RenderList* list = nullptr;
+  glm::ivec2 size{0};
+  glm::mat4 viewProjection{1.0f};
+  GLuint output = 0, depth = 0, opaqueDistance = 0;
+  std::vector<SliceVolume> volumes;
+  std::vector<const SurfaceBatch*> translucent;
+  /// Sets translucent[i]'s uniforms on `program` and binds its vertex array; a zero vertex
+  /// array when it has nothing to draw.
+  std::function<SurfaceBinding(GLuint program, size_t i)> bindSurface;
+  /// Compiles and links a program, reporting failures; 0 on failure.
+  std::function<GLuint(const std::string& vertex, const std::string& fragment, const char* what)>
+      compile;
+};
+
+/// Draws the slicing methods' volumes and translucent surfaces over a prepared frame.
+class SliceRenderer {
+ public:
+  /// Composites `frame`'s volumes and translucent surfaces into its output texture.
+  void draw(Functions& gl, const SliceFrame& frame, Diagnostics& diagnostics);
+  /// Deletes the GL objects (the context must be current).
+  void release(Functions& gl);
+
+ private:
+  GLuint sliceProgram(const SliceFrame& frame, int volumeCount);
+  GLuint surfaceProgram(const SliceFrame& frame);
+
+  std::map<int, GLuint> slicePrograms_;
+  GLuint surfaceProgram_ = 0;
+  GLuint framebuffer_ = 0, vertexArray_ = 0, vertexBuffer_ = 0, indexBuffer_ = 0;
+};
+
+}  // namespace volscene::gl

@@ -1,0 +1,297 @@
+// The slicing GL methods (slices3d, slices2d) against the CPU reference on small hand-built
+// render lists, and against closed-form answers.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
+#include <string>
+
+#include "render/cpu/reference.h"
+#include "render/gl/gl_renderer.h"
+#include "runtime/tessellate.h"
+#include "runtime/volume_generate.h"
+
+namespace volscene {
+namespace {
+
+constexpr int imageSize = 96;
+constexpr float pi = 3.14159265f;
+
+const char* methodName(GlMethod method) {
+  return method == GlMethod::slices3d   ? "slices3d"
+         : method == GlMethod::slices2d ? "slices2d"
+                                        : "raycast";
+}
+
+/// A camera `distance` from `target`, turned `yaw` about y then `pitch` about x (degrees).
+Camera orbit(float yaw, float pitch, float distance, glm::vec3 target = glm::vec3(0.0f)) {
+  Camera c;
+  c.orientation = glm::angleAxis(glm::radians(yaw), glm::vec3(0, 1, 0)) *
+                  glm::angleAxis(glm::radians(pitch), glm::vec3(1, 0, 0));
+  c.position = target + c.orientation * glm::vec3(0.0f, 0.0f, distance);
+  return c;
+}
+
+/// A generated n³ volume filling the world box [-1, 1]³ moved by `offset`, classified by a
+/// colour ramp whose opacity (per voxel spacing) rises with the value.
+VolumeInstance generated(uint64_t id, GeneratedVolume kind, int n,
+                         glm::vec3 offset = glm::vec3(0.0f)) {
+  VolumeInstance v;
+  v.id = id;
+  v.data = generateVolume(kind, glm::ivec3(n));
+  v.indexToWorld = glm::translate(glm::mat4(1.0f), offset) * glm::mat4(v.data->indexToLocal());
+  v.valueRange = {0.0f, 255.0f};
+  v.transfer.key = {0.0f, 0.25f, 0.6f, 1.0f};
+  v.transfer.color = {glm::vec3(0.0f), glm::vec3(0.9f, 0.3f, 0.1f), glm::vec3(0.2f, 0.8f, 0.4f),
+                      glm::vec3(1.0f)};
+  v.transfer.opacity = {0.0f, 0.04f, 0.12f, 0.3f};
+  v.unitDistanceWorld = 2.0f / static_cast<float>(n);
+  return v;
+}
+
+std::shared_ptr<Mesh> quadMesh(float half, glm::vec4 color) {
+  auto m = std::make_shared<Mesh>();
+  m->positions = {{-half, -half, 0}, {half, -half, 0}, {half, half, 0}, {-half, half, 0}};
+  m->colors.assign(4, color);
+  m->indices = {0, 1, 2, 0, 2, 3};
+  m->solid = false;
+  return m;
+}
+
+/// An unlit translucent quad of side 2·half, placed by `model`.
+SurfaceBatch quad(uint64_t id, float half, glm::vec4 color, glm::mat4 model) {
+  SurfaceBatch b;
+  b.id = id;
+  b.mesh = quadMesh(half, color);
+  b.modelMatrix = model;
+  b.material.lit = false;
+  return b;
+}
+
+SurfaceBatch litSphere(uint64_t id, float radius, float transparency, glm::vec3 centre) {
+  SphereDesc desc;
+  desc.radius = radius;
+  desc.solid = false;
+  SurfaceBatch b;
+  b.id = id;
+  b.mesh = std::make_shared<Mesh>(tessellate(desc, 24).mesh);
+  b.modelMatrix = glm::translate(glm::mat4(1.0f), centre);
+  b.material.diffuseColor = {0.9f, 0.8f, 0.2f};
+  b.material.transparency = transparency;
+  return b;
+}
+
+SurfaceBatch opaqueBox(uint64_t id, glm::vec3 size, glm::mat4 model) {
+  BoxDesc desc;
+  desc.size = size;
+  SurfaceBatch b;
+  b.id = id;
+  b.mesh = std::make_shared<Mesh>(tessellate(desc).mesh);
+  b.modelMatrix = model;
+  b.material.diffuseColor = {0.3f, 0.5f, 0.9f};
+  return b;
+}
+
+Light headlight(const Camera& camera) {
+  Light l;
+  l.headlight = true;
+  l.direction = camera.orientation * glm::vec3(0, 0, -1);
+  return l;
+}
+
+RenderList withCamera(Camera camera) {
+  RenderList list;
+  list.camera = camera;
+  list.background.skyColor = {glm::vec3(0.1f, 0.1f, 0.15f)};
+  list.lights.push_back(headlight(camera));
+  return list;
+}
+
+RgbaImage toImage(const GlImage& frame) {
+  RgbaImage image(frame.width, frame.height);
+  for (int y = 0; y < frame.height; ++y)
+    for (int x = 0; x < frame.width; ++x) image.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1);
+  return image;
+}
+
+class GlSlices : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+    ASSERT_NE(renderer, nullptr) << diagnostics.str();
+  }
+
+  GlImage render(const RenderList& list, GlMethod method, float step = 1.0f) {
+    GlRenderOptions options;
+    options.method = method;
+    options.step = step;
+    GlImage image = renderer->render(list, options, diagnostics);
+    EXPECT_FALSE(diagnostics.hasErrors()) << diagnostics.str();
+    return image;
+  }
+
+  /// One method at one step, with the PSNR it must reach against the reference.
+  struct Check {
+    GlMethod method;
+    float step;
+    double floor;
+  };
+
+  /// Each check's PSNR against the reference, printed; the images are written to the test temporary
+  /// directory when a check is below its floor.
+  void expectPsnr(const std::string& name, const RenderList& list,
+                  std::initializer_list<Check> checks) {
+    RgbaImage reference = renderReference(list, imageSize, imageSize);
+    for (const Check& check : checks) {
+      RgbaImage actual = toImage(render(list, check.method, check.step));
+      double db = psnr(actual, reference);
+      std::printf("GlSlices %-14s %s step %.1f: %5.1f dB (floor %.0f)\n", name.c_str(),
+                  methodName(check.method), static_cast<double>(check.step), db, check.floor);
+      EXPECT_GE(db, check.floor) << name << " " << methodName(check.method) << " step "
+                                 << check.step;
+      if (db >= check.floor) continue;
+      std::string stem = (std::filesystem::path(::testing::TempDir()) /
+                          ("GlSlices_" + name + "_" + methodName(check.method)))
+                             .string();
+      writeImage(actual, stem + "_actual.png");
+      writeImage(reference, stem + "_reference.png");
+      writeImage(differenceImage(actual, reference, 4.0f), stem + "_difference.png");
+      std::printf("  images at %s_*.png\n", stem.c_str());
+    }
+  }
+
+  /// Both methods at the default step and at half of it. Floors: slices3d samples as raycast
+  /// does (both reach 40 dB at step 1 on these lists, 52 at 0.5); slices2d samples each slice on
+  /// its voxel-centre plane only, which costs it about 10 dB at step 1 on Shepp–Logan's edges.
+  void expectBothMethods(const std::string& name, const RenderList& list) {
+    expectPsnr(name, list,
+               {{GlMethod::slices3d, 1.0f, 39.0},
+                {GlMethod::slices3d, 0.5f, 48.0},
+                {GlMethod::slices2d, 1.0f, 29.0},
+                {GlMethod::slices2d, 0.5f, 40.0}});
+  }
+
+  Diagnostics diagnostics;
+  std::unique_ptr<GlRenderer> renderer;
+};
+
+TEST_F(GlSlices, ConstantBoxFollowsTheEmissionAbsorptionIntegral) {
+  // A 2×2×2 box of constant colour and opacity α per unit: the centre ray crosses 2 units.
+  glm::vec3 color(1.0f, 0.5f, 0.25f);
+  float alpha = 0.5f;
+  RenderList list = withCamera(orbit(0.0f, 0.0f, 5.0f));
+  list.background.skyColor = {glm::vec3(0.0f)};
+  VolumeInstance box = generated(1, GeneratedVolume::sphereDistance, 16);
+  box.transfer.key = {0.0f, 1.0f};
+  box.transfer.color = {color, color};
+  box.transfer.opacity = {alpha, alpha};
+  box.unitDistanceWorld = 1.0f;
+  list.volumes.push_back(box);
+  float opacity = 1.0f - std::exp(2.0f * std::log(1.0f - alpha));
+  for (GlMethod method : {GlMethod::slices3d, GlMethod::slices2d})
+    for (float step : {1.0f, 0.5f, 0.3f, 2.0f}) {
+      GlImage image = render(list, method, step);
+      glm::vec4 c = image.at(imageSize / 2, imageSize / 2);
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(c[i], color[i] * opacity, 3.0f / 255.0f) << methodName(method) << " " << step;
+      EXPECT_NEAR(c.a, opacity, 3.0f / 255.0f) << methodName(method) << " " << step;
+    }
+}
+
+TEST_F(GlSlices, VolumeAlone) {
+  RenderList list = withCamera(orbit(30.0f, -20.0f, 4.5f));
+  list.volumes.push_back(generated(1, GeneratedVolume::sheppLogan, 48));
+  expectBothMethods("volume", list);
+}
+
+TEST_F(GlSlices, TranslucentSphereInsideAVolume) {
+  RenderList list = withCamera(orbit(20.0f, -15.0f, 4.5f));
+  list.volumes.push_back(generated(1, GeneratedVolume::sheppLogan, 48));
+  list.surfaces.push_back(litSphere(2, 0.45f, 0.6f, glm::vec3(0.1f, 0.0f, 0.0f)));
+  expectBothMethods("sphere", list);
+}
+
+TEST_F(GlSlices, TwoIntersectingQuadsThroughAVolume) {
+  RenderList list = withCamera(orbit(10.0f, -10.0f, 4.5f));
+  list.volumes.push_back(generated(1, GeneratedVolume::blobs, 48));
+  glm::mat4 a = glm::rotate(glm::mat4(1.0f), 0.6f, glm::vec3(0, 1, 0));
+  glm::mat4 b = glm::rotate(glm::mat4(1.0f), -0.6f, glm::vec3(0, 1, 0));
+  list.surfaces.push_back(quad(2, 0.8f, glm::vec4(0.2f, 0.4f, 1.0f, 0.5f), a));
+  list.surfaces.push_back(quad(3, 0.8f, glm::vec4(1.0f, 0.9f, 0.1f, 0.4f), b));
+  expectBothMethods("quads", list);
+}
+
+TEST_F(GlSlices, OpaqueBoxInsideAVolume) {
+  RenderList list = withCamera(orbit(35.0f, -25.0f, 4.5f));
+  list.volumes.push_back(generated(1, GeneratedVolume::sheppLogan, 48));
+  list.surfaces.push_back(
+      opaqueBox(2, glm::vec3(0.7f), glm::rotate(glm::mat4(1.0f), 0.4f, glm::vec3(1, 1, 0))));
+  expectBothMethods("opaque box", list);
+}
+
+TEST_F(GlSlices, TwoOverlappingVolumes) {
+  RenderList list = withCamera(orbit(25.0f, -10.0f, 5.5f));
+  list.volumes.push_back(generated(1, GeneratedVolume::sheppLogan, 40));
+  list.volumes.push_back(generated(2, GeneratedVolume::blobs, 32, glm::vec3(0.6f, 0.3f, 0.2f)));
+  expectBothMethods("two volumes", list);
+}
+
+TEST_F(GlSlices, CameraInsideTheVolume) {
+  Camera camera = orbit(15.0f, 0.0f, 0.4f, glm::vec3(0.05f, 0.1f, 0.0f));
+  camera.nearDistance = 0.05f;
+  RenderList list = withCamera(camera);
+  list.volumes.push_back(generated(1, GeneratedVolume::sheppLogan, 48));
+  list.surfaces.push_back(quad(2, 0.5f, glm::vec4(1.0f, 1.0f, 1.0f, 0.3f),
+                               glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, -0.5f))));
+  expectBothMethods("camera inside", list);
+}
+
+TEST_F(GlSlices, ClipBoxCutsVolumeAndSurface) {
+  RenderList list = withCamera(orbit(40.0f, -30.0f, 4.5f));
+  ClipRegion cut;
+  cut.mode = ClipRegion::Mode::outside;
+  ClipShape box;
+  box.size = glm::vec3(1.2f);
+  box.worldToShape = glm::translate(glm::mat4(1.0f), glm::vec3(-0.6f, -0.6f, -0.5f));
+  cut.shapes.push_back(box);
+  list.clipRegions.push_back(cut);
+  VolumeInstance v = generated(1, GeneratedVolume::sheppLogan, 48);
+  v.clipRegions = {0};
+  list.volumes.push_back(v);
+  SurfaceBatch q = quad(2, 0.9f, glm::vec4(0.9f, 0.2f, 0.9f, 0.5f), glm::mat4(1.0f));
+  q.clipRegions = {0};
+  list.surfaces.push_back(q);
+  expectBothMethods("clip box", list);
+}
+
+TEST_F(GlSlices, Slices2dAcrossTheStackSwitch) {
+  // About the volume's y axis: the stack is z up to 45°, x beyond; the worst angle is near
+  // the switch, where the path through a slice is longest (Δ = spacing / cos θ).
+  for (float angle : {0.0f, 30.0f, 44.0f, 46.0f, 60.0f}) {
+    RenderList list = withCamera(orbit(angle, 0.0f, 4.5f));
+    list.volumes.push_back(generated(1, GeneratedVolume::sheppLogan, 48));
+    list.surfaces.push_back(quad(2, 0.7f, glm::vec4(0.3f, 0.9f, 0.9f, 0.4f),
+                                 glm::rotate(glm::mat4(1.0f), 0.5f * pi, glm::vec3(0, 1, 0))));
+    expectPsnr("angle " + std::to_string(static_cast<int>(angle)), list,
+               {{GlMethod::slices2d, 1.0f, 28.0}, {GlMethod::slices2d, 0.5f, 40.0}});
+  }
+}
+
+TEST_F(GlSlices, SurfacesAloneAreSortedBackToFront) {
+  RenderList list = withCamera(orbit(0.0f, 0.0f, 4.0f));
+  list.surfaces.push_back(quad(1, 1.0f, glm::vec4(1, 0, 0, 0.5f), glm::mat4(1.0f)));
+  list.surfaces.push_back(quad(2, 0.5f, glm::vec4(0, 1, 0, 0.5f),
+                               glm::translate(glm::mat4(1.0f), glm::vec3(0, 0, 0.5f))));
+  glm::vec4 c = render(list, GlMethod::slices3d).at(imageSize / 2, imageSize / 2);
+  // The green quad is nearer: green over red over the sky.
+  glm::vec3 sky(0.1f, 0.1f, 0.15f);
+  glm::vec3 expected = 0.5f * glm::vec3(0, 1, 0) + 0.5f * (0.5f * glm::vec3(1, 0, 0) + 0.5f * sky);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(c[i], expected[i], 1.5f / 255.0f);
+  EXPECT_NEAR(c.a, 0.75f, 1.5f / 255.0f);
+}
+
+}  // namespace
+}  // namespace volscene
