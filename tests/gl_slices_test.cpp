@@ -1,6 +1,8 @@
 // The slicing GL methods (slices3d, slices2d) against the CPU reference on small hand-built
 // render lists, and against closed-form answers.
 
+#include "render/gl/gl_slices.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -291,6 +293,42 @@ TEST_F(GlSlices, SurfacesAloneAreSortedBackToFront) {
   glm::vec3 expected = 0.5f * glm::vec3(0, 1, 0) + 0.5f * (0.5f * glm::vec3(1, 0, 0) + 0.5f * sky);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(c[i], expected[i], 1.5f / 255.0f);
   EXPECT_NEAR(c.a, 0.75f, 1.5f / 255.0f);
+}
+
+TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {
+  TransferFunction tf;
+  tf.key = {0.0f, 0.5f, 1.0f};
+  tf.color = {glm::vec3(1, 0, 0), glm::vec3(0, 1, 0), glm::vec3(0, 0, 1)};
+  tf.opacity = {0.0f, 0.5f, 0.9f};
+  const int size = 64;
+  const float extinction = 2.0f, thickness = 0.3f;
+  std::vector<glm::vec4> table = gl::preIntegrationTable(tf, extinction, thickness, size);
+  ASSERT_EQ(table.size(), static_cast<size_t>(size * size));
+  for (int i : {0, 10, 31, 32, 50, 63}) {
+    glm::vec4 c = tf.evaluate(static_cast<float>(i) / (size - 1));
+    float alpha = 1.0f - std::exp(std::log(1.0f - c.a) * extinction * thickness);
+    glm::vec4 entry = table[static_cast<size_t>(i * size + i)];
+    EXPECT_NEAR(entry.a, alpha, 1e-5f) << i;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(entry[k], c[k] * alpha, 1e-5f) << i;
+  }
+}
+
+TEST(GlSlicesPreIntegration, OpacityDependsOnTheValuesNotTheirOrder) {
+  TransferFunction tf;
+  tf.key = {0.0f, 0.3f, 0.31f, 1.0f};
+  tf.color = {glm::vec3(1), glm::vec3(1), glm::vec3(0.5f), glm::vec3(0.2f)};
+  tf.opacity = {0.0f, 0.0f, 0.8f, 0.8f};  // a step: post-classification misses it between samples
+  const int size = 32;
+  std::vector<glm::vec4> table = gl::preIntegrationTable(tf, 1.0f, 1.0f, size);
+  auto at = [&](int front, int back) { return table[static_cast<size_t>(back * size + front)]; };
+  // The table's values are entry / 31; linear between entries, the step lies at entry ~9.5.
+  float sigma = -std::log(0.2f);
+  EXPECT_NEAR(at(0, 31).a, 1.0f - std::exp(-sigma * (31.0f - 9.5f) / 31.0f), 0.02f);
+  EXPECT_NEAR(at(0, 31).a, at(31, 0).a, 1e-5f);
+  // The middle value (entry 9) is transparent, yet the slab crosses the step.
+  EXPECT_NEAR(at(0, 18).a, 1.0f - std::exp(-sigma * (18.0f - 9.5f) / 18.0f), 0.02f);
+  // Rising values put the bright (0.5) part of the opaque range in front; falling, the dim.
+  EXPECT_GT(at(0, 31).r, at(31, 0).r + 0.02f);
 }
 
 }  // namespace

@@ -918,7 +918,8 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     f.depth = depth;
     f.opaqueDistance = opaqueDistance;
     for (size_t v = 0; v < volumeInstances.size(); ++v)
-      f.volumes.push_back({volumeInstances[v], volumeTextures[v][0], volumeTextures[v][1]});
+      f.volumes.push_back(
+          {volumeInstances[v], volumeTextures[v][0], volumeTextures[v][1], volumeTextures[v][2]});
     for (const DrawItem& item : translucent) f.translucent.push_back(item.batch);
     f.bindSurface = [&](GLuint program, size_t i) {
       MeshEntry* mesh = useBatch(translucent[i], program, diagnostics);

@@ -9,8 +9,10 @@ namespace volscene::gl {
 /// Slice proxy vertex shader: positions in NDC, each vertex carrying its slice's interval.
 std::string sliceVertexShader();
 /// One slice: per volume, one classified sample with the ray's path length through the
-/// slice's interval, composited as premultiplied colour and opacity.
-std::string sliceFragmentShader(int volumeCount);
+/// slice's interval, composited as premultiplied colour and opacity; `preIntegrated` looks
+/// the segment up by its front and back values in a table per volume. Texture units from 2:
+/// voxels, transfer functions, brick occupancy, pre-integration tables, one per volume each.
+std::string sliceFragmentShader(int volumeCount, bool preIntegrated);
 /// Translucent surface fragments as premultiplied colour, for "over" blending.
 std::string slabSurfaceFragmentShader();
 

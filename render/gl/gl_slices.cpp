@@ -15,6 +15,9 @@ namespace {
 constexpr size_t maxSlices = size_t{1} << 15;
 // Stands for an unbounded slab side; finite, as GLSL uniforms and clip distances need.
 constexpr float unbounded = 1e30f;
+constexpr int tableSize = 256;  // TABLE_SIZE in gl_slice_shaders.cpp
+// Tables unused for this many frames are released.
+constexpr uint64_t tableLifetime = 120;
 
 /// One slice: its interval along the stack axis, as distances from the camera; the centre
 /// that bounds the slabs of translucent pieces (and, for object-aligned slices, the plane
@@ -28,6 +31,7 @@ struct Slice {
 struct Stack {
   glm::vec3 axis{0.0f, 0.0f, -1.0f};
   std::vector<Slice> slices;
+  float spacing = 0.0f;  // view-aligned: the distance between slices
 };
 
 using Box = std::array<glm::vec3, 8>;
@@ -119,6 +123,7 @@ Stack viewAlignedStack(const Camera& camera, const std::vector<Box>& boxes, floa
     first = std::floor(all.x / spacing);
     last = first + static_cast<double>(maxSlices) + 1.0;
   }
+  stack.spacing = spacing;
   for (double k = first; k < last; ++k) {
     Slice s;
     s.lo = std::max(static_cast<float>(k * spacing), all.x);
@@ -244,14 +249,84 @@ uint32_t primitiveSize(Primitive primitive) {
   return primitive == Primitive::triangles ? 3u : primitive == Primitive::lines ? 2u : 1u;
 }
 
+float extinctionScale(const VolumeInstance& v) {
+  float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : smallestSpacing(v);
+  return (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
+}
+
+bool sameTransfer(const TransferFunction& a, const TransferFunction& b) {
+  return a.key == b.key && a.color == b.color && a.opacity == b.opacity;
+}
+
 }  // namespace
 
-GLuint SliceRenderer::sliceProgram(const SliceFrame& frame, int volumeCount) {
-  auto it = slicePrograms_.find(volumeCount);
+std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, float extinction,
+                                           float thickness, int size) {
+  // Extinction and emission at `size` values, linear between them as the GPU's lookup is.
+  size_t n = static_cast<size_t>(std::max(size, 2));
+  std::vector<float> sigma(n);
+  std::vector<glm::vec3> color(n);
+  for (size_t i = 0; i < n; ++i) {
+    glm::vec4 c = transfer.evaluate(static_cast<float>(i) / static_cast<float>(n - 1));
+    sigma[i] = -std::log(1.0f - std::min(c.a, 0.999999f)) * extinction;
+    color[i] = glm::vec3(c);
+  }
+  std::vector<glm::vec4> table(n * n);
+  for (size_t back = 0; back < n; ++back)
+    for (size_t front = 0; front < n; ++front) {
+      // Front to back in steps of at most one table entry of value.
+      float from = static_cast<float>(front), to = static_cast<float>(back);
+      int steps = std::max(1, static_cast<int>(std::ceil(std::abs(to - from))));
+      float delta = thickness / static_cast<float>(steps);
+      float transmittance = 1.0f;
+      glm::vec3 radiance(0.0f);
+      for (int k = 0; k < steps; ++k) {
+        float x = from + (to - from) * (static_cast<float>(k) + 0.5f) / static_cast<float>(steps);
+        size_t i = std::min(static_cast<size_t>(x), n - 2);
+        float f = x - static_cast<float>(i);
+        float s = glm::mix(sigma[i], sigma[i + 1], f);
+        float stepTransmittance = std::exp(-s * delta);
+        radiance +=
+            transmittance * (1.0f - stepTransmittance) * glm::mix(color[i], color[i + 1], f);
+        transmittance *= stepTransmittance;
+      }
+      table[back * n + front] = glm::vec4(radiance, 1.0f - transmittance);
+    }
+  return table;
+}
+
+GLuint SliceRenderer::sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated) {
+  auto key = std::pair(volumeCount, preIntegrated);
+  auto it = slicePrograms_.find(key);
   if (it != slicePrograms_.end()) return it->second;
-  GLuint p = frame.compile(sliceVertexShader(), sliceFragmentShader(volumeCount), "slice");
-  slicePrograms_.emplace(volumeCount, p);
+  GLuint p =
+      frame.compile(sliceVertexShader(), sliceFragmentShader(volumeCount, preIntegrated), "slice");
+  slicePrograms_.emplace(key, p);
   return p;
+}
+
+GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, float thickness) {
+  Table& t = tables_[volume.id];
+  t.lastFrame = frame_;
+  float extinction = extinctionScale(volume);
+  if (t.texture != 0 && sameTransfer(t.transfer, volume.transfer) && t.extinction == extinction &&
+      t.thickness == thickness)
+    return t.texture;
+  if (t.texture == 0) {
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &t.texture);
+    gl.TextureStorage2D(t.texture, 1, GL_RGBA32F, tableSize, tableSize);
+    gl.TextureParameteri(t.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TextureParameteri(t.texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl.TextureParameteri(t.texture, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl.TextureParameteri(t.texture, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  }
+  std::vector<glm::vec4> table =
+      preIntegrationTable(volume.transfer, extinction, thickness, tableSize);
+  gl.TextureSubImage2D(t.texture, 0, 0, 0, tableSize, tableSize, GL_RGBA, GL_FLOAT, table.data());
+  t.transfer = volume.transfer;
+  t.extinction = extinction;
+  t.thickness = thickness;
+  return t.texture;
 }
 
 GLuint SliceRenderer::surfaceProgram(const SliceFrame& frame) {
@@ -262,8 +337,10 @@ GLuint SliceRenderer::surfaceProgram(const SliceFrame& frame) {
 }
 
 void SliceRenderer::release(Functions& gl) {
-  for (auto& [count, p] : slicePrograms_) gl.DeleteProgram(p);
+  for (auto& [key, p] : slicePrograms_) gl.DeleteProgram(p);
   slicePrograms_.clear();
+  for (auto& [id, t] : tables_) gl.DeleteTextures(1, &t.texture);
+  tables_.clear();
   gl.DeleteProgram(surfaceProgram_);
   gl.DeleteFramebuffers(1, &framebuffer_);
   gl.DeleteVertexArrays(1, &vertexArray_);
@@ -276,10 +353,11 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   const Camera& camera = frame.list->camera;
   glm::vec3 forward = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
   int volumeCount = static_cast<int>(frame.volumes.size());
-  if (frame.preIntegrated)
-    diagnostics.warnOnce("gl-slices-preintegrated", {},
-                         "GL: pre-integration is not implemented for the slicing methods; "
-                         "post-classification is used");
+  ++frame_;
+  bool preIntegrated = frame.preIntegrated && frame.method == GlMethod::slices3d;
+  if (frame.preIntegrated && !preIntegrated)
+    diagnostics.warnOnce("gl-slices2d-preintegrated", {},
+                         "GL: slices2d has no pre-integration; post-classification is used");
   if (framebuffer_ == 0) {
     gl.CreateFramebuffers(1, &framebuffer_);
     gl.CreateVertexArrays(1, &vertexArray_);
@@ -431,7 +509,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   }
   if (vertices.empty() && pieces.empty()) return;
 
-  GLuint slices = volumeCount > 0 ? sliceProgram(frame, volumeCount) : 0;
+  GLuint slices = volumeCount > 0 ? sliceProgram(frame, volumeCount, preIntegrated) : 0;
   GLuint surfaces = pieces.empty() ? 0 : surfaceProgram(frame);
   if ((volumeCount > 0 && slices == 0) || (!pieces.empty() && surfaces == 0)) return;
   auto bytes = [](const auto& v) {
@@ -468,7 +546,14 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
       gl.BindTextureUnit(static_cast<GLuint>(2 + v), frame.volumes[static_cast<size_t>(v)].voxels);
       gl.BindTextureUnit(static_cast<GLuint>(2 + volumeCount + v),
                          frame.volumes[static_cast<size_t>(v)].transfer);
+      gl.BindTextureUnit(static_cast<GLuint>(2 + 2 * volumeCount + v),
+                         frame.volumes[static_cast<size_t>(v)].occupancy);
+      if (preIntegrated)
+        gl.BindTextureUnit(
+            static_cast<GLuint>(2 + 3 * volumeCount + v),
+            tableFor(gl, *frame.volumes[static_cast<size_t>(v)].instance, stack.spacing));
     }
+    if (preIntegrated) gl.ProgramUniform1f(slices, loc("slabThickness"), stack.spacing);
   }
   if (surfaces != 0) {
     auto loc = [&](const char* name) { return gl.GetUniformLocation(surfaces, name); };
@@ -533,6 +618,13 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   gl.Disable(GL_DEPTH_TEST);
   gl.Disable(GL_BLEND);
   gl.BindVertexArray(0);
+  for (auto it = tables_.begin(); it != tables_.end();)
+    if (frame_ - it->second.lastFrame > tableLifetime) {
+      gl.DeleteTextures(1, &it->second.texture);
+      it = tables_.erase(it);
+    } else {
+      ++it;
+    }
 }
 
 }  // namespace volscene::gl

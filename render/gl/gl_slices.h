@@ -16,6 +16,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "parser/diagnostics.h"
@@ -31,6 +32,8 @@ struct SliceVolume {
   const VolumeInstance* instance = nullptr;
   GLuint voxels = 0;
   GLuint transfer = 0;
+  /// Per brick of VolumeData::dims.w voxels: non-zero where a sample may have opacity.
+  GLuint occupancy = 0;
 };
 
 /// A translucent batch bound for drawing: the renderer's vertex array for its mesh and that
@@ -61,6 +64,13 @@ struct SliceFrame {
       compile;
 };
 
+/// Pre-integrated classification (Engel et al.) for slabs of `thickness` world units: entry
+/// (front, back) of the size × size table, row `back`, holds the premultiplied colour and
+/// opacity of a slab along which the normalised value runs linearly from front/(size-1) to
+/// back/(size-1), for extinction -ln(1 - opacity) · `extinction` per world unit.
+std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, float extinction,
+                                           float thickness, int size);
+
 /// Draws the slicing methods' volumes and translucent surfaces over a prepared frame.
 class SliceRenderer {
  public:
@@ -70,10 +80,21 @@ class SliceRenderer {
   void release(Functions& gl);
 
  private:
-  GLuint sliceProgram(const SliceFrame& frame, int volumeCount);
-  GLuint surfaceProgram(const SliceFrame& frame);
+  /// One volume's pre-integration table and what it was built for.
+  struct Table {
+    TransferFunction transfer;
+    float extinction = 0.0f, thickness = 0.0f;
+    GLuint texture = 0;
+    uint64_t lastFrame = 0;
+  };
 
-  std::map<int, GLuint> slicePrograms_;
+  GLuint sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated);
+  GLuint surfaceProgram(const SliceFrame& frame);
+  GLuint tableFor(Functions& gl, const VolumeInstance& volume, float thickness);
+
+  std::map<std::pair<int, bool>, GLuint> slicePrograms_;
+  std::unordered_map<uint64_t, Table> tables_;
+  uint64_t frame_ = 0;
   GLuint surfaceProgram_ = 0;
   GLuint framebuffer_ = 0, vertexArray_ = 0, vertexBuffer_ = 0, indexBuffer_ = 0;
 };
