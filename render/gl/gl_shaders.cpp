@@ -1,5 +1,7 @@
 #include "render/gl/gl_shaders.h"
 
+#include <cstring>
+
 namespace volscene::gl {
 namespace {
 
@@ -94,6 +96,13 @@ uniform mat4 model;
 uniform mat3 normalMatrix;
 uniform mat4 viewProjection;
 uniform mat3 textureTransform;
+#ifdef SLAB_CLIP
+// The slab between two planes perpendicular to slabAxis, as distances along it from the
+// camera (the slicing methods draw translucent surfaces one slab at a time).
+uniform vec3 slabAxis;
+uniform vec2 slabBounds;
+uniform vec3 slabOrigin;
+#endif
 out vec3 worldPosition;
 out vec3 worldNormal;
 out vec4 vertexColor;
@@ -105,6 +114,11 @@ void main() {
   vertexColor = color;
   vertexTexCoord = (textureTransform * vec3(texCoord, 1.0)).xy;
   gl_Position = viewProjection * w;
+#ifdef SLAB_CLIP
+  float along = dot(slabAxis, w.xyz - slabOrigin);
+  gl_ClipDistance[0] = along - slabBounds.x;
+  gl_ClipDistance[1] = slabBounds.y - along;
+#endif
 }
 )glsl";
 
@@ -185,14 +199,8 @@ void main() {
 }
 )glsl";
 
-constexpr const char* raycastSource = R"glsl(
-#define MAX_FRAGMENTS 32
-#define MAX_LIST_LENGTH 1024
-#define TRANSFER_SIZE 4096.0
-// Below this transmittance what lies behind changes a pixel by at most a quarter of an
-// 8-bit step (1/255 stopped early enough to cost 0.5 dB against the reference).
-#define EARLY_TERMINATION 0.001
-
+// The volumes of a frame (VolumeGpu in gl_renderer.cpp), shared by ray casting and slicing.
+constexpr const char* volumeBufferSource = R"glsl(
 struct VolumeData {
   mat4 worldToIndex;
   mat4 gradientToWorld;
@@ -203,6 +211,16 @@ struct VolumeData {
   ivec4 lists;     // light offset, count, clip offset, count
 };
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
+)glsl";
+
+constexpr const char* raycastSource = R"glsl(
+#define MAX_FRAGMENTS 32
+#define MAX_LIST_LENGTH 1024
+#define TRANSFER_SIZE 4096.0
+// Below this transmittance what lies behind changes a pixel by at most a quarter of an
+// 8-bit step (1/255 stopped early enough to cost 0.5 dB against the reference).
+#define EARLY_TERMINATION 0.001
+
 #if FRAGMENTS
 layout(binding = 0, r32ui) uniform readonly uimage2D headImage;
 layout(std430, binding = 4) readonly buffer NodeBuffer { uvec4 nodes[]; };
@@ -462,8 +480,20 @@ std::string surfaceVertexShader() {
 }
 
 std::string surfaceFragmentShader(bool capture) {
-  return std::string(header) + commonSource + surfaceFragmentSource +
-         (capture ? captureMainSource : opaqueMainSource);
+  return surfaceFragmentShaderWithMain(capture ? captureMainSource : opaqueMainSource);
+}
+
+std::string surfaceFragmentShaderWithMain(std::string_view mainSource) {
+  return std::string(header) + commonSource + surfaceFragmentSource + std::string(mainSource);
+}
+
+std::string slabSurfaceVertexShader() {
+  return std::string(header) + "#define SLAB_CLIP\n" + surfaceVertexSource;
+}
+
+std::string volumeShaderPrelude(int volumeCount) {
+  return std::string(header) + "#define VOLUME_COUNT " + std::to_string(volumeCount) + "\n" +
+         commonSource + volumeBufferSource;
 }
 
 std::string fullscreenVertexShader() {
@@ -474,10 +504,12 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
   auto define = [](const char* name, int value) {
     return std::string("#define ") + name + " " + std::to_string(value) + "\n";
   };
-  return std::string(header) + define("VOLUME_COUNT", variant.volumeCount) +
-         define("FRAGMENTS", variant.fragments ? 1 : 0) +
-         define("CLIPPED", variant.clipped ? 1 : 0) + define("LIT", variant.lit ? 1 : 0) +
-         commonSource + raycastSource;
+  // The variant's switches go right after the #version line the prelude starts with.
+  std::string source = volumeShaderPrelude(variant.volumeCount) + raycastSource;
+  source.insert(std::strlen(header), define("FRAGMENTS", variant.fragments ? 1 : 0) +
+                                         define("CLIPPED", variant.clipped ? 1 : 0) +
+                                         define("LIT", variant.lit ? 1 : 0));
+  return source;
 }
 
 }  // namespace volscene::gl
