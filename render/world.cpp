@@ -139,11 +139,15 @@ RenderResult World::render(const RenderSettings& settings) {
     case RenderMethod::slices3d:
     case RenderMethod::slices2d:
       return renderGl(list, settings);
-    case RenderMethod::shearwarp:
-      break;
+    case RenderMethod::shearwarp: {
+      ShearWarpOptions options;
+      options.threads = settings.threads;
+      options.depth = settings.depth;
+      result.image = renderShearWarp(list, settings.width, settings.height, options, &shearWarp_);
+      return result;
+    }
   }
-  result.error = "method \"" + std::string(renderMethodName(settings.method)) +
-                 "\" is not built into this version";
+  result.error = "unknown method";
   return result;
 }
 

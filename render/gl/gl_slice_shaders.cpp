@@ -86,7 +86,8 @@ float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 colo
   vec3 index = 0.5 * (front + back);
   float value = sampleValue(v, index);
   vec4 c = texture(transfer[v], (value * (TRANSFER_SIZE - 1.0) + 0.5) / TRANSFER_SIZE);
-  float sigma = -log(1.0 - min(c.a, 0.999999)) * volumes[v].classify.z;
+  // The table holds extinction per unitDistance (see classFor in gl_renderer.cpp).
+  float sigma = c.a * volumes[v].classify.z;
   color = sigma > 0.0 ? shade(v, index, world, dir, c.rgb) : c.rgb;
   return sigma;
 }
