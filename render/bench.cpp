@@ -167,6 +167,8 @@ std::vector<BenchRow> runBench(const BenchOptions& options,
     progress(stem(path) + " reference " + number(rows.back().medianMs, 1) + " ms");
     for (RenderMethod method : options.methods)
       for (float step : options.steps) {
+        // Shear-warp takes one sample per voxel slice: a step does not change it.
+        if (method == RenderMethod::shearwarp && step != options.steps.front()) continue;
         settings.method = method;
         settings.step = step;
         rows.push_back(measure(*world, stem(path), settings, options.frames, &reference, nullptr));

@@ -23,3 +23,9 @@ add_test(NAME EmbedExample.MovesTheClipBoxAndRendersThreeFrames
 set_tests_properties(EmbedExample.MovesTheClipBoxAndRendersThreeFrames PROPERTIES
   PASS_REGULAR_EXPRESSION "frame 2: .*clip at x 0.30.*\\(changed\\)"
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
+# `volscene check` names each volume a world uses with its format, dims, type and range.
+add_test(NAME Check.ReportsTheVolumesAWorldNames
+  COMMAND volscene_cli check ${PROJECT_BINARY_DIR}/worlds/example.wrl)
+set_tests_properties(Check.ReportsTheVolumesAWorldNames PROPERTIES
+  PASS_REGULAR_EXPRESSION "volume data/engine-block.nrrd: NRRD 128x128x128 uint8 spacing 0.015625")
