@@ -126,10 +126,12 @@ class GlSlices : public ::testing::Test {
     ASSERT_NE(renderer, nullptr) << diagnostics.str();
   }
 
-  GlImage render(const RenderList& list, GlMethod method, float step = 1.0f) {
+  GlImage render(const RenderList& list, GlMethod method, float step = 1.0f,
+                 bool preIntegrated = false) {
     GlRenderOptions options;
     options.method = method;
     options.step = step;
+    options.preIntegrated = preIntegrated;
     GlImage image = renderer->render(list, options, diagnostics);
     EXPECT_FALSE(diagnostics.hasErrors()) << diagnostics.str();
     return image;
@@ -140,6 +142,7 @@ class GlSlices : public ::testing::Test {
     GlMethod method;
     float step;
     double floor;
+    bool preIntegrated = false;
   };
 
   /// Each check's PSNR against the reference, printed; the images are written to the test temporary
@@ -148,10 +151,11 @@ class GlSlices : public ::testing::Test {
                   std::initializer_list<Check> checks) {
     RgbaImage reference = renderReference(list, imageSize, imageSize);
     for (const Check& check : checks) {
-      RgbaImage actual = toImage(render(list, check.method, check.step));
+      RgbaImage actual = toImage(render(list, check.method, check.step, check.preIntegrated));
       double db = psnr(actual, reference);
-      std::printf("GlSlices %-14s %s step %.1f: %5.1f dB (floor %.0f)\n", name.c_str(),
-                  methodName(check.method), static_cast<double>(check.step), db, check.floor);
+      std::printf("GlSlices %-14s %s%s step %.1f: %5.1f dB (floor %.0f)\n", name.c_str(),
+                  methodName(check.method), check.preIntegrated ? " pre-integrated" : "",
+                  static_cast<double>(check.step), db, check.floor);
       EXPECT_GE(db, check.floor) << name << " " << methodName(check.method) << " step "
                                  << check.step;
       if (db >= check.floor) continue;
@@ -293,6 +297,27 @@ TEST_F(GlSlices, SurfacesAloneAreSortedBackToFront) {
   glm::vec3 expected = 0.5f * glm::vec3(0, 1, 0) + 0.5f * (0.5f * glm::vec3(1, 0, 0) + 0.5f * sky);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(c[i], expected[i], 1.5f / 255.0f);
   EXPECT_NEAR(c.a, 0.75f, 1.5f / 255.0f);
+}
+
+TEST_F(GlSlices, PreIntegrationResolvesAThinShellAtACoarseStep) {
+  // A thin opaque shell (values 0.45..0.5 of the distance field) that samples a slab apart
+  // step over; pre-integration sees every value between a slab's front and back.
+  RenderList list = withCamera(orbit(20.0f, -10.0f, 4.5f));
+  VolumeInstance v = generated(1, GeneratedVolume::sphereDistance, 48);
+  v.transfer.key = {0.0f, 0.44f, 0.45f, 0.5f, 0.51f, 1.0f};
+  v.transfer.color = {glm::vec3(0),
+                      glm::vec3(1, 0.5f, 0),
+                      glm::vec3(1, 0.8f, 0.2f),
+                      glm::vec3(1, 0.8f, 0.2f),
+                      glm::vec3(0.2f, 0.5f, 1),
+                      glm::vec3(0)};
+  v.transfer.opacity = {0.0f, 0.0f, 0.6f, 0.6f, 0.0f, 0.0f};
+  list.volumes.push_back(v);
+  list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  expectPsnr("thin shell", list,
+             {{GlMethod::slices3d, 4.0f, 20.0},
+              {GlMethod::slices3d, 4.0f, 30.0, true},
+              {GlMethod::slices3d, 1.0f, 35.0, true}});
 }
 
 TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {

@@ -262,35 +262,55 @@ bool sameTransfer(const TransferFunction& a, const TransferFunction& b) {
 
 std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, float extinction,
                                            float thickness, int size) {
-  // Extinction and emission at `size` values, linear between them as the GPU's lookup is.
+  // Extinction σ and emission σC at `size` values, linear between them as the GPU's lookup
+  // is, and their integrals over the value (in table entries) from the first entry.
   size_t n = static_cast<size_t>(std::max(size, 2));
-  std::vector<float> sigma(n);
-  std::vector<glm::vec3> color(n);
+  std::vector<float> sigma(n), sigmaIntegral(n, 0.0f);
+  std::vector<glm::vec3> emission(n), emissionIntegral(n, glm::vec3(0.0f));
   for (size_t i = 0; i < n; ++i) {
     glm::vec4 c = transfer.evaluate(static_cast<float>(i) / static_cast<float>(n - 1));
     sigma[i] = -std::log(1.0f - std::min(c.a, 0.999999f)) * extinction;
-    color[i] = glm::vec3(c);
+    emission[i] = sigma[i] * glm::vec3(c);
+    if (i > 0) {
+      sigmaIntegral[i] = sigmaIntegral[i - 1] + 0.5f * (sigma[i - 1] + sigma[i]);
+      emissionIntegral[i] = emissionIntegral[i - 1] + 0.5f * (emission[i - 1] + emission[i]);
+    }
   }
+  auto integral = [&](const auto& f, const auto& F, float x) {
+    size_t i = std::min(static_cast<size_t>(x), n - 2);
+    float u = x - static_cast<float>(i);
+    return F[i] + f[i] * u + (f[i + 1] - f[i]) * (0.5f * u * u);
+  };
+  auto at = [&](const auto& f, float x) {
+    size_t i = std::min(static_cast<size_t>(x), n - 2);
+    return glm::mix(f[i], f[i + 1], x - static_cast<float>(i));
+  };
+  // A segment of `length` along which the value runs linearly from a to b: its mean
+  // extinction and emission are the integrals over the value divided by b - a. The slab is
+  // two such halves composited, so that the colour of its front attenuates its back.
+  auto segment = [&](float a, float b, float length) {
+    float meanSigma;
+    glm::vec3 meanEmission;
+    if (std::abs(b - a) < 1e-4f) {
+      meanSigma = at(sigma, 0.5f * (a + b));
+      meanEmission = at(emission, 0.5f * (a + b));
+    } else {
+      meanSigma = (integral(sigma, sigmaIntegral, b) - integral(sigma, sigmaIntegral, a)) / (b - a);
+      meanEmission =
+          (integral(emission, emissionIntegral, b) - integral(emission, emissionIntegral, a)) /
+          (b - a);
+    }
+    float alpha = 1.0f - std::exp(-meanSigma * length);
+    glm::vec3 color = meanSigma > 0.0f ? meanEmission / meanSigma : glm::vec3(0.0f);
+    return glm::vec4(color * alpha, alpha);
+  };
   std::vector<glm::vec4> table(n * n);
   for (size_t back = 0; back < n; ++back)
     for (size_t front = 0; front < n; ++front) {
-      // Front to back in steps of at most one table entry of value.
-      float from = static_cast<float>(front), to = static_cast<float>(back);
-      int steps = std::max(1, static_cast<int>(std::ceil(std::abs(to - from))));
-      float delta = thickness / static_cast<float>(steps);
-      float transmittance = 1.0f;
-      glm::vec3 radiance(0.0f);
-      for (int k = 0; k < steps; ++k) {
-        float x = from + (to - from) * (static_cast<float>(k) + 0.5f) / static_cast<float>(steps);
-        size_t i = std::min(static_cast<size_t>(x), n - 2);
-        float f = x - static_cast<float>(i);
-        float s = glm::mix(sigma[i], sigma[i + 1], f);
-        float stepTransmittance = std::exp(-s * delta);
-        radiance +=
-            transmittance * (1.0f - stepTransmittance) * glm::mix(color[i], color[i + 1], f);
-        transmittance *= stepTransmittance;
-      }
-      table[back * n + front] = glm::vec4(radiance, 1.0f - transmittance);
+      float a = static_cast<float>(front), b = static_cast<float>(back), m = 0.5f * (a + b);
+      glm::vec4 near = segment(a, m, 0.5f * thickness), far = segment(m, b, 0.5f * thickness);
+      table[back * n + front] = glm::vec4(glm::vec3(near) + (1.0f - near.a) * glm::vec3(far),
+                                          1.0f - (1.0f - near.a) * (1.0f - far.a));
     }
   return table;
 }

@@ -67,7 +67,9 @@ struct SliceFrame {
 /// Pre-integrated classification (Engel et al.) for slabs of `thickness` world units: entry
 /// (front, back) of the size × size table, row `back`, holds the premultiplied colour and
 /// opacity of a slab along which the normalised value runs linearly from front/(size-1) to
-/// back/(size-1), for extinction -ln(1 - opacity) · `extinction` per world unit.
+/// back/(size-1), for extinction -ln(1 - opacity) · `extinction` per world unit. Opacity is
+/// exact for the piecewise-linear lookup; colour composites the slab's two halves, each with
+/// its mean emission (no self-attenuation within a half).
 std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, float extinction,
                                            float thickness, int size);
 
