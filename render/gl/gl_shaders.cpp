@@ -190,7 +190,7 @@ constexpr const char* raycastSource = R"glsl(
 #define MAX_LIST_LENGTH 1024
 #define TRANSFER_SIZE 4096.0
 // Below this transmittance what lies behind changes a pixel by at most a quarter of an
-// 8-bit step (1/255 stopped early enough to cost 0.5 dB against the reference).
+// 8-bit step (stopping at 1/510 cost 0.5 dB against the reference on the blobs world).
 #define EARLY_TERMINATION 0.001
 
 struct VolumeData {
