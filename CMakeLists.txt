@@ -59,6 +59,11 @@ target_compile_definitions(volscene PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERI
 target_link_libraries(volscene PUBLIC glm::glm Threads::Threads
                       PRIVATE ZLIB::ZLIB BZip2::BZip2 PkgConfig::OpenImageIO volscene_warnings)
 target_link_libraries(volscene PUBLIC volscene_sanitizers)
+if(VOLSCENE_FUZZERS)
+  # libFuzzer steers by the coverage of the code under test, so the library is instrumented
+  # too (the fuzz targets add the fuzzer's main).
+  target_compile_options(volscene PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 if(VOLSCENE_TOOL_SOURCES)

@@ -95,7 +95,6 @@ class Writer {
   const std::string* routeName(const Node* n, const Scope& scope) const;
   // True where field `i` of `n` is declared by the node itself (Script, shader nodes).
   bool declaredField(const Node& n, size_t i) const;
-  void countReferences(const Node* n);
   void countReferences(const FieldValue& v);
 
   const Scene& scene_;
@@ -144,14 +143,20 @@ std::string_view Writer::accessName(FieldAccess access) const {
 }
 
 void Writer::countReferences(const FieldValue& v) {
-  if (auto* n = std::get_if<Node*>(&v)) countReferences(*n);
-  if (auto* list = std::get_if<std::vector<Node*>>(&v))
-    for (const Node* n : *list) countReferences(n);
-}
-
-void Writer::countReferences(const Node* n) {
-  if (!n || ++references_[n] > 1) return;
-  for (size_t i = 0; i < n->valueCount(); ++i) countReferences(n->value(i));
+  // Iterative: a chain of USEs makes a graph far deeper than its text is nested.
+  std::vector<const Node*> stack;
+  auto push = [&](const FieldValue& value) {
+    if (auto* n = std::get_if<Node*>(&value)) stack.push_back(*n);
+    if (auto* list = std::get_if<std::vector<Node*>>(&value))
+      stack.insert(stack.end(), list->begin(), list->end());
+  };
+  push(v);
+  while (!stack.empty()) {
+    const Node* n = stack.back();
+    stack.pop_back();
+    if (!n || ++references_[n] > 1) continue;
+    for (size_t i = 0; i < n->valueCount(); ++i) push(n->value(i));
+  }
 }
 
 bool Writer::declaredField(const Node& n, size_t i) const {
@@ -444,9 +449,9 @@ std::string Writer::write() {
   for (const auto& def : scene_.protos()) {
     nested.insert(def->declarations.begin(), def->declarations.end());
     for (const FieldDecl& d : def->type->fields) countReferences(d.defaultValue);
-    for (const Node* n : def->body) countReferences(n);
+    countReferences(def->body);
   }
-  for (const Node* n : scene_.rootNodes) countReferences(n);
+  countReferences(scene_.rootNodes);
   Scope::Pending pending;
   for (const auto& def : scene_.protos())
     if (!nested.count(def.get()))
