@@ -71,6 +71,11 @@ if(glfw3_FOUND)
   target_link_libraries(volscene PRIVATE glfw)
   target_compile_definitions(volscene PRIVATE VOLSCENE_HAVE_GLFW)
 endif()
+if(VOLSCENE_FUZZERS)
+  # libFuzzer steers by the coverage of the code under test, so the library is instrumented
+  # too (the fuzz targets add the fuzzer's main).
+  target_compile_options(volscene PRIVATE -fsanitize=fuzzer-no-link)
+endif()
 
 file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 if(VOLSCENE_TOOL_SOURCES)
