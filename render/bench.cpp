@@ -166,9 +166,8 @@ std::vector<BenchRow> runBench(const BenchOptions& options,
         measure(*world, stem(path), settings, std::min(options.frames, 1), nullptr, &reference));
     progress(stem(path) + " reference " + number(rows.back().medianMs, 1) + " ms");
     for (RenderMethod method : options.methods)
-      for (float step : options.steps) {
-        // Shear-warp takes one sample per voxel slice: a step does not change it.
-        if (method == RenderMethod::shearwarp && step != options.steps.front()) continue;
+      // Shear-warp takes one sample per voxel slice: a step does not change it.
+      for (float step : method == RenderMethod::shearwarp ? std::vector<float>{1.0f} : options.steps) {
         settings.method = method;
         settings.step = step;
         rows.push_back(measure(*world, stem(path), settings, options.frames, &reference, nullptr));
