@@ -111,13 +111,14 @@ TEST(CompareGraphs, ReportsTheFirstDifferenceWithItsPath) {
             "node)");
 }
 
-// Under the sanitizers (about ten times slower) every 8th corpus world is taken; the
-// release build reads every one.
+// The release build round-trips every corpus world (about 2 s). The Debug ASan/UBSan build
+// is some 25 times slower (45 s for the whole corpus on 2 shared cores), so there every 4th
+// world is taken, which still covers each folder of the corpus.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr size_t corpusStride = 8;
+constexpr size_t corpusStride = 4;
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-constexpr size_t corpusStride = 8;
+constexpr size_t corpusStride = 4;
 #else
 constexpr size_t corpusStride = 1;
 #endif
