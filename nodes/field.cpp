@@ -43,7 +43,7 @@ int storageIndex(FieldType type) {
 template <size_t... I>
 FieldValue defaultForIndex(size_t index, std::index_sequence<I...>) {
   FieldValue out;
-  ((index == I ? (out = FieldValue(std::in_place_index<I>), true) : false) || ...);
+  (void)((index == I ? (out = FieldValue(std::in_place_index<I>), true) : false) || ...);
   return out;
 }
 
