@@ -104,6 +104,7 @@ struct TransferFunction {
 
   /// Colour (rgb) and opacity (a) at normalised value v, clamped to the first/last key.
   glm::vec4 evaluate(float v) const;
+  bool operator==(const TransferFunction&) const = default;
 };
 
 /// One analytic or meshed solid of a clip region, in its own frame.

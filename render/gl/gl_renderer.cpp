@@ -81,10 +81,6 @@ struct DrawItem {
   glm::ivec4 lists;
 };
 
-bool sameTransfer(const TransferFunction& a, const TransferFunction& b) {
-  return a.key == b.key && a.color == b.color && a.opacity == b.opacity;
-}
-
 template <class T>
 void brickRanges(const T* data, glm::ivec3 dims, glm::ivec3 bricks, std::vector<glm::vec2>& own) {
   for (int k = 0; k < dims.z; ++k)
@@ -491,7 +487,7 @@ struct GlRenderer::Impl {
                        glm::vec2 normalise) {
     ClassEntry& e = classes[volume.id];
     e.lastFrame = frame;
-    bool transferChanged = e.transferTexture == 0 || !sameTransfer(e.transfer, volume.transfer);
+    bool transferChanged = e.transferTexture == 0 || e.transfer != volume.transfer;
     bool rangeChanged = e.voxels != volume.data->voxels.get() || e.normalise != normalise;
     std::vector<float> opacity(transferSize);
     if (transferChanged || rangeChanged || e.occupancyTexture == 0) {

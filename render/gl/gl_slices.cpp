@@ -254,10 +254,6 @@ float extinctionScale(const VolumeInstance& v) {
   return (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
 }
 
-bool sameTransfer(const TransferFunction& a, const TransferFunction& b) {
-  return a.key == b.key && a.color == b.color && a.opacity == b.opacity;
-}
-
 }  // namespace
 
 std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, float extinction,
@@ -329,7 +325,7 @@ GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, floa
   Table& t = tables_[volume.id];
   t.lastFrame = frame_;
   float extinction = extinctionScale(volume);
-  if (t.texture != 0 && sameTransfer(t.transfer, volume.transfer) && t.extinction == extinction &&
+  if (t.texture != 0 && t.transfer == volume.transfer && t.extinction == extinction &&
       t.thickness == thickness)
     return t.texture;
   if (t.texture == 0) {
