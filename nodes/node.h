@@ -148,6 +148,14 @@ private:
   std::vector<FieldValue> values_;
 };
 
+/// The value of field `name` as T, or `fallback` when the node has no such field of that
+/// type (an unusual PROTO interface, say): for traversals that must not throw.
+template <class T>
+T valueOr(const Node& node, std::string_view name, T fallback) {
+  const T* value = node.find<T>(name);
+  return value ? *value : fallback;
+}
+
 /// For a PROTO instance, the node its body renders as (following nested PROTOs); the node
 /// itself otherwise. Null for a PROTO whose body is empty.
 Node* renderedNode(Node* node);

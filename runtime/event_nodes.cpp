@@ -19,10 +19,7 @@ T valueOr(const Node& node, int32_t field, T fallback) {
   return value ? *value : fallback;
 }
 
-template <class T>
-T valueOr(const Node& node, std::string_view name, T fallback) {
-  return valueOr(node, fieldIndex(node, name), fallback);
-}
+using volscene::valueOr;  // by name, from nodes/node.h
 
 template <class T>
 const std::vector<T>& listOf(const Node& node, std::string_view name) {
@@ -47,15 +44,6 @@ glm::quat rotationOf(const glm::mat4& model) {
   glm::mat3 r(model);
   for (int c = 0; c < 3; ++c) r[c] = glm::normalize(r[c]);
   return glm::normalize(glm::quat_cast(r));
-}
-
-Rotation toRotation(const glm::quat& q) {
-  glm::quat p = q.w < 0.0f ? -q : q;
-  const float s = std::sqrt(std::max(0.0f, 1.0f - p.w * p.w));
-  Rotation r;
-  r.angle = 2.0f * std::acos(std::clamp(p.w, -1.0f, 1.0f));
-  if (s > 1e-7f) r.axis = glm::vec3(p.x, p.y, p.z) / s;
-  return r;
 }
 
 }  // namespace

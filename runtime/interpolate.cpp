@@ -27,15 +27,20 @@ size_t sequencerIndex(const std::vector<float>& key, size_t count, float fractio
   return next == 0 ? 0 : next - 1;
 }
 
-namespace {
-
 glm::quat toQuat(const Rotation& r) {
   const float length = glm::length(r.axis);
   if (!(length > 0.0f)) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
   return glm::angleAxis(r.angle, r.axis / length);
 }
 
-}  // namespace
+Rotation toRotation(const glm::quat& q) {
+  glm::quat p = q.w < 0.0f ? -q : q;
+  const float s = std::sqrt(std::max(0.0f, 1.0f - p.w * p.w));
+  Rotation r;
+  r.angle = 2.0f * std::acos(std::clamp(p.w, -1.0f, 1.0f));
+  if (s > 1e-7f) r.axis = glm::vec3(p.x, p.y, p.z) / s;
+  return r;
+}
 
 Rotation slerpRotation(const Rotation& a, const Rotation& b, float weight) {
   glm::quat qa = toQuat(a);

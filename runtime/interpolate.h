@@ -6,12 +6,18 @@
 
 #include <cstddef>
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
 #include <optional>
 #include <vector>
 
 #include "nodes/field.h"
 
 namespace volscene {
+
+/// SFRotation as a unit quaternion (the identity for a zero axis).
+glm::quat toQuat(const Rotation& rotation);
+/// A unit quaternion as SFRotation, angle in [0, π] about a unit axis.
+Rotation toRotation(const glm::quat& q);
 
 /// Where a fraction falls among ascending keys: the value is keyValue[index] blended
 /// towards keyValue[index + 1] by weight (0 at and outside the ends).

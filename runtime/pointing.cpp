@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "runtime/events_internal.h"
+#include "runtime/interpolate.h"
 
 namespace volscene {
 namespace {
@@ -49,21 +50,6 @@ std::optional<Hit> pick(const RenderList& list, glm::vec3 origin, glm::vec3 dire
   return best;
 }
 
-glm::quat toQuat(const Rotation& r) {
-  const float length = glm::length(r.axis);
-  return length > 0.0f ? glm::angleAxis(r.angle, r.axis / length)
-                       : glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
-}
-
-Rotation toRotation(const glm::quat& q) {
-  glm::quat p = q.w < 0.0f ? -q : q;
-  const float s = std::sqrt(std::max(0.0f, 1.0f - p.w * p.w));
-  Rotation r;
-  r.angle = 2.0f * std::acos(std::clamp(p.w, -1.0f, 1.0f));
-  if (s > 1e-7f) r.axis = glm::vec3(p.x, p.y, p.z) / s;
-  return r;
-}
-
 // The nearer intersection of a ray with the sphere |p| = radius, or the point of the
 // sphere nearest the ray where it misses.
 glm::vec3 onSphere(glm::vec3 o, glm::vec3 d, float radius) {
@@ -89,12 +75,6 @@ glm::vec3 onCylinder(glm::vec3 o, glm::vec3 d, float radius) {
 // The angle of a point about the y axis, 0 along +z, as a rotation about +y turns +z.
 float angleAboutY(glm::vec3 p) {
   return std::atan2(p.x, p.z);
-}
-
-template <class T>
-T valueOr(const Node& node, std::string_view name, T fallback) {
-  const T* value = node.find<T>(name);
-  return value ? *value : fallback;
 }
 
 }  // namespace

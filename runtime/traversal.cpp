@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "runtime/geometry_nodes.h"
+#include "runtime/interpolate.h"
 #include "runtime/isosurface.h"
 
 namespace volscene {
@@ -16,37 +17,60 @@ namespace {
 
 // The node types the traversal treats specially, looked up once per type name.
 enum class Kind {
-  other, group, transform, billboard, switchNode, lod, inlineNode, shape, directionalLight,
-  pointLight, spotLight, clip, multiVolume, segmentalReplacer, volumeLod, environmentSensor,
-  pointingSensor, volumeData,
+  other,
+  group,
+  transform,
+  billboard,
+  switchNode,
+  lod,
+  inlineNode,
+  shape,
+  directionalLight,
+  pointLight,
+  spotLight,
+  clip,
+  multiVolume,
+  segmentalReplacer,
+  volumeLod,
+  environmentSensor,
+  pointingSensor,
+  volumeData,
 };
 
 Kind kindOf(const NodeType& type) {
   static const std::unordered_map<std::string_view, Kind> kinds = {
-      {"Group", Kind::group},          {"StaticGroup", Kind::group},
-      {"Collision", Kind::group},      {"Anchor", Kind::group},
-      {"CADAssembly", Kind::group},    {"CADLayer", Kind::group},
-      {"CADPart", Kind::transform},    {"Transform", Kind::transform},
-      {"Billboard", Kind::billboard},  {"Switch", Kind::switchNode},
-      {"LOD", Kind::lod},              {"Inline", Kind::inlineNode},
-      {"Shape", Kind::shape},          {"DirectionalLight", Kind::directionalLight},
-      {"PointLight", Kind::pointLight}, {"SpotLight", Kind::spotLight},
-      {"Clip", Kind::clip},            {"MultiVolume", Kind::multiVolume},
-      {"SegmentalReplacer", Kind::segmentalReplacer}, {"VolumeLOD", Kind::volumeLod},
-      {"ProximitySensor", Kind::environmentSensor}, {"VisibilitySensor", Kind::environmentSensor},
-      {"TouchSensor", Kind::pointingSensor},      {"PlaneSensor", Kind::pointingSensor},
-      {"CylinderSensor", Kind::pointingSensor},   {"SphereSensor", Kind::pointingSensor},
-      {"VolumeData", Kind::volumeData}, {"SegmentedVolumeData", Kind::volumeData},
+      {"Group", Kind::group},
+      {"StaticGroup", Kind::group},
+      {"Collision", Kind::group},
+      {"Anchor", Kind::group},
+      {"CADAssembly", Kind::group},
+      {"CADLayer", Kind::group},
+      {"CADPart", Kind::transform},
+      {"Transform", Kind::transform},
+      {"Billboard", Kind::billboard},
+      {"Switch", Kind::switchNode},
+      {"LOD", Kind::lod},
+      {"Inline", Kind::inlineNode},
+      {"Shape", Kind::shape},
+      {"DirectionalLight", Kind::directionalLight},
+      {"PointLight", Kind::pointLight},
+      {"SpotLight", Kind::spotLight},
+      {"Clip", Kind::clip},
+      {"MultiVolume", Kind::multiVolume},
+      {"SegmentalReplacer", Kind::segmentalReplacer},
+      {"VolumeLOD", Kind::volumeLod},
+      {"ProximitySensor", Kind::environmentSensor},
+      {"VisibilitySensor", Kind::environmentSensor},
+      {"TouchSensor", Kind::pointingSensor},
+      {"PlaneSensor", Kind::pointingSensor},
+      {"CylinderSensor", Kind::pointingSensor},
+      {"SphereSensor", Kind::pointingSensor},
+      {"VolumeData", Kind::volumeData},
+      {"SegmentedVolumeData", Kind::volumeData},
       {"IsoSurfaceVolumeData", Kind::volumeData},
   };
   auto it = kinds.find(type.name);
   return it == kinds.end() ? Kind::other : it->second;
-}
-
-template <class T>
-T fieldOr(const Node& node, std::string_view name, T fallback) {
-  const T* value = node.find<T>(name);
-  return value ? *value : fallback;
 }
 
 const std::vector<Node*>& nodesOf(const Node& node, std::string_view name) {
@@ -60,22 +84,16 @@ const Node* nodeOf(const Node& node, std::string_view name) {
   return value ? renderedNode(*value) : nullptr;
 }
 
-glm::quat toQuat(const Rotation& r) {
-  float length = glm::length(r.axis);
-  if (length == 0.0f) return glm::quat(1.0f, 0.0f, 0.0f, 0.0f);
-  return glm::angleAxis(r.angle, r.axis / length);
-}
-
 glm::mat4 transformMatrix(const Node& node) {
   // VRML97 §6.52: T × C × R × SR × S × −SR × −C.
-  glm::vec3 center = fieldOr(node, "center", glm::vec3(0.0f));
+  glm::vec3 center = valueOr(node, "center", glm::vec3(0.0f));
   glm::mat4 scaleOrientation =
-      glm::mat4_cast(toQuat(fieldOr(node, "scaleOrientation", Rotation{})));
-  glm::mat4 m = glm::translate(glm::mat4(1.0f), fieldOr(node, "translation", glm::vec3(0.0f)));
+      glm::mat4_cast(toQuat(valueOr(node, "scaleOrientation", Rotation{})));
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), valueOr(node, "translation", glm::vec3(0.0f)));
   m = glm::translate(m, center);
-  m *= glm::mat4_cast(toQuat(fieldOr(node, "rotation", Rotation{})));
+  m *= glm::mat4_cast(toQuat(valueOr(node, "rotation", Rotation{})));
   m *= scaleOrientation;
-  m = glm::scale(m, fieldOr(node, "scale", glm::vec3(1.0f)));
+  m = glm::scale(m, valueOr(node, "scale", glm::vec3(1.0f)));
   m *= glm::transpose(scaleOrientation);
   return glm::translate(m, -center);
 }
@@ -96,12 +114,12 @@ uint64_t mixHash(uint64_t seed, uint64_t value) {
 Camera cameraOf(const Node& viewpoint, const glm::mat4& model) {
   Camera camera;
   camera.position =
-      glm::vec3(model * glm::vec4(fieldOr(viewpoint, "position", glm::vec3(0, 0, 10)), 1.0f));
+      glm::vec3(model * glm::vec4(valueOr(viewpoint, "position", glm::vec3(0, 0, 10)), 1.0f));
   glm::mat3 rotation(model);
   for (int c = 0; c < 3; ++c) rotation[c] = glm::normalize(rotation[c]);
   camera.orientation = glm::normalize(glm::quat_cast(rotation) *
-                                      toQuat(fieldOr(viewpoint, "orientation", Rotation{})));
-  camera.fieldOfView = fieldOr(viewpoint, "fieldOfView", 0.785398f);
+                                      toQuat(valueOr(viewpoint, "orientation", Rotation{})));
+  camera.fieldOfView = valueOr(viewpoint, "fieldOfView", 0.785398f);
   return camera;
 }
 
@@ -118,7 +136,7 @@ struct Bindables {
     if (!node || depth > 256) return;
     const std::string& type = node->type().name;
     if (type == "Viewpoint") {
-      viewpoints.push_back({node, node->name(), fieldOr(*node, "description", std::string()),
+      viewpoints.push_back({node, node->name(), valueOr(*node, "description", std::string()),
                             cameraOf(*node, model)});
       return;
     }
@@ -135,10 +153,10 @@ struct Bindables {
 
 TransferFunction transferFromTable(const Node& table) {
   TransferFunction transfer;
-  transfer.key = fieldOr(table, "key", transfer.key);
-  transfer.color = fieldOr(table, "color", transfer.color);
-  transfer.opacity = fieldOr(table, "opacity", transfer.opacity);
-  transfer.unitDistance = fieldOr(table, "unitDistance", 0.0f);
+  transfer.key = valueOr(table, "key", transfer.key);
+  transfer.color = valueOr(table, "color", transfer.color);
+  transfer.opacity = valueOr(table, "opacity", transfer.opacity);
+  transfer.unitDistance = valueOr(table, "unitDistance", 0.0f);
   return transfer;
 }
 
@@ -168,12 +186,12 @@ SurfaceMaterial materialOf(const Node* material) {
     out.diffuseColor = glm::vec3(1.0f);
     return out;
   }
-  out.diffuseColor = fieldOr(*material, "diffuseColor", out.diffuseColor);
-  out.emissiveColor = fieldOr(*material, "emissiveColor", out.emissiveColor);
-  out.specularColor = fieldOr(*material, "specularColor", out.specularColor);
-  out.ambientIntensity = fieldOr(*material, "ambientIntensity", out.ambientIntensity);
-  out.shininess = fieldOr(*material, "shininess", out.shininess);
-  out.transparency = fieldOr(*material, "transparency", out.transparency);
+  out.diffuseColor = valueOr(*material, "diffuseColor", out.diffuseColor);
+  out.emissiveColor = valueOr(*material, "emissiveColor", out.emissiveColor);
+  out.specularColor = valueOr(*material, "specularColor", out.specularColor);
+  out.ambientIntensity = valueOr(*material, "ambientIntensity", out.ambientIntensity);
+  out.shininess = valueOr(*material, "shininess", out.shininess);
+  out.transparency = valueOr(*material, "transparency", out.transparency);
   if (material->type().name == "UnlitMaterial") {
     out.lit = false;
     out.diffuseColor = out.emissiveColor;
@@ -189,9 +207,9 @@ glm::mat3 textureTransformOf(const Node* node) {
     m[2] = glm::vec3(t, 1.0f);
     return m;
   };
-  glm::vec2 c = fieldOr(*node, "center", glm::vec2(0.0f));
-  float angle = fieldOr(*node, "rotation", 0.0f);
-  glm::vec2 s = fieldOr(*node, "scale", glm::vec2(1.0f));
+  glm::vec2 c = valueOr(*node, "center", glm::vec2(0.0f));
+  float angle = valueOr(*node, "rotation", 0.0f);
+  glm::vec2 s = valueOr(*node, "scale", glm::vec2(1.0f));
   glm::mat3 rotate(1.0f);
   rotate[0] = glm::vec3(std::cos(angle), std::sin(angle), 0.0f);
   rotate[1] = glm::vec3(-std::sin(angle), std::cos(angle), 0.0f);
@@ -199,7 +217,7 @@ glm::mat3 textureTransformOf(const Node* node) {
   scale[0][0] = s.x;
   scale[1][1] = s.y;
   return translate(-c) * scale * rotate * translate(c) *
-         translate(fieldOr(*node, "translation", glm::vec2(0.0f)));
+         translate(valueOr(*node, "translation", glm::vec2(0.0f)));
 }
 
 class Traverser {
@@ -258,10 +276,10 @@ class Traverser {
     const Node* nav = options_.boundNavigationInfo;
     if (!nav && !bindables.navigationInfos.empty()) nav = bindables.navigationInfos[0];
     if (nav) {
-      headlight_ = fieldOr(*nav, "headlight", true);
-      const auto avatar = fieldOr(*nav, "avatarSize", std::vector<float>{0.25f, 1.6f, 0.75f});
+      headlight_ = valueOr(*nav, "headlight", true);
+      const auto avatar = valueOr(*nav, "avatarSize", std::vector<float>{0.25f, 1.6f, 0.75f});
       if (!avatar.empty() && avatar[0] > 0.0f) list_.camera.nearDistance = avatar[0] * 0.5f;
-      float limit = fieldOr(*nav, "visibilityLimit", 0.0f);
+      float limit = valueOr(*nav, "visibilityLimit", 0.0f);
       if (limit > 0.0f) visibilityLimit_ = limit;
     }
   }
@@ -270,18 +288,18 @@ class Traverser {
     const Node* bg = options_.boundBackground;
     if (!bg && !bindables.backgrounds.empty()) bg = bindables.backgrounds[0];
     if (bg) {
-      list_.background.skyColor = fieldOr(*bg, "skyColor", list_.background.skyColor);
-      list_.background.skyAngle = fieldOr(*bg, "skyAngle", list_.background.skyAngle);
-      list_.background.groundColor = fieldOr(*bg, "groundColor", list_.background.groundColor);
-      list_.background.groundAngle = fieldOr(*bg, "groundAngle", list_.background.groundAngle);
+      list_.background.skyColor = valueOr(*bg, "skyColor", list_.background.skyColor);
+      list_.background.skyAngle = valueOr(*bg, "skyAngle", list_.background.skyAngle);
+      list_.background.groundColor = valueOr(*bg, "groundColor", list_.background.groundColor);
+      list_.background.groundAngle = valueOr(*bg, "groundAngle", list_.background.groundAngle);
     }
     std::pair<const Node*, glm::mat4> bound{nullptr, glm::mat4(1.0f)};
     for (const auto& entry : bindables.fogs)
       if (!bound.first || entry.first == options_.boundFog) bound = entry;
     if (const auto& [fog, model] = bound; fog) {
-      list_.fog.color = fieldOr(*fog, "color", list_.fog.color);
-      list_.fog.exponential = fieldOr(*fog, "fogType", std::string("LINEAR")) == "EXPONENTIAL";
-      list_.fog.visibilityRange = fieldOr(*fog, "visibilityRange", 0.0f) * meanScale(model);
+      list_.fog.color = valueOr(*fog, "color", list_.fog.color);
+      list_.fog.exponential = valueOr(*fog, "fogType", std::string("LINEAR")) == "EXPONENTIAL";
+      list_.fog.visibilityRange = valueOr(*fog, "visibilityRange", 0.0f) * meanScale(model);
     }
   }
 
@@ -310,7 +328,7 @@ class Traverser {
     for (const Node* child : children) {
       const Node* light = renderedNode(child);
       if (light && kindOf(light->type()) == Kind::directionalLight &&
-          !fieldOr(*light, "global", false) && addLight(*light, state.model, false))
+          !valueOr(*light, "global", false) && addLight(*light, state.model, false))
         inner.scopedLights.push_back(static_cast<uint32_t>(list_.lights.size() - 1));
     }
     if (TraversalObservations* seen = options_.observations) {
@@ -375,31 +393,36 @@ class Traverser {
         addLight(*node, state.model, true);
         break;
       case Kind::directionalLight:
-        if (fieldOr(*node, "global", false)) addLight(*node, state.model, true);
+        if (valueOr(*node, "global", false)) addLight(*node, state.model, true);
         break;
       case Kind::clip:
         traverseClip(*node, state);
         break;
       case Kind::multiVolume:
-        if (fieldOr(*node, "composite", std::string("interleaved")) == "sorted")
+        if (valueOr(*node, "composite", std::string("interleaved")) == "sorted")
           state.sortedGroup = nextSortedGroup_++;
         traverseChildren(nodesOf(*node, "children"), state);
         break;
-      case Kind::segmentalReplacer: traverseReplacer(*node, state); break;
-      case Kind::volumeData: addX3dVolume(*node, state); break;
+      case Kind::segmentalReplacer:
+        traverseReplacer(*node, state);
+        break;
+      case Kind::volumeData:
+        addX3dVolume(*node, state);
+        break;
       case Kind::environmentSensor:
         if (options_.observations)
           options_.observations->environmentSensors.push_back({node, state.model});
         break;
       case Kind::pointingSensor:
-      case Kind::other: break;
+      case Kind::other:
+        break;
     }
   }
 
   void traverseSwitch(const Node& node, const State& state) {
     const auto& choice =
         nodesOf(node, "choice").empty() ? nodesOf(node, "children") : nodesOf(node, "choice");
-    int which = fieldOr(node, "whichChoice", -1);
+    int which = valueOr(node, "whichChoice", -1);
     if (which >= 0 && static_cast<size_t>(which) < choice.size())
       traverseChildren({choice[static_cast<size_t>(which)]}, state);
   }
@@ -410,19 +433,19 @@ class Traverser {
 
   // The level a distance selects: the number of ranges it has passed (VRML97 §6.26).
   int lodLevel(const Node& node, const State& state) const {
-    const auto ranges = fieldOr(node, "range", std::vector<float>{});
+    const auto ranges = valueOr(node, "range", std::vector<float>{});
     if (ranges.empty()) return 0;  // the browser's choice: the most detailed
     glm::vec3 centre =
-        glm::vec3(state.model * glm::vec4(fieldOr(node, "center", glm::vec3(0.0f)), 1.0f));
+        glm::vec3(state.model * glm::vec4(valueOr(node, "center", glm::vec3(0.0f)), 1.0f));
     float distance = glm::length(list_.camera.position - centre);
     return static_cast<int>(std::upper_bound(ranges.begin(), ranges.end(), distance) -
                             ranges.begin());
   }
 
   int volumeLodLevel(const Node& node, const State& state) const {
-    int forced = fieldOr(node, "forceLevel", -1);
+    int forced = valueOr(node, "forceLevel", -1);
     if (forced >= 0) return forced;
-    int interaction = fieldOr(node, "interactionLevel", -1);
+    int interaction = valueOr(node, "interactionLevel", -1);
     if (options_.interacting && interaction >= 0) return interaction;
     return lodLevel(node, state);
   }
@@ -442,7 +465,7 @@ class Traverser {
     // fully (with local Y following the viewer's up) when the axis is 0 0 0.
     glm::mat4 toLocal = glm::inverse(model);
     glm::vec3 viewer = glm::vec3(toLocal * glm::vec4(list_.camera.position, 1.0f));
-    glm::vec3 axis = fieldOr(node, "axisOfRotation", glm::vec3(0.0f, 1.0f, 0.0f));
+    glm::vec3 axis = valueOr(node, "axisOfRotation", glm::vec3(0.0f, 1.0f, 0.0f));
     if (glm::length(axis) == 0.0f) {
       glm::vec3 z = glm::normalize(viewer);
       glm::vec3 up =
@@ -473,28 +496,28 @@ class Traverser {
   }
 
   bool addLight(const Node& node, const glm::mat4& model, bool global) {
-    if (!fieldOr(node, "on", true)) return false;
+    if (!valueOr(node, "on", true)) return false;
     Light light;
     light.global = global;
-    light.color = fieldOr(node, "color", light.color);
-    light.intensity = fieldOr(node, "intensity", light.intensity);
-    light.ambientIntensity = fieldOr(node, "ambientIntensity", light.ambientIntensity);
+    light.color = valueOr(node, "color", light.color);
+    light.intensity = valueOr(node, "intensity", light.intensity);
+    light.ambientIntensity = valueOr(node, "ambientIntensity", light.ambientIntensity);
     Kind kind = kindOf(node.type());
     if (kind == Kind::directionalLight) {
       light.kind = Light::Kind::directional;
       light.direction =
-          glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
+          glm::normalize(glm::mat3(model) * valueOr(node, "direction", light.direction));
     } else {
       light.kind = kind == Kind::spotLight ? Light::Kind::spot : Light::Kind::point;
       light.position =
-          glm::vec3(model * glm::vec4(fieldOr(node, "location", glm::vec3(0.0f)), 1.0f));
-      light.attenuation = fieldOr(node, "attenuation", light.attenuation);
-      light.radius = fieldOr(node, "radius", light.radius) * meanScale(model);
+          glm::vec3(model * glm::vec4(valueOr(node, "location", glm::vec3(0.0f)), 1.0f));
+      light.attenuation = valueOr(node, "attenuation", light.attenuation);
+      light.radius = valueOr(node, "radius", light.radius) * meanScale(model);
       if (kind == Kind::spotLight) {
         light.direction =
-            glm::normalize(glm::mat3(model) * fieldOr(node, "direction", light.direction));
-        light.beamWidth = fieldOr(node, "beamWidth", light.beamWidth);
-        light.cutOffAngle = fieldOr(node, "cutOffAngle", light.cutOffAngle);
+            glm::normalize(glm::mat3(model) * valueOr(node, "direction", light.direction));
+        light.beamWidth = valueOr(node, "beamWidth", light.beamWidth);
+        light.cutOffAngle = valueOr(node, "cutOffAngle", light.cutOffAngle);
       }
     }
     list_.lights.push_back(light);
@@ -538,11 +561,11 @@ class Traverser {
 
   void traverseClip(const Node& node, State state) {
     const auto& children = nodesOf(node, "children");
-    if (!fieldOr(node, "enabled", true)) {
+    if (!valueOr(node, "enabled", true)) {
       traverseChildren(children, state);
       return;
     }
-    std::string mode = fieldOr(node, "mode", std::string("inside"));
+    std::string mode = valueOr(node, "mode", std::string("inside"));
     ClipRegion region;
     region.mode = mode == "outside" ? ClipRegion::Mode::outside : ClipRegion::Mode::inside;
     if (mode != "inside" && mode != "outside" && mode != "attach")
@@ -561,7 +584,7 @@ class Traverser {
   void traverseReplacer(const Node& node, const State& state) {
     const Node* surface = nodeOf(node, "surface");
     const Node* volume = nodeOf(node, "volume");
-    if (!fieldOr(node, "enabled", true)) {
+    if (!valueOr(node, "enabled", true)) {
       if (surface) traverse(surface, state);
       return;
     }
@@ -583,7 +606,7 @@ class Traverser {
   std::shared_ptr<const TextureImage> textureOf(const Node& texture, const Scene& scene) {
     const std::string& type = texture.type().name;
     if (type == "ImageTexture") {
-      for (const std::string& url : fieldOr(texture, "url", std::vector<std::string>{})) {
+      for (const std::string& url : valueOr(texture, "url", std::vector<std::string>{})) {
         std::string path = resolveUrl(scene.url, url);
         if (path.empty()) {
           diagnostics_.warning(texture.location(),
@@ -594,18 +617,18 @@ class Traverser {
         auto image = resources_.loadTexture(path, diagnostics_);
         if (image) {
           auto repeated = std::make_shared<TextureImage>(*image);
-          repeated->repeatS = fieldOr(texture, "repeatS", true);
-          repeated->repeatT = fieldOr(texture, "repeatT", true);
+          repeated->repeatS = valueOr(texture, "repeatS", true);
+          repeated->repeatT = valueOr(texture, "repeatT", true);
           return repeated;
         }
       }
       return nullptr;
     }
     if (type == "PixelTexture") {
-      auto image = textureFromPixels(fieldOr(texture, "image", PixelImage{}));
+      auto image = textureFromPixels(valueOr(texture, "image", PixelImage{}));
       if (!image) return nullptr;
-      image->repeatS = fieldOr(texture, "repeatS", true);
-      image->repeatT = fieldOr(texture, "repeatT", true);
+      image->repeatS = valueOr(texture, "repeatS", true);
+      image->repeatT = valueOr(texture, "repeatT", true);
       return image;
     }
     diagnostics_.warnOnce("unrendered-" + type, texture.location(),
@@ -669,7 +692,7 @@ class Traverser {
 
   // The data a Volume node names: the first of its urls that reads.
   std::shared_ptr<const VolumeData> volumeDataOf(const Node& node, const Scene& scene) {
-    for (const std::string& url : fieldOr(node, "url", std::vector<std::string>{})) {
+    for (const std::string& url : valueOr(node, "url", std::vector<std::string>{})) {
       std::string path = resolveUrl(scene.url, url);
       if (path.empty()) {
         diagnostics_.warning(node.location(),
@@ -685,7 +708,7 @@ class Traverser {
   // Voxel index to the Volume node's local frame: the file's orientation and spacing, or
   // the node's `size` box.
   static glm::dmat4 indexToLocalOf(const Node& node, const VolumeData& data) {
-    glm::vec3 size = fieldOr(node, "size", glm::vec3(0.0f));
+    glm::vec3 size = valueOr(node, "size", glm::vec3(0.0f));
     if (size.x <= 0.0f || size.y <= 0.0f || size.z <= 0.0f) return data.indexToLocal();
     glm::dvec3 scale = glm::dvec3(size) / glm::dvec3(data.dims);
     return glm::translate(glm::dmat4(1.0), -glm::dvec3(size) * 0.5 + scale * 0.5) *
@@ -694,7 +717,7 @@ class Traverser {
 
   // valueRange 0 0 means the data's own minimum and maximum.
   static glm::vec2 valueRangeOf(const Node& node, const VolumeData& data) {
-    glm::vec2 range = fieldOr(node, "valueRange", glm::vec2(0.0f));
+    glm::vec2 range = valueOr(node, "valueRange", glm::vec2(0.0f));
     return range.x == range.y ? glm::vec2(data.valueRange) : range;
   }
 
@@ -708,8 +731,8 @@ class Traverser {
     auto data = volumeDataOf(*volumeNode, *state.scene);
     if (!data) return nullptr;
     IsoSurfaceParameters parameters;
-    parameters.value = fieldOr(iso, "value", 0.5f);
-    parameters.step = std::max(fieldOr(iso, "step", 1), 1);
+    parameters.value = valueOr(iso, "value", 0.5f);
+    parameters.step = std::max(valueOr(iso, "step", 1), 1);
     parameters.valueRange = valueRangeOf(*volumeNode, *data);
     parameters.indexToLocal = glm::mat4(indexToLocalOf(*volumeNode, *data));
     Mesh mesh = extractIsoSurface(*data, parameters);
@@ -726,7 +749,7 @@ class Traverser {
     if (cached != resources_.madeVolumes.end()) return cached->second;
     std::shared_ptr<const VolumeData> made;
     if (type == "PixelTexture3D") {
-      made = volumeFromPixels3d(fieldOr(voxels, "image", std::vector<int32_t>{}));
+      made = volumeFromPixels3d(valueOr(voxels, "image", std::vector<int32_t>{}));
     } else if (type == "ComposedTexture3D") {
       std::vector<std::shared_ptr<const TextureImage>> slices;
       for (const Node* slice : nodesOf(voxels, "texture"))
@@ -747,7 +770,7 @@ class Traverser {
     volume.id = state.path;
     volume.data = data;
     // X3D: `dimensions` is the box the voxels fill, centred at the origin.
-    glm::dvec3 size = glm::dvec3(fieldOr(node, "dimensions", glm::vec3(1.0f)));
+    glm::dvec3 size = glm::dvec3(valueOr(node, "dimensions", glm::vec3(1.0f)));
     glm::dvec3 scale = size / glm::dvec3(data->dims);
     volume.indexToWorld =
         state.model * glm::mat4(glm::translate(glm::dmat4(1.0), -size * 0.5 + scale * 0.5) *
@@ -788,7 +811,7 @@ class Traverser {
       return;
     }
     if (type == "ShadedVolumeStyle") {
-      if (fieldOr(style, "lighting", false)) {
+      if (valueOr(style, "lighting", false)) {
         const Node* material = nodeOf(style, "material");
         volume.material = materialOf(material);
         volume.material->lit = true;
@@ -833,10 +856,10 @@ class Traverser {
     }
     volume.scopedLights = state.scopedLights;
     volume.clipRegions = state.clipRegions;
-    volume.perspective = fieldOr(node, "perspective", true);
-    volume.intermediate = fieldOr(node, "intermediate", false);
-    volume.slice = fieldOr(node, "slice", -1);
-    volume.sliceAxis = std::clamp(fieldOr(node, "sliceAxis", 2), 0, 2);
+    volume.perspective = valueOr(node, "perspective", true);
+    volume.intermediate = valueOr(node, "intermediate", false);
+    volume.slice = valueOr(node, "slice", -1);
+    volume.sliceAxis = std::clamp(valueOr(node, "sliceAxis", 2), 0, 2);
     volume.sortedGroup = state.sortedGroup;
     list_.volumes.push_back(std::move(volume));
   }
