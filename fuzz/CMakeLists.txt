@@ -1,6 +1,4 @@
 # libFuzzer targets: configure with CC=clang CXX=clang++ -DVOLSCENE_FUZZERS=ON -DVOLSCENE_SANITIZE=ON.
-# The library is instrumented for coverage too, or libFuzzer sees only the target's own code.
-target_compile_options(volscene PRIVATE -fsanitize=fuzzer-no-link)
 file(GLOB VOLSCENE_FUZZ_SOURCES CONFIGURE_DEPENDS *.cpp)
 foreach(source ${VOLSCENE_FUZZ_SOURCES})
   get_filename_component(name ${source} NAME_WE)
