@@ -1,6 +1,8 @@
 #include "render/world.h"
 
+#include <cmath>
 #include <glm/gtc/quaternion.hpp>
+#include <limits>
 
 #include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
@@ -94,9 +96,40 @@ FieldRead World::readField(std::string_view node, std::string_view field) const 
   return events_->readField(node, field);
 }
 
-void World::pointer(const PointerInput& input) {
+const RayPicker& World::picker() {
   if (!haveFrame_) renderList({});
-  events_->pointer(input, lastList_, lastSeen_);
+  if (!picker_) picker_ = std::make_unique<RayPicker>(lastList_);
+  return *picker_;
+}
+
+std::optional<PickResult> World::describe(const std::optional<PickHit>& hit) const {
+  if (!hit) return std::nullopt;
+  PickResult result;
+  result.hit = *hit;
+  const auto& drawn = hit->kind == PickHit::Kind::volume ? lastSeen_.volumes : lastSeen_.surfaces;
+  if (hit->index < drawn.size()) {
+    result.node = drawn[hit->index].shape;
+    result.geometry = drawn[hit->index].geometry;
+    if (result.node) result.name = result.node->name();
+  }
+  return result;
+}
+
+void World::pointer(const PointerInput& input) {
+  const RayPicker& rays = picker();
+  const float length = glm::length(input.direction);
+  std::optional<PickHit> hit;
+  if (length > 0.0f && std::isfinite(length))
+    hit = rays.pick({glm::dvec3(input.origin), glm::dvec3(input.direction / length)}, 0.0,
+                    std::numeric_limits<double>::infinity(), pickOptions_);
+  events_->pointer(input, hit, lastSeen_);
+}
+
+std::optional<PickResult> World::pick(int x, int y, int width, int height) {
+  const RayPicker& rays = picker();
+  if (width <= 0 || height <= 0 || x < 0 || y < 0 || x >= width || y >= height) return std::nullopt;
+  const PixelRay through = pixelRay(lastList_.camera, width, height, x, y);
+  return describe(rays.pick(through.ray, through.tNear, through.tFar, pickOptions_));
 }
 
 RenderList World::renderList(const TraversalOptions& options, int width, int height) {
@@ -108,6 +141,7 @@ RenderList World::renderList(const TraversalOptions& options, int width, int hei
   RenderList list = buildRenderList(*scene_, frame, resources_, diagnostics_);
   events_->observeFrame(list, lastSeen_, width, height);
   lastList_ = list;
+  picker_.reset();
   haveFrame_ = true;
   return list;
 }
@@ -125,6 +159,8 @@ RenderResult World::render(const RenderSettings& settings) {
                               settings.orbitDegrees);
     for (Light& light : list.lights)
       if (light.headlight) light.direction = list.camera.orientation * glm::vec3(0, 0, -1);
+    // Picks at a pixel see the frame as drawn.
+    lastList_.camera = list.camera;
   }
   switch (settings.method) {
     case RenderMethod::reference: {

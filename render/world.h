@@ -8,8 +8,9 @@
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
 #include "parser/parser.h"
-#include "render/gl/gl_renderer.h"
+#include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
+#include "render/gl/gl_renderer.h"
 #include "render/image.h"
 #include "runtime/events.h"
 #include "runtime/traversal.h"
@@ -48,6 +49,16 @@ struct RenderResult {
   std::string error;
 };
 
+/// What a pick at a pixel found: the hit, and the nodes that drew what it hit.
+struct PickResult {
+  PickHit hit;
+  /// The Shape (the VolumeData node for X3D volumes) and its geometry node.
+  const Node* node = nullptr;
+  const Node* geometry = nullptr;
+  /// The DEF name of `node`, or empty.
+  std::string name;
+};
+
 /// A world loaded for rendering: its scene, the caches that live across frames (volumes
 /// read once, meshes tessellated once), and the renderers.
 class World {
@@ -76,8 +87,14 @@ class World {
   std::string sendEvent(std::string_view node, std::string_view field, const FieldValue& value);
   /// Reads a field, exposedField or eventOut (its latest event) of the node DEF'd as `node`.
   FieldRead readField(std::string_view node, std::string_view field) const;
-  /// The pointing device moved or its button changed, over the last frame built.
+  /// The pointing device moved or its button changed, over the last frame built: its ray
+  /// picks surfaces and volumes (pickOptions()) and drives the pointing sensors.
   void pointer(const PointerInput& input);
+  /// What the ray through the centre of pixel (x, y) of a width x height image of the last
+  /// frame built hits first (between the near and far planes); none when it hits nothing.
+  std::optional<PickResult> pick(int x, int y, int width, int height);
+  /// How picks treat volumes (the opacity threshold), for pick() and pointer().
+  PickOptions& pickOptions() { return pickOptions_; }
   EventRuntime& events() { return *events_; }
 
   /// The render list of one frame, for an image of width x height pixels (for the
@@ -91,6 +108,9 @@ class World {
  private:
   World() = default;
   RenderResult renderGl(const RenderList& list, const RenderSettings& settings);
+  /// The last frame, built when there is none yet, with its picker.
+  const RayPicker& picker();
+  std::optional<PickResult> describe(const std::optional<PickHit>& hit) const;
   static std::unique_ptr<World> assemble(ParseResult parsed);
 
   std::unique_ptr<Scene> scene_;
@@ -104,6 +124,9 @@ class World {
   RenderList lastList_;
   TraversalObservations lastSeen_;
   bool haveFrame_ = false;
+  /// Made from lastList_ on the first pick after each frame.
+  std::unique_ptr<RayPicker> picker_;
+  PickOptions pickOptions_;
   /// Classified volumes of the `shearwarp` method, kept from frame to frame.
   ShearWarpCache shearWarp_;
 };

@@ -321,9 +321,9 @@ void EventRuntime::observeFrame(const RenderList& list, const TraversalObservati
   s.drain();
 }
 
-void EventRuntime::pointer(const PointerInput& input, const RenderList& list,
+void EventRuntime::pointer(const PointerInput& input, const std::optional<PickHit>& hit,
                            const TraversalObservations& seen) {
-  impl_->pointer(input, list, seen);
+  impl_->pointer(input, hit, seen);
 }
 
 bool EventRuntime::sensorActive() const {

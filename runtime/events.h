@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -24,6 +25,21 @@ struct PointerInput {
   glm::vec3 origin{0.0f};
   glm::vec3 direction{0.0f, 0.0f, -1.0f};
   bool buttonDown = false;
+};
+
+/// What a pick ray hit in a frame's render list: the nearest surface, or a volume at its
+/// first sample whose classified opacity reaches the pick threshold.
+struct PickHit {
+  enum class Kind : uint8_t { surface, volume };
+  Kind kind = Kind::surface;
+  /// Index into RenderList::surfaces or RenderList::volumes.
+  uint32_t index = 0;
+  /// Along the ray, in units of its unit direction.
+  float distance = 0.0f;
+  glm::vec3 point{0.0f};  ///< world space
+  /// World space, unit: the surface's normal, or the volume's negative gradient direction
+  /// (the ray's reverse where the gradient vanishes).
+  glm::vec3 normal{0.0f};
 };
 
 /// A field's value read from a node, or why it could not be read.
@@ -76,8 +92,9 @@ class EventRuntime {
   void observeFrame(const RenderList& list, const TraversalObservations& seen, int width,
                     int height);
   /// Drives the pointing sensors (TouchSensor, PlaneSensor, CylinderSensor, SphereSensor)
-  /// from the pointer, picking the surfaces of the frame `list` that `seen` describes.
-  void pointer(const PointerInput& input, const RenderList& list,
+  /// from the pointer and what its ray hit (a surface or volume of the frame that `seen`
+  /// describes; none when it hit nothing).
+  void pointer(const PointerInput& input, const std::optional<PickHit>& hit,
                const TraversalObservations& seen);
   /// True while a pointing sensor is dragged (VolumeLOD's interactionLevel applies).
   bool sensorActive() const;

@@ -139,7 +139,7 @@ struct EventRuntime::Impl {
   void observeLevels(const TraversalObservations& seen);
 
   // pointing.cpp
-  void pointer(const PointerInput& input, const RenderList& list,
+  void pointer(const PointerInput& input, const std::optional<PickHit>& hit,
                const TraversalObservations& seen);
   void drag(Grab& grab, glm::vec3 origin, glm::vec3 direction);
   void release(Grab& grab, bool stillOver);

@@ -1,54 +1,16 @@
-// The pointing-device sensors (VRML97 §4.6.7.5, §6.8, §6.34, §6.44, §6.53): a ray picks
-// the nearest surface of the last frame; the sensors that geometry enables see the press,
-// the drag and the release.
+// The pointing-device sensors (VRML97 §4.6.7.5, §6.8, §6.34, §6.44, §6.53): the caller
+// picks the nearest surface or volume of the last frame along the pointer's ray; the
+// sensors that geometry enables see the press, the drag and the release.
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtx/quaternion.hpp>
-#include <optional>
 
 #include "runtime/events_internal.h"
 #include "runtime/interpolate.h"
 
 namespace volscene {
 namespace {
-
-struct Hit {
-  size_t surface = 0;
-  float t = 0.0f;
-  glm::vec3 point{0.0f};   ///< world space
-  glm::vec3 normal{0.0f};  ///< world space, unit
-};
-
-// Möller-Trumbore against every triangle of every surface; t is the ray parameter, which
-// an affine change of frame keeps, so hits in different batches compare directly.
-std::optional<Hit> pick(const RenderList& list, glm::vec3 origin, glm::vec3 direction) {
-  std::optional<Hit> best;
-  for (size_t s = 0; s < list.surfaces.size(); ++s) {
-    const SurfaceBatch& batch = list.surfaces[s];
-    if (!batch.mesh || batch.mesh->primitive != Primitive::triangles) continue;
-    const glm::mat4 toLocal = glm::inverse(batch.modelMatrix);
-    const glm::vec3 o = glm::vec3(toLocal * glm::vec4(origin, 1.0f));
-    const glm::vec3 d = glm::mat3(toLocal) * direction;
-    const auto& p = batch.mesh->positions;
-    const auto& index = batch.mesh->indices;
-    for (size_t i = 0; i + 2 < index.size(); i += 3) {
-      const glm::vec3 a = p[index[i]], e1 = p[index[i + 1]] - a, e2 = p[index[i + 2]] - a;
-      const glm::vec3 q = glm::cross(d, e2);
-      const float det = glm::dot(e1, q);
-      if (std::abs(det) < 1e-12f) continue;
-      const glm::vec3 r = o - a;
-      const float u = glm::dot(r, q) / det;
-      const glm::vec3 w = glm::cross(r, e1);
-      const float v = glm::dot(d, w) / det;
-      const float t = glm::dot(e2, w) / det;
-      if (u < 0.0f || v < 0.0f || u + v > 1.0f || t <= 0.0f || (best && t >= best->t)) continue;
-      const glm::vec3 n = glm::transpose(glm::mat3(toLocal)) * glm::cross(e1, e2);
-      best = Hit{s, t, origin + t * direction, glm::normalize(n)};
-    }
-  }
-  return best;
-}
 
 // The nearer intersection of a ray with the sphere |p| = radius, or the point of the
 // sphere nearest the ray where it misses.
@@ -79,12 +41,12 @@ float angleAboutY(glm::vec3 p) {
 
 }  // namespace
 
-void EventRuntime::Impl::pointer(const PointerInput& input, const RenderList& list,
+void EventRuntime::Impl::pointer(const PointerInput& input, const std::optional<PickHit>& hit,
                                  const TraversalObservations& seen) {
   beginCascade();
-  const std::optional<Hit> hit = pick(list, input.origin, input.direction);
-  const int32_t group =
-      hit && hit->surface < seen.surfaceGroups.size() ? seen.surfaceGroups[hit->surface] : -1;
+  // A volume enables the sensors of its group as a surface does.
+  const auto& drawn = hit && hit->kind == PickHit::Kind::volume ? seen.volumes : seen.surfaces;
+  const int32_t group = hit && hit->index < drawn.size() ? drawn[hit->index].pointingGroup : -1;
   static const std::vector<TraversalObservations::Placed> none;
   const auto& sensors = group >= 0 ? seen.pointingGroups[static_cast<size_t>(group)] : none;
   auto isOverNow = [&](const Node* node) {

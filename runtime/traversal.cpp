@@ -644,6 +644,7 @@ class Traverser {
     const Node* texture = appearance ? nodeOf(*appearance, "texture") : nullptr;
     if (geometry->type().name == "Volume") {
       addVolume(*geometry, material, texture, state);
+      noteDrawn(&TraversalObservations::volumes, list_.volumes.size(), shape, *geometry, state);
       return;
     }
     auto mesh = meshOf(*geometry, state);
@@ -659,10 +660,17 @@ class Traverser {
     batch.scopedLights = state.scopedLights;
     batch.clipRegions = state.clipRegions;
     list_.surfaces.push_back(std::move(batch));
-    if (options_.observations) {
-      options_.observations->surfaceGroups.resize(list_.surfaces.size(), -1);
-      options_.observations->surfaceGroups.back() = state.pointingGroup;
-    }
+    noteDrawn(&TraversalObservations::surfaces, list_.surfaces.size(), shape, *geometry, state);
+  }
+
+  // Records what drew the newest of `count` render-list entries, when there is a new one.
+  void noteDrawn(std::vector<TraversalObservations::Drawn> TraversalObservations::*which,
+                 size_t count, const Node& shape, const Node& geometry, const State& state) {
+    if (!options_.observations) return;
+    auto& drawn = options_.observations->*which;
+    if (drawn.size() >= count) return;
+    drawn.resize(count);
+    drawn.back() = {&shape, &geometry, state.pointingGroup};
   }
 
   // A mesh is made again when the geometry node, or a node it holds (Coordinate, Normal,
@@ -793,6 +801,7 @@ class Traverser {
     volume.clipRegions = state.clipRegions;
     volume.sortedGroup = state.sortedGroup;
     list_.volumes.push_back(std::move(volume));
+    noteDrawn(&TraversalObservations::volumes, list_.volumes.size(), node, node, state);
   }
 
   // OpacityMapVolumeStyle classifies by its transferFunction texture; ShadedVolumeStyle

@@ -50,8 +50,15 @@ struct TraversalObservations {
   /// Pointing sensors that the same geometry enables: the sensors among the children of
   /// the innermost group above it that has any (VRML97 §4.6.7.5).
   std::vector<std::vector<Placed>> pointingGroups;
-  /// For each RenderList::surfaces entry: its index into pointingGroups, or -1.
-  std::vector<int32_t> surfaceGroups;
+  /// What drew one render-list entry: its Shape (the X3D volume node for VolumeData), its
+  /// geometry node, and its index into pointingGroups (-1: no sensor enables it).
+  struct Drawn {
+    const Node* shape = nullptr;
+    const Node* geometry = nullptr;
+    int32_t pointingGroup = -1;
+  };
+  /// One per RenderList::surfaces entry, and one per RenderList::volumes entry.
+  std::vector<Drawn> surfaces, volumes;
 };
 
 /// Choices that come from the viewer rather than the world.

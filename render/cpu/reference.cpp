@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <thread>
 
 #include "render/cpu/bvh.h"
@@ -266,20 +267,30 @@ double sampleVolume(const VolumeData& data, const glm::dvec3& index) {
   return stored * data.valueScale + data.valueOffset;
 }
 
+/// The world-space gradient of the data value at a continuous index (central differences).
+glm::dvec3 worldGradient(const PreparedVolume& v, const glm::dvec3& index) {
+  glm::dvec3 g(0.0);
+  for (int axis = 0; axis < 3; ++axis) {
+    glm::dvec3 e(0.0);
+    e[axis] = 1.0;
+    g[axis] = 0.5 * (sampleVolume(*v.data, index + e) - sampleVolume(*v.data, index - e));
+  }
+  return v.gradientToWorld * g;
+}
+
+/// The transfer function's colour and opacity at a continuous index.
+glm::dvec4 classifyValue(const PreparedVolume& v, const glm::dvec3& index) {
+  double value = (sampleVolume(*v.data, index) - v.valueLo) * v.valueScale;
+  return glm::dvec4(v.instance->transfer.evaluate(static_cast<float>(value)));
+}
+
 /// Classified colour (lit where the volume has a Material, fogged) and opacity at a point.
 glm::dvec4 classify(const Frame& frame, const PreparedVolume& v, const glm::dvec3& index,
                     const glm::dvec3& world, const glm::dvec3& toViewer) {
-  double value = (sampleVolume(*v.data, index) - v.valueLo) * v.valueScale;
-  glm::dvec4 classified(v.instance->transfer.evaluate(static_cast<float>(value)));
+  glm::dvec4 classified = classifyValue(v, index);
   glm::dvec3 color = glm::dvec3(classified);
   if (v.instance->material) {
-    glm::dvec3 g(0.0);
-    for (int axis = 0; axis < 3; ++axis) {
-      glm::dvec3 e(0.0);
-      e[axis] = 1.0;
-      g[axis] = 0.5 * (sampleVolume(*v.data, index + e) - sampleVolume(*v.data, index - e));
-    }
-    g = v.gradientToWorld * g;
+    glm::dvec3 g = worldGradient(v, index);
     double len = glm::length(g);
     // No gradient, no normal: the sample keeps its classified colour.
     if (len > 0.0) {
@@ -290,6 +301,30 @@ glm::dvec4 classify(const Frame& frame, const PreparedVolume& v, const glm::dvec
     }
   }
   return glm::dvec4(applyFog(frame, color, world), classified.a);
+}
+
+/// The face normal of a hit's triangle in world space (counter-clockwise front), not unit.
+glm::dvec3 faceNormal(const Frame& frame, const BvhTriangle& tri) {
+  glm::dvec3 geometric = glm::cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
+  return frame.batches[tri.batch].mirrored ? -geometric : geometric;
+}
+
+/// The surface's unit normal at a hit: its interpolated vertex normals, else the face's
+/// (the ray's reverse for a degenerate face).
+glm::dvec3 surfaceNormal(const Frame& frame, const Ray& ray, const BvhHit& hit) {
+  const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
+  const PreparedBatch& prepared = frame.batches[tri.batch];
+  const Mesh& mesh = *prepared.batch->mesh;
+  size_t first = static_cast<size_t>(tri.index) * 3;
+  uint32_t ia = mesh.indices[first], ib = mesh.indices[first + 1], ic = mesh.indices[first + 2];
+  glm::dvec3 w = hit.barycentric;
+  glm::dvec3 normal = faceNormal(frame, tri);
+  if (mesh.normals.size() == mesh.positions.size())
+    normal = prepared.normalMatrix *
+             (w.x * glm::dvec3(mesh.normals[ia]) + w.y * glm::dvec3(mesh.normals[ib]) +
+              w.z * glm::dvec3(mesh.normals[ic]));
+  double len = glm::length(normal);
+  return len > 0.0 ? normal / len : -ray.direction;
 }
 
 /// Colour and opacity of a surface hit, by the VRML97 lit and unlit colour tables.
@@ -304,18 +339,10 @@ SurfaceFragment shadeSurface(const Frame& frame, const Ray& ray, const BvhHit& h
   glm::dvec3 w = hit.barycentric;
   glm::dvec3 point = ray.origin + hit.t * ray.direction;
 
-  glm::dvec3 geometric = glm::cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
-  if (prepared.mirrored) geometric = -geometric;
-  bool front = glm::dot(geometric, ray.direction) < 0.0;
-  glm::dvec3 normal = geometric;
-  size_t n = mesh.positions.size();
-  if (mesh.normals.size() == n)
-    normal = prepared.normalMatrix *
-             (w.x * glm::dvec3(mesh.normals[ia]) + w.y * glm::dvec3(mesh.normals[ib]) +
-              w.z * glm::dvec3(mesh.normals[ic]));
-  double len = glm::length(normal);
-  normal = len > 0.0 ? normal / len : -ray.direction;
+  bool front = glm::dot(faceNormal(frame, tri), ray.direction) < 0.0;
+  glm::dvec3 normal = surfaceNormal(frame, ray, hit);
   if (!front) normal = -normal;  // the back of a non-solid face is lit as its front
+  size_t n = mesh.positions.size();
 
   bool hasColor = mesh.colors.size() == n;
   glm::dvec4 vertexColor(1.0);
@@ -380,26 +407,38 @@ VolumeSpan spanFor(const Frame& frame, const PreparedVolume& v, const Ray& ray) 
   return span;
 }
 
+/// Where the ray crosses a `slice k` rectangle in (tNear, tEnd), kept by its clip regions.
+struct SliceCrossing {
+  double t = 0.0;
+  glm::dvec3 index{0.0}, world{0.0};
+};
+std::optional<SliceCrossing> crossSlice(const Frame& frame, const PreparedVolume& v, const Ray& ray,
+                                        double tNear, double tEnd) {
+  int axis = std::clamp(v.instance->sliceAxis, 0, 2);
+  if (v.instance->slice >= v.data->dims[axis]) return std::nullopt;
+  glm::dvec3 o = glm::dvec3(v.worldToIndex * glm::dvec4(ray.origin, 1.0));
+  glm::dvec3 d = glm::dvec3(v.worldToIndex * glm::dvec4(ray.direction, 0.0));
+  if (d[axis] == 0.0) return std::nullopt;
+  double t = (v.instance->slice - o[axis]) / d[axis];
+  if (!(t > tNear && t < tEnd)) return std::nullopt;
+  glm::dvec3 index = o + t * d;
+  index[axis] = v.instance->slice;
+  for (int other = 0; other < 3; ++other)
+    if (other != axis && (index[other] < -0.5 || index[other] > v.data->dims[other] - 0.5))
+      return std::nullopt;
+  glm::dvec3 world = ray.origin + t * ray.direction;
+  if (!keptByClips(frame, v.instance->clipRegions, world)) return std::nullopt;
+  return SliceCrossing{t, index, world};
+}
+
 /// Adds the `slice k` rectangles the ray crosses before tEnd as fragments.
 void addSliceFragments(const Frame& frame, const Ray& ray, double tNear, double tEnd,
                        std::vector<SurfaceFragment>& fragments) {
   for (size_t s = 0; s < frame.slices.size(); ++s) {
     const PreparedVolume& v = frame.slices[s];
-    int axis = std::clamp(v.instance->sliceAxis, 0, 2);
-    if (v.instance->slice >= v.data->dims[axis]) continue;
-    glm::dvec3 o = glm::dvec3(v.worldToIndex * glm::dvec4(ray.origin, 1.0));
-    glm::dvec3 d = glm::dvec3(v.worldToIndex * glm::dvec4(ray.direction, 0.0));
-    if (d[axis] == 0.0) continue;
-    double t = (v.instance->slice - o[axis]) / d[axis];
-    if (!(t > tNear && t < tEnd)) continue;
-    glm::dvec3 index = o + t * d;
-    index[axis] = v.instance->slice;
-    bool inside = true;
-    for (int other = 0; other < 3; ++other)
-      if (other != axis && (index[other] < -0.5 || index[other] > v.data->dims[other] - 0.5))
-        inside = false;
-    glm::dvec3 world = ray.origin + t * ray.direction;
-    if (!inside || !keptByClips(frame, v.instance->clipRegions, world)) continue;
+    auto crossing = crossSlice(frame, v, ray, tNear, tEnd);
+    if (!crossing) continue;
+    auto [t, index, world] = *crossing;
     glm::dvec4 c = classify(frame, v, index, world, -ray.direction);
     // The classified opacity is reached over unitDistance; the slice stands for one voxel.
     double alpha =
@@ -475,6 +514,25 @@ void integrateInterval(const Frame& frame, double ta, double tb, Scratch& scratc
     }
 }
 
+/// The hits sorted by t, ties by batch and triangle, so that the order is the same on every
+/// run.
+void sortHits(const Frame& frame, std::vector<BvhHit>& hits) {
+  std::sort(hits.begin(), hits.end(), [&](const BvhHit& a, const BvhHit& b) {
+    if (a.t != b.t) return a.t < b.t;
+    const BvhTriangle &ta = frame.bvh.triangle(a.triangle), &tb = frame.bvh.triangle(b.triangle);
+    return std::pair(ta.batch, ta.index) < std::pair(tb.batch, tb.index);
+  });
+}
+
+/// False for the back face of a solid mesh and for a fragment its clip regions remove.
+bool visibleHit(const Frame& frame, const Ray& ray, const BvhHit& hit) {
+  const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
+  const PreparedBatch& prepared = frame.batches[tri.batch];
+  if (prepared.batch->mesh->solid && glm::dot(faceNormal(frame, tri), ray.direction) >= 0.0)
+    return false;
+  return keptByClips(frame, prepared.batch->clipRegions, ray.origin + hit.t * ray.direction);
+}
+
 /// The surface and `slice k` fragments on the ray in (tNear, tFar), in compositing order, up
 /// to the first opaque one, whose t goes to tEnd (else tFar). True when one is opaque.
 bool collectFragments(const Frame& frame, const Ray& ray, double tNear, double tFar,
@@ -482,22 +540,12 @@ bool collectFragments(const Frame& frame, const Ray& ray, double tNear, double t
                       double& tEnd) {
   hits.clear();
   frame.bvh.intersectAll(ray, tNear, tFar, hits);
-  std::sort(hits.begin(), hits.end(), [&](const BvhHit& a, const BvhHit& b) {
-    if (a.t != b.t) return a.t < b.t;
-    const BvhTriangle &ta = frame.bvh.triangle(a.triangle), &tb = frame.bvh.triangle(b.triangle);
-    return std::pair(ta.batch, ta.index) < std::pair(tb.batch, tb.index);
-  });
+  sortHits(frame, hits);
   fragments.clear();
   tEnd = tFar;
   bool opaque = false;
   for (const BvhHit& hit : hits) {
-    const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
-    const PreparedBatch& prepared = frame.batches[tri.batch];
-    glm::dvec3 geometric = glm::cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
-    if (prepared.mirrored) geometric = -geometric;
-    if (prepared.batch->mesh->solid && glm::dot(geometric, ray.direction) >= 0.0) continue;
-    if (!keptByClips(frame, prepared.batch->clipRegions, ray.origin + hit.t * ray.direction))
-      continue;
+    if (!visibleHit(frame, ray, hit)) continue;
     fragments.push_back(shadeSurface(frame, ray, hit));
     if (fragments.back().alpha >= 1.0) {
       tEnd = hit.t;
@@ -513,17 +561,23 @@ bool collectFragments(const Frame& frame, const Ray& ray, double tNear, double t
   return opaque;
 }
 
-glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth) {
-  double ndcX = 2.0 * (x + 0.5) / frame.width - 1.0;
-  double ndcY = 1.0 - 2.0 * (y + 0.5) / frame.height;
+PixelRay rayThrough(const glm::dmat4& clipToWorld, const glm::dvec3& eye, int x, int y, int width,
+                    int height) {
+  double ndcX = 2.0 * (x + 0.5) / width - 1.0;
+  double ndcY = 1.0 - 2.0 * (y + 0.5) / height;
   auto unproject = [&](double z) {
-    glm::dvec4 p = frame.clipToWorld * glm::dvec4(ndcX, ndcY, z, 1.0);
+    glm::dvec4 p = clipToWorld * glm::dvec4(ndcX, ndcY, z, 1.0);
     return glm::dvec3(p) / p.w;
   };
   glm::dvec3 nearPoint = unproject(-1.0), farPoint = unproject(1.0);
-  Ray ray{frame.eye, glm::normalize(farPoint - nearPoint)};
   // The ray runs between the near and far planes, as the GL methods clip it.
-  double tNear = glm::length(nearPoint - frame.eye), tFar = glm::length(farPoint - frame.eye);
+  return {Ray{eye, glm::normalize(farPoint - nearPoint)}, glm::length(nearPoint - eye),
+          glm::length(farPoint - eye)};
+}
+
+glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth) {
+  auto [ray, tNear, tFar] =
+      rayThrough(frame.clipToWorld, frame.eye, x, y, frame.width, frame.height);
 
   auto& fragments = scratch.fragments;
   double tEnd = tFar;
@@ -621,6 +675,126 @@ bool SurfaceTracer::trace(const Ray& ray, double tNear, double tFar, std::vector
                           std::vector<SurfaceFragment>& fragments) const {
   double tEnd = tFar;
   return collectFragments(impl_->frame, ray, tNear, tFar, hits, fragments, tEnd);
+}
+
+// ---------------------------------------------------------------------------------------
+// Picking
+
+namespace {
+
+std::optional<PickHit> pickSurface(const Frame& frame, const Ray& ray, double tMin, double tMax,
+                                   std::vector<BvhHit>& hits) {
+  hits.clear();
+  frame.bvh.intersectAll(ray, tMin, tMax, hits);
+  sortHits(frame, hits);
+  for (const BvhHit& hit : hits) {
+    if (!visibleHit(frame, ray, hit)) continue;
+    const SurfaceBatch* batch = frame.batches[frame.bvh.triangle(hit.triangle).batch].batch;
+    return PickHit{PickHit::Kind::surface,
+                   static_cast<uint32_t>(batch - frame.list->surfaces.data()),
+                   static_cast<float>(hit.t), glm::vec3(ray.origin + hit.t * ray.direction),
+                   glm::vec3(surfaceNormal(frame, ray, hit))};
+  }
+  return std::nullopt;
+}
+
+PickHit volumeHit(const Frame& frame, const PreparedVolume& v, double t, const glm::dvec3& world,
+                  glm::dvec3 normal) {
+  return {PickHit::Kind::volume, static_cast<uint32_t>(v.instance - frame.list->volumes.data()),
+          static_cast<float>(t), glm::vec3(world), glm::vec3(normal)};
+}
+
+/// The first sample of a volume on the ray in (tMin, tMax) that its clip regions keep and
+/// whose classified opacity reaches the threshold, moved back by bisection to where the
+/// opacity crosses it (to the box face or clip boundary where it is reached there).
+std::optional<PickHit> pickVolume(const Frame& frame, const PreparedVolume& v, const Ray& ray,
+                                  double tMin, double tMax, const PickOptions& options,
+                                  std::vector<double>& bounds) {
+  VolumeSpan span = spanFor(frame, v, ray);
+  span.t0 = std::max(span.t0, tMin);
+  span.t1 = std::min(span.t1, tMax);
+  if (!(span.t0 < span.t1)) return std::nullopt;
+  const Ray line{span.worldA, span.worldB};
+  bounds.assign({span.t0, span.t1});
+  for (uint32_t r : v.instance->clipRegions)
+    if (r < frame.clips.size()) frame.clips[r].crossings(line, span.t0, span.t1, bounds);
+  std::sort(bounds.begin(), bounds.end());
+  bounds.erase(std::unique(bounds.begin(), bounds.end()), bounds.end());
+  const double threshold = options.opacityThreshold;
+  const double step =
+      v.step * (options.step > 0.0f && std::isfinite(options.step) ? options.step : 1.0);
+  auto reaches = [&](double t) {
+    return classifyValue(v, span.indexA + t * span.indexB).a >= threshold;
+  };
+  for (size_t i = 0; i + 1 < bounds.size(); ++i) {
+    const double ta = bounds[i], tb = bounds[i + 1];
+    // No clip boundary lies inside the interval, so its middle speaks for all of it.
+    if (!keptByClips(frame, v.instance->clipRegions,
+                     line.origin + 0.5 * (ta + tb) * line.direction))
+      continue;
+    const int n =
+        std::max(1, static_cast<int>(std::min(std::ceil((tb - ta) / step), kMaxStepsPerInterval)));
+    const double h = (tb - ta) / n;
+    double below = ta;
+    for (int k = 0; k < n; ++k) {
+      double above = ta + (k + 0.5) * h;
+      if (!reaches(above)) {
+        below = above;
+        continue;
+      }
+      for (int j = 0; j < 24; ++j) {
+        const double mid = 0.5 * (below + above);
+        (reaches(mid) ? above : below) = mid;
+      }
+      const glm::dvec3 index = span.indexA + above * span.indexB;
+      const glm::dvec3 g = worldGradient(v, index);
+      const double length = glm::length(g);
+      return volumeHit(frame, v, above, line.origin + above * line.direction,
+                       length > 0.0 ? -g / length : -ray.direction);
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+PixelRay pixelRay(const Camera& camera, int width, int height, int x, int y) {
+  const glm::dmat4 clipToWorld =
+      glm::inverse(glm::dmat4(camera.projectionMatrix(std::max(width, 1), std::max(height, 1))) *
+                   glm::dmat4(camera.viewMatrix()));
+  return rayThrough(clipToWorld, glm::dvec3(camera.position), x, y, std::max(width, 1),
+                    std::max(height, 1));
+}
+
+struct RayPicker::Impl {
+  Frame frame;
+};
+
+RayPicker::RayPicker(const RenderList& list)
+    : impl_(std::make_unique<Impl>(Impl{prepareFrame(list, 1, 1, {})})) {}
+
+RayPicker::~RayPicker() = default;
+
+std::optional<PickHit> RayPicker::pick(const Ray& ray, double tMin, double tMax,
+                                       const PickOptions& options) const {
+  const Frame& frame = impl_->frame;
+  std::vector<BvhHit> hits;
+  std::optional<PickHit> best = pickSurface(frame, ray, tMin, tMax, hits);
+  auto nearer = [&](const std::optional<PickHit>& hit) {
+    if (hit && (!best || hit->distance < best->distance)) best = hit;
+  };
+  std::vector<double> bounds;
+  for (const PreparedVolume& v : frame.volumes)
+    nearer(pickVolume(frame, v, ray, tMin, best ? best->distance : tMax, options, bounds));
+  for (const PreparedVolume& v : frame.slices) {
+    auto crossing = crossSlice(frame, v, ray, tMin, best ? best->distance : tMax);
+    if (!crossing || !(classifyValue(v, crossing->index).a >= options.opacityThreshold)) continue;
+    // The rectangle's normal, towards the ray's origin.
+    glm::dvec3 normal = glm::normalize(v.gradientToWorld[std::clamp(v.instance->sliceAxis, 0, 2)]);
+    if (glm::dot(normal, ray.direction) > 0.0) normal = -normal;
+    nearer(volumeHit(frame, v, crossing->t, crossing->world, normal));
+  }
+  return best;
 }
 
 }  // namespace volscene

@@ -5,10 +5,12 @@
 // of the smallest voxel spacing. Every other method is measured against it.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "render/cpu/bvh.h"
 #include "render/image.h"
+#include "runtime/events.h"
 #include "runtime/render_list.h"
 
 namespace volscene {
@@ -54,6 +56,46 @@ class SurfaceTracer {
   /// fragment is opaque.
   bool trace(const Ray& ray, double tNear, double tFar, std::vector<BvhHit>& hits,
              std::vector<SurfaceFragment>& fragments) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The ray through the centre of pixel (x, y) of a width × height image (pixel (0, 0) top
+/// left), from the eye, with the distances of the near and far planes along it.
+struct PixelRay {
+  Ray ray;
+  double tNear = 0.0, tFar = 0.0;
+};
+PixelRay pixelRay(const Camera& camera, int width, int height, int x, int y);
+
+/// How RayPicker finds volumes.
+struct PickOptions {
+  /// A volume is hit at its first sample (clip regions applied) whose classified opacity
+  /// (the transfer function's, reached over unitDistance) reaches this. The default takes
+  /// the first sample that removes a tenth of the light over unitDistance; 0 makes the
+  /// whole box pickable, above 1 only surfaces are picked.
+  float opacityThreshold = 0.1f;
+  /// Scales the sample step, as ReferenceOptions::step does; the hit is then refined to
+  /// where the opacity crosses the threshold.
+  float step = 1.0f;
+};
+
+/// Picks along rays through a render list as the reference renders it: exact ray–triangle
+/// hits on surfaces (translucent ones included; not the culled back faces of solid meshes
+/// nor what clip regions remove), and volumes and `slice k` rectangles where their classified
+/// opacity first reaches the threshold. Read-only after construction; `list` must outlive it.
+class RayPicker {
+ public:
+  explicit RayPicker(const RenderList& list);
+  ~RayPicker();
+  RayPicker(const RayPicker&) = delete;
+  RayPicker& operator=(const RayPicker&) = delete;
+
+  /// The nearest hit on `ray` (unit direction) with tMin < t < tMax, or none.
+  std::optional<PickHit> pick(const Ray& ray, double tMin, double tMax,
+                              const PickOptions& options = {}) const;
 
  private:
   struct Impl;
