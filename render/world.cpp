@@ -143,6 +143,11 @@ RenderList World::renderList(const TraversalOptions& options, int width, int hei
   lastList_ = list;
   picker_.reset();
   haveFrame_ = true;
+  // The previous frame's list is gone: what only it used may now be evicted.
+  if (!volumes_.trim())
+    diagnostics_.warnOnce("volume-budget", {std::make_shared<const std::string>(scene_->url)},
+                          "the volumes one frame shows exceed the volume memory budget of " +
+                              std::to_string(volumes_.budget()) + " bytes; they are kept");
   return list;
 }
 

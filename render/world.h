@@ -104,6 +104,12 @@ class World {
   RenderResult render(const RenderSettings& settings);
   /// How many volume files were actually read so far.
   size_t volumeReads() const { return volumes_.readCount(); }
+  /// Caps the voxel bytes kept between frames: after each frame the volumes that no frame
+  /// used most recently are dropped, least recently used first, until the rest fit; a
+  /// dropped volume is read again when a frame shows it. Default 2 GiB.
+  void setVolumeBudget(size_t bytes) { volumes_.setBudget(bytes); }
+  /// Voxel bytes of the volumes held now.
+  size_t volumeBytesHeld() const { return volumes_.bytesHeld(); }
 
  private:
   World() = default;

@@ -41,11 +41,11 @@ VolumeReadResult VolumeCache::lookup(const std::string& key, Read read) {
   lru_.push_front({key, result.volume, bytes});
   index_[key] = lru_.begin();
   held_ += bytes;
-  evict();
+  evictLocked();
   return result;
 }
 
-void VolumeCache::evict() {
+void VolumeCache::evictLocked() {
   for (auto it = lru_.end(); held_ > budget_ && it != lru_.begin();) {
     --it;
     if (it->volume.use_count() > 1) continue;  // someone else still holds it
@@ -53,6 +53,23 @@ void VolumeCache::evict() {
     index_.erase(it->key);
     it = lru_.erase(it);
   }
+}
+
+bool VolumeCache::trim() {
+  std::lock_guard lock(mutex_);
+  evictLocked();
+  return held_ <= budget_;
+}
+
+void VolumeCache::setBudget(size_t bytes) {
+  std::lock_guard lock(mutex_);
+  budget_ = bytes;
+  evictLocked();
+}
+
+size_t VolumeCache::budget() const {
+  std::lock_guard lock(mutex_);
+  return budget_;
 }
 
 VolumeReadResult VolumeCache::get(const std::string& path, const VolumeReadOptions& options) {

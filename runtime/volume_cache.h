@@ -13,7 +13,9 @@ namespace volscene {
 
 /// Volumes read once per resolved absolute path and shared: a url used twice, or by two
 /// worlds, reads its file once. Entries that only the cache holds are evicted least
-/// recently used first when the held bytes exceed the budget; failed reads are not kept.
+/// recently used first when the held bytes exceed the budget (on each read, and on trim()
+/// at the end of each frame); an evicted volume is read again when asked for. Failed reads
+/// are not kept.
 class VolumeCache {
  public:
   explicit VolumeCache(size_t byteBudget = size_t{2} << 30) : budget_(byteBudget) {}
@@ -23,6 +25,13 @@ class VolumeCache {
   /// The headerless raw file at `path` with the given dims and type (keyed with them).
   VolumeReadResult getRaw(const std::string& path, glm::ivec3 dims, VoxelType type,
                           const VolumeReadOptions& options = {});
+
+  /// Drops the least recently used volumes that nothing outside the cache holds until the
+  /// held bytes fit the budget. True when they fit.
+  bool trim();
+  /// Sets the budget in voxel bytes (and trims to it).
+  void setBudget(size_t bytes);
+  size_t budget() const;
 
   /// How many times a file was actually read (for tests).
   size_t readCount() const;
@@ -39,7 +48,8 @@ class VolumeCache {
   };
   template <class Read>
   VolumeReadResult lookup(const std::string& key, Read read);
-  void evict();
+  /// Evicts as trim() does; the caller holds mutex_.
+  void evictLocked();
 
   size_t budget_;
   size_t held_ = 0;
