@@ -107,6 +107,15 @@ void EventRuntime::Impl::collectNode(Node* node, int depth) {
   }
 }
 
+// Nodes that events bring (addChildren, set_children, a node made at run time) run from
+// now on: their TimeSensors tick, their PROTO instances forward, their Scripts warn.
+void EventRuntime::Impl::adopt(const FieldValue& value) {
+  if (Node* const* one = std::get_if<Node*>(&value))
+    collectNode(*one, 0);
+  else if (const auto* many = std::get_if<std::vector<Node*>>(&value))
+    for (Node* node : *many) collectNode(node, 0);
+}
+
 // Routes grouped by their eventOut, so an event finds its routes with one lookup.
 void EventRuntime::Impl::buildRoutes() {
   std::stable_sort(routes.begin(), routes.end(), [](const Route& a, const Route& b) {
@@ -150,6 +159,7 @@ void EventRuntime::Impl::store(Node* node, int32_t field, const FieldValue& valu
 
 void EventRuntime::Impl::deliver(Node* node, int32_t field, const FieldValue& value) {
   ++delivered;
+  adopt(value);
   const FieldDecl& decl = node->type().fields[static_cast<size_t>(field)];
   if (node->type().origin == NodeOrigin::proto) {
     // Into the body through IS; the body's own events come back out through isOut.
@@ -213,7 +223,6 @@ EventRuntime::EventRuntime(Scene& scene, Diagnostics& diagnostics, double time)
   std::vector<const Scene*> scenesSeen;
   s.collect(scene, scenesSeen);
   s.buildRoutes();
-  s.visited.clear();
   // VRML97 §4.6.10: the first of each bindable type in file order is bound at load.
   s.beginCascade();
   const BindableNodes bindables = listBindables(scene);

@@ -115,6 +115,7 @@ struct EventRuntime::Impl {
   // events.cpp
   void collect(Scene& from, std::vector<const Scene*>& scenesSeen);
   void collectNode(Node* node, int depth);
+  void adopt(const FieldValue& value);
   void buildRoutes();
   EventKind kindOf(const Node& node);
   void beginCascade() { ++cascade; }
@@ -173,8 +174,9 @@ struct EventRuntime::Impl {
   std::vector<Node*> over;
   bool buttonWasDown = false;
 
-  // Gathered once: every node reachable from the scene, and the routes of its scenes.
+  /// The routes of the scene and its Inlines, until buildRoutes() indexes them.
   std::vector<Route> routes;
+  /// Every node gathered: those reachable at load, and those events brought since.
   std::unordered_map<const Node*, bool> visited;
 };
 

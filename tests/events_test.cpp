@@ -6,6 +6,7 @@
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 
+#include "nodes/registry.h"
 #include "render/world.h"
 #include "runtime/interpolate.h"
 
@@ -117,6 +118,39 @@ TEST(EventsCascade, GroupsAddAndRemoveChildren) {
   EXPECT_EQ(read<std::vector<Node*>>(*world, "G", "children").size(), 1u);
   send(*world, "G", "removeChildren", std::vector<Node*>{box});
   EXPECT_TRUE(read<std::vector<Node*>>(*world, "G", "children").empty());
+}
+
+TEST(EventsCascade, NodesAddedAtRunTimeTakePartInEvents) {
+  auto world = parsed(vrml(R"(Viewpoint { position 0 0 10 } DEF G Group {} DEF Spare Group {})"));
+  Scene& scene = world->scene();
+  auto make = [&](std::string_view type) {
+    return scene.createNode(NodeRegistry::builtin().find(type), {});
+  };
+  auto set = [](Node* node, std::string_view field, const FieldValue& value) {
+    node->value(static_cast<size_t>(node->type().findField(field))) = value;
+  };
+  Node* clock = make("TimeSensor");
+  set(clock, "loop", true);
+  set(clock, "cycleInterval", 2.0);
+  Node* touch = make("TouchSensor");
+  Node* shape = make("Shape");
+  set(shape, "geometry", make("Box"));
+  Node* group = make("Group");
+  set(group, "children", std::vector<Node*>{touch, shape});
+  send(*world, "G", "addChildren", std::vector<Node*>{clock});
+  send(*world, "Spare", "set_children", std::vector<Node*>{group});
+  // The added TimeSensor ticks: running since startTime 0, a quarter through its cycle.
+  ASSERT_EQ(world->setTime(0.5), "");
+  ASSERT_NE(clock->find<float>("fraction_changed"), nullptr);
+  EXPECT_FLOAT_EQ(*clock->find<float>("fraction_changed"), 0.25f);
+  EXPECT_TRUE(*clock->find<bool>("isActive"));
+  // The added TouchSensor is found over its sibling Box and clicked.
+  world->renderList({});
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), false});
+  EXPECT_TRUE(*touch->find<bool>("isOver"));
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), true});
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), false});
+  EXPECT_EQ(*touch->find<double>("touchTime"), 0.5);
 }
 
 TEST(EventsApi, BadEventsAreClearErrors) {
