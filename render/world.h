@@ -82,10 +82,11 @@ class World {
   std::string setTime(double t);
   /// Moves world time on by `seconds` and runs the cascade there.
   std::string advanceTime(double seconds);
-  /// Sends an event to the node DEF'd as `node` (field "set_x", "x" or an eventIn); the
-  /// value's type must be the field's. Empty on success, else the reason.
+  /// Sends an event to the node DEF'd as `node` (or "Inline.exported": see
+  /// EventRuntime::sendEvent) through field "set_x", "x" or an eventIn; the value's type
+  /// must be the field's. Empty on success, else the reason.
   std::string sendEvent(std::string_view node, std::string_view field, const FieldValue& value);
-  /// Reads a field, exposedField or eventOut (its latest event) of the node DEF'd as `node`.
+  /// Reads a field, exposedField or eventOut (its latest event) of the node `node` names.
   FieldRead readField(std::string_view node, std::string_view field) const;
   /// The pointing device moved or its button changed, over the last frame built: its ray
   /// picks surfaces and volumes (pickOptions()) and drives the pointing sensors.

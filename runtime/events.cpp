@@ -208,9 +208,57 @@ void EventRuntime::Impl::emitNamed(Node* node, std::string_view name, const Fiel
     emit(node, field, value);
 }
 
-Node* EventRuntime::Impl::findNode(std::string_view name) const {
-  auto it = scene.namedNodes.find(name);
-  return it == scene.namedNodes.end() ? nullptr : it->second;
+// A DEF name of the world (IMPORTed names among them: the parser puts them there), or
+// Inline.exported(.exported…) through the EXPORTs of Inline worlds. An Inline's other names
+// are not visible outside it (VRML97 §4.4.6, X3D §4.4.6).
+Node* EventRuntime::Impl::findNode(std::string_view name, std::string& why) const {
+  const Scene* in = &scene;
+  std::string_view path = name;
+  std::string_view inlineName;  // the Inline whose EXPORTs name the next part; empty at the top
+  for (;;) {
+    const size_t dot = path.find('.');
+    const std::string_view part = path.substr(0, dot);
+    Node* node = nullptr;
+    if (inlineName.empty()) {
+      auto it = in->namedNodes.find(part);
+      if (it != in->namedNodes.end()) node = it->second;
+    } else {
+      for (const ExportStatement& e : in->exports)
+        if (e.exportedName == part) {
+          auto it = in->namedNodes.find(e.localName);
+          if (it != in->namedNodes.end()) node = it->second;
+        }
+    }
+    if (!node) {
+      why = inlineName.empty()
+                ? "no node is DEF'd as " + quoted(part)
+                : "Inline " + quoted(inlineName) + " EXPORTs no node " + quoted(part);
+      // Say where a name that is DEF'd only inside an Inline's world can be reached.
+      if (in == &scene && inlineName.empty() && dot == std::string_view::npos)
+        for (const auto& [inlineNode, inlined] : scene.inlineScenes) {
+          if (!inlined || !inlined->namedNodes.count(part)) continue;
+          why += " here; Inline " + quoted(inlineNode->name()) + "'s world DEFs one, seen " +
+                 "outside it only through an EXPORT (as \"" + inlineNode->name() +
+                 ".<exported name>\") or an IMPORT";
+          break;
+        }
+      return nullptr;
+    }
+    if (dot == std::string_view::npos) return node;
+    if (node->type().name != "Inline") {
+      why = quoted(name.substr(0, static_cast<size_t>(part.data() + part.size() - name.data()))) +
+            " is a " + node->type().name + ", not an Inline: " + quoted(name) + " names nothing";
+      return nullptr;
+    }
+    auto loaded = in->inlineScenes.find(node);
+    if (loaded == in->inlineScenes.end() || !loaded->second) {
+      why = "Inline " + quoted(part) + " has no world loaded";
+      return nullptr;
+    }
+    in = loaded->second;
+    inlineName = part;
+    path = path.substr(dot + 1);
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -257,8 +305,9 @@ std::string EventRuntime::setTime(double time) {
 
 std::string EventRuntime::sendEvent(std::string_view nodeName, std::string_view field,
                                     const FieldValue& value) {
-  Node* node = impl_->findNode(nodeName);
-  if (!node) return "no node is DEF'd as " + quoted(nodeName);
+  std::string why;
+  Node* node = impl_->findNode(nodeName, why);
+  if (!node) return why;
   return sendEvent(*node, field, value);
 }
 
@@ -284,11 +333,8 @@ std::string EventRuntime::sendEvent(Node& node, std::string_view field, const Fi
 
 FieldRead EventRuntime::readField(std::string_view nodeName, std::string_view field) const {
   FieldRead read;
-  const Node* node = impl_->findNode(nodeName);
-  if (!node) {
-    read.error = "no node is DEF'd as " + quoted(nodeName);
-    return read;
-  }
+  const Node* node = impl_->findNode(nodeName, read.error);
+  if (!node) return read;
   const int32_t index = node->type().findField(field);
   if (index < 0) {
     read.error = describe(*node) + " has no field " + quoted(field);

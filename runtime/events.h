@@ -71,13 +71,16 @@ class EventRuntime {
   std::string setTime(double time);
 
   /// Sends `value` to field `field` (an eventIn or exposedField, "set_x" or "x") of the
-  /// node DEF'd as `nodeName`, and runs the cascade it causes. Empty on success, else a
-  /// message naming the node, field, and what is wrong (unknown name, a field or eventOut,
-  /// a value of another type).
+  /// node `nodeName` names, and runs the cascade it causes. The name is a DEF name of the
+  /// world (X3D IMPORTed names included), or "Inline.exported" for a node an Inline's world
+  /// EXPORTs (and "Inline.exportedInline.exported" … further down); names DEF'd inside an
+  /// Inline's world are otherwise not visible, as the standards scope them. Empty on
+  /// success, else a message naming the node, field, and what is wrong (unknown name, a
+  /// field or eventOut, a value of another type).
   std::string sendEvent(std::string_view nodeName, std::string_view field, const FieldValue& value);
   std::string sendEvent(Node& node, std::string_view field, const FieldValue& value);
   /// The current value of a field, exposedField or eventOut (its last event) of the node
-  /// DEF'd as `nodeName`.
+  /// `nodeName` names, as sendEvent finds it.
   FieldRead readField(std::string_view nodeName, std::string_view field) const;
 
   /// Fills the options' bound* members with the nodes that events have bound.

@@ -124,7 +124,8 @@ struct EventRuntime::Impl {
   void emit(Node* node, int32_t field, const FieldValue& value, bool store = true);
   void emitNamed(Node* node, std::string_view field, const FieldValue& value);
   void store(Node* node, int32_t field, const FieldValue& value);
-  Node* findNode(std::string_view name) const;
+  /// The node a name gives (see EventRuntime::sendEvent), or null with the reason in `why`.
+  Node* findNode(std::string_view name, std::string& why) const;
 
   // event_nodes.cpp
   /// False when the node refuses the value (a running TimeSensor's startTime).
