@@ -24,6 +24,14 @@ set_tests_properties(EmbedExample.MovesTheClipBoxAndRendersThreeFrames PROPERTIE
   PASS_REGULAR_EXPRESSION "frame 2: .*clip at x 0.30.*\\(changed\\)"
   ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 
+# Its last line picks the centre pixel: the middle casting's volume, in front of the cut box.
+add_test(NAME EmbedExample.PicksTheVolumeAtTheCentre
+  COMMAND volscene_embed_example ${PROJECT_BINARY_DIR}/worlds/clip-modes.wrl Cutter
+          ${CMAKE_CURRENT_BINARY_DIR}/embed-pick-)
+set_tests_properties(EmbedExample.PicksTheVolumeAtTheCentre PROPERTIES
+  PASS_REGULAR_EXPRESSION "pick at the centre: volume Volume at distance"
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
 # `volscene check` names each volume a world uses with its format, dims, type and range.
 add_test(NAME Check.ReportsTheVolumesAWorldNames
   COMMAND volscene_cli check ${PROJECT_BINARY_DIR}/worlds/example.wrl)

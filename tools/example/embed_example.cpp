@@ -1,5 +1,5 @@
 // An embedding example that uses only volscene.h: load a world, move its clip box through
-// the API, render three frames and report what changed.
+// the API, render three frames and report what changed, then pick at the image's centre.
 #include <cstdio>
 #include <string>
 
@@ -49,6 +49,20 @@ int main(int argc, char** argv) {
                 where.ok() ? std::get<glm::vec3>(where.value).x : -99.0f, sum,
                 previousSum >= 0.0 && sum != previousSum ? " (changed)" : "");
     previousSum = sum;
+  }
+  // What the centre pixel of the last frame shows first: a surface, or a volume where its
+  // classified opacity first reaches the pick threshold.
+  const auto hit =
+      world->pick(settings.width / 2, settings.height / 2, settings.width, settings.height);
+  if (!hit) {
+    std::printf("pick at the centre: nothing\n");
+  } else {
+    std::string what = hit->geometry ? hit->geometry->type().name : "?";
+    if (!hit->name.empty()) what += " of \"" + hit->name + "\"";
+    std::printf("pick at the centre: %s %s at distance %.3f, point %.3f %.3f %.3f\n",
+                hit->hit.kind == volscene::PickHit::Kind::volume ? "volume" : "surface",
+                what.c_str(), hit->hit.distance, hit->hit.point.x, hit->hit.point.y,
+                hit->hit.point.z);
   }
   return 0;
 }
