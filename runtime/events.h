@@ -40,6 +40,8 @@ struct PickHit {
   /// World space, unit: the surface's normal, or the volume's negative gradient direction
   /// (the ray's reverse where the gradient vanishes).
   glm::vec3 normal{0.0f};
+  /// Surfaces: the mesh's texture coordinate at the hit (0 0 when it has none).
+  glm::vec2 texCoord{0.0f};
 };
 
 /// A field's value read from a node, or why it could not be read.

@@ -68,6 +68,7 @@ void EventRuntime::Impl::pointer(const PointerInput& input, const std::optional<
       emitNamed(node, "hitPoint_changed", glm::vec3(toLocal * glm::vec4(hit->point, 1.0f)));
       emitNamed(node, "hitNormal_changed",
                 glm::normalize(glm::transpose(glm::mat3(placed.model)) * hit->normal));
+      emitNamed(node, "hitTexCoord_changed", hit->texCoord);
     }
   }
   over = std::move(nowOver);

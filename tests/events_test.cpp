@@ -580,6 +580,10 @@ ROUTE Touch.touchTime TO Clock.set_startTime)"));
   EXPECT_TRUE(read<bool>(*world, "Touch", "isOver"));
   expectVec(read<glm::vec3>(*world, "Touch", "hitPoint_changed"), glm::vec3(0.5f, 0, 1));
   expectVec(read<glm::vec3>(*world, "Touch", "hitNormal_changed"), glm::vec3(0, 0, 1));
+  // The Box's front face maps s = (x + 1) / 2, t = (y + 1) / 2 (VRML97 §6.4).
+  const glm::vec2 st = read<glm::vec2>(*world, "Touch", "hitTexCoord_changed");
+  EXPECT_NEAR(st.x, 0.75f, 1e-5f);
+  EXPECT_NEAR(st.y, 0.5f, 1e-5f);
   world->pointer({glm::vec3(0.5f, 0, 10), glm::vec3(0, 0, -1), true});
   world->pointer({glm::vec3(0.5f, 0, 10), glm::vec3(0, 0, -1), false});
   EXPECT_EQ(read<double>(*world, "Touch", "touchTime"), 0.5);
@@ -633,6 +637,33 @@ ROUTE V.level_changed TO Shown.set_whichChoice)"));
   send(*world, "V", "forceLevel", 0);
   world->renderList({});
   EXPECT_EQ(read<int32_t>(*world, "Shown", "whichChoice"), 0);
+}
+
+TEST(EventsLod, VolumeLodShowsItsInteractionLevelWhileNavigatingOrDragging) {
+  // Level 0 draws the box, level 1 (the interaction level) nothing.
+  auto world = parsed(vrml(R"(Viewpoint { position 0 0 10 }
+DEF V VolumeLOD { interactionLevel 1 level [
+  Group { children [ DEF Drag PlaneSensor {} Shape { geometry Box {} } ] }
+  Group {}
+] })"));
+  TraversalOptions navigating;
+  navigating.interacting = true;
+  auto shown = [&](const TraversalOptions& options) {
+    return world->renderList(options).surfaces.empty() ? 1 : 0;
+  };
+  EXPECT_EQ(shown({}), 0);
+  EXPECT_EQ(shown(navigating), 1);
+  EXPECT_EQ(read<int32_t>(*world, "V", "level_changed"), 1);
+  EXPECT_EQ(shown({}), 0);
+  // While the PlaneSensor is dragged, and not after.
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), true});
+  ASSERT_TRUE(read<bool>(*world, "Drag", "isActive"));
+  EXPECT_EQ(shown({}), 1);
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), false});
+  EXPECT_EQ(shown({}), 0);
+  // forceLevel wins over interaction.
+  send(*world, "V", "forceLevel", 0);
+  EXPECT_EQ(shown(navigating), 0);
 }
 
 TEST(EventsLod, X3dLodSendsLevelChanged) {

@@ -689,11 +689,23 @@ std::optional<PickHit> pickSurface(const Frame& frame, const Ray& ray, double tM
   sortHits(frame, hits);
   for (const BvhHit& hit : hits) {
     if (!visibleHit(frame, ray, hit)) continue;
-    const SurfaceBatch* batch = frame.batches[frame.bvh.triangle(hit.triangle).batch].batch;
+    const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
+    const SurfaceBatch* batch = frame.batches[tri.batch].batch;
+    const Mesh& mesh = *batch->mesh;
+    glm::vec2 st(0.0f);
+    if (mesh.texCoords.size() == mesh.positions.size()) {
+      const size_t first = static_cast<size_t>(tri.index) * 3;
+      const glm::vec3 w(hit.barycentric);
+      st = w.x * mesh.texCoords[mesh.indices[first]] +
+           w.y * mesh.texCoords[mesh.indices[first + 1]] +
+           w.z * mesh.texCoords[mesh.indices[first + 2]];
+    }
     return PickHit{PickHit::Kind::surface,
                    static_cast<uint32_t>(batch - frame.list->surfaces.data()),
-                   static_cast<float>(hit.t), glm::vec3(ray.origin + hit.t * ray.direction),
-                   glm::vec3(surfaceNormal(frame, ray, hit))};
+                   static_cast<float>(hit.t),
+                   glm::vec3(ray.origin + hit.t * ray.direction),
+                   glm::vec3(surfaceNormal(frame, ray, hit)),
+                   st};
   }
   return std::nullopt;
 }
