@@ -8,8 +8,9 @@
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
 #include "parser/parser.h"
-#include "render/gl/gl_renderer.h"
+#include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
+#include "render/gl/gl_renderer.h"
 #include "render/image.h"
 #include "runtime/events.h"
 #include "runtime/traversal.h"
@@ -48,6 +49,16 @@ struct RenderResult {
   std::string error;
 };
 
+/// What a pick at a pixel found: the hit, and the nodes that drew what it hit.
+struct PickResult {
+  PickHit hit;
+  /// The Shape (the VolumeData node for X3D volumes) and its geometry node.
+  const Node* node = nullptr;
+  const Node* geometry = nullptr;
+  /// The DEF name of `node`, or empty.
+  std::string name;
+};
+
 /// A world loaded for rendering: its scene, the caches that live across frames (volumes
 /// read once, meshes tessellated once), and the renderers.
 class World {
@@ -71,13 +82,20 @@ class World {
   std::string setTime(double t);
   /// Moves world time on by `seconds` and runs the cascade there.
   std::string advanceTime(double seconds);
-  /// Sends an event to the node DEF'd as `node` (field "set_x", "x" or an eventIn); the
-  /// value's type must be the field's. Empty on success, else the reason.
+  /// Sends an event to the node DEF'd as `node` (or "Inline.exported": see
+  /// EventRuntime::sendEvent) through field "set_x", "x" or an eventIn; the value's type
+  /// must be the field's. Empty on success, else the reason.
   std::string sendEvent(std::string_view node, std::string_view field, const FieldValue& value);
-  /// Reads a field, exposedField or eventOut (its latest event) of the node DEF'd as `node`.
+  /// Reads a field, exposedField or eventOut (its latest event) of the node `node` names.
   FieldRead readField(std::string_view node, std::string_view field) const;
-  /// The pointing device moved or its button changed, over the last frame built.
+  /// The pointing device moved or its button changed, over the last frame built: its ray
+  /// picks surfaces and volumes (pickOptions()) and drives the pointing sensors.
   void pointer(const PointerInput& input);
+  /// What the ray through the centre of pixel (x, y) of a width x height image of the last
+  /// frame built hits first (between the near and far planes); none when it hits nothing.
+  std::optional<PickResult> pick(int x, int y, int width, int height);
+  /// How picks treat volumes (the opacity threshold), for pick() and pointer().
+  PickOptions& pickOptions() { return pickOptions_; }
   EventRuntime& events() { return *events_; }
 
   /// The render list of one frame, for an image of width x height pixels (for the
@@ -87,10 +105,19 @@ class World {
   RenderResult render(const RenderSettings& settings);
   /// How many volume files were actually read so far.
   size_t volumeReads() const { return volumes_.readCount(); }
+  /// Caps the voxel bytes kept between frames: after each frame the volumes that no frame
+  /// used most recently are dropped, least recently used first, until the rest fit; a
+  /// dropped volume is read again when a frame shows it. Default 2 GiB.
+  void setVolumeBudget(size_t bytes) { volumes_.setBudget(bytes); }
+  /// Voxel bytes of the volumes held now.
+  size_t volumeBytesHeld() const { return volumes_.bytesHeld(); }
 
  private:
   World() = default;
   RenderResult renderGl(const RenderList& list, const RenderSettings& settings);
+  /// The last frame, built when there is none yet, with its picker.
+  const RayPicker& picker();
+  std::optional<PickResult> describe(const std::optional<PickHit>& hit) const;
   static std::unique_ptr<World> assemble(ParseResult parsed);
 
   std::unique_ptr<Scene> scene_;
@@ -104,6 +131,9 @@ class World {
   RenderList lastList_;
   TraversalObservations lastSeen_;
   bool haveFrame_ = false;
+  /// Made from lastList_ on the first pick after each frame.
+  std::unique_ptr<RayPicker> picker_;
+  PickOptions pickOptions_;
   /// Classified volumes of the `shearwarp` method, kept from frame to frame.
   ShearWarpCache shearWarp_;
 };

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -24,6 +25,23 @@ struct PointerInput {
   glm::vec3 origin{0.0f};
   glm::vec3 direction{0.0f, 0.0f, -1.0f};
   bool buttonDown = false;
+};
+
+/// What a pick ray hit in a frame's render list: the nearest surface, or a volume at its
+/// first sample whose classified opacity reaches the pick threshold.
+struct PickHit {
+  enum class Kind : uint8_t { surface, volume };
+  Kind kind = Kind::surface;
+  /// Index into RenderList::surfaces or RenderList::volumes.
+  uint32_t index = 0;
+  /// Along the ray, in units of its unit direction.
+  float distance = 0.0f;
+  glm::vec3 point{0.0f};  ///< world space
+  /// World space, unit: the surface's normal, or the volume's negative gradient direction
+  /// (the ray's reverse where the gradient vanishes).
+  glm::vec3 normal{0.0f};
+  /// Surfaces: the mesh's texture coordinate at the hit (0 0 when it has none).
+  glm::vec2 texCoord{0.0f};
 };
 
 /// A field's value read from a node, or why it could not be read.
@@ -55,13 +73,16 @@ class EventRuntime {
   std::string setTime(double time);
 
   /// Sends `value` to field `field` (an eventIn or exposedField, "set_x" or "x") of the
-  /// node DEF'd as `nodeName`, and runs the cascade it causes. Empty on success, else a
-  /// message naming the node, field, and what is wrong (unknown name, a field or eventOut,
-  /// a value of another type).
+  /// node `nodeName` names, and runs the cascade it causes. The name is a DEF name of the
+  /// world (X3D IMPORTed names included), or "Inline.exported" for a node an Inline's world
+  /// EXPORTs (and "Inline.exportedInline.exported" … further down); names DEF'd inside an
+  /// Inline's world are otherwise not visible, as the standards scope them. Empty on
+  /// success, else a message naming the node, field, and what is wrong (unknown name, a
+  /// field or eventOut, a value of another type).
   std::string sendEvent(std::string_view nodeName, std::string_view field, const FieldValue& value);
   std::string sendEvent(Node& node, std::string_view field, const FieldValue& value);
   /// The current value of a field, exposedField or eventOut (its last event) of the node
-  /// DEF'd as `nodeName`.
+  /// `nodeName` names, as sendEvent finds it.
   FieldRead readField(std::string_view nodeName, std::string_view field) const;
 
   /// Fills the options' bound* members with the nodes that events have bound.
@@ -76,8 +97,9 @@ class EventRuntime {
   void observeFrame(const RenderList& list, const TraversalObservations& seen, int width,
                     int height);
   /// Drives the pointing sensors (TouchSensor, PlaneSensor, CylinderSensor, SphereSensor)
-  /// from the pointer, picking the surfaces of the frame `list` that `seen` describes.
-  void pointer(const PointerInput& input, const RenderList& list,
+  /// from the pointer and what its ray hit (a surface or volume of the frame that `seen`
+  /// describes; none when it hit nothing).
+  void pointer(const PointerInput& input, const std::optional<PickHit>& hit,
                const TraversalObservations& seen);
   /// True while a pointing sensor is dragged (VolumeLOD's interactionLevel applies).
   bool sensorActive() const;

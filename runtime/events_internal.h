@@ -115,6 +115,7 @@ struct EventRuntime::Impl {
   // events.cpp
   void collect(Scene& from, std::vector<const Scene*>& scenesSeen);
   void collectNode(Node* node, int depth);
+  void adopt(const FieldValue& value);
   void buildRoutes();
   EventKind kindOf(const Node& node);
   void beginCascade() { ++cascade; }
@@ -123,7 +124,8 @@ struct EventRuntime::Impl {
   void emit(Node* node, int32_t field, const FieldValue& value, bool store = true);
   void emitNamed(Node* node, std::string_view field, const FieldValue& value);
   void store(Node* node, int32_t field, const FieldValue& value);
-  Node* findNode(std::string_view name) const;
+  /// The node a name gives (see EventRuntime::sendEvent), or null with the reason in `why`.
+  Node* findNode(std::string_view name, std::string& why) const;
 
   // event_nodes.cpp
   /// False when the node refuses the value (a running TimeSensor's startTime).
@@ -139,7 +141,7 @@ struct EventRuntime::Impl {
   void observeLevels(const TraversalObservations& seen);
 
   // pointing.cpp
-  void pointer(const PointerInput& input, const RenderList& list,
+  void pointer(const PointerInput& input, const std::optional<PickHit>& hit,
                const TraversalObservations& seen);
   void drag(Grab& grab, glm::vec3 origin, glm::vec3 direction);
   void release(Grab& grab, bool stillOver);
@@ -173,8 +175,9 @@ struct EventRuntime::Impl {
   std::vector<Node*> over;
   bool buttonWasDown = false;
 
-  // Gathered once: every node reachable from the scene, and the routes of its scenes.
+  /// The routes of the scene and its Inlines, until buildRoutes() indexes them.
   std::vector<Route> routes;
+  /// Every node gathered: those reachable at load, and those events brought since.
   std::unordered_map<const Node*, bool> visited;
 };
 

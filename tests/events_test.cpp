@@ -6,6 +6,7 @@
 #include <cmath>
 #include <glm/gtc/quaternion.hpp>
 
+#include "nodes/registry.h"
 #include "render/world.h"
 #include "runtime/interpolate.h"
 
@@ -117,6 +118,39 @@ TEST(EventsCascade, GroupsAddAndRemoveChildren) {
   EXPECT_EQ(read<std::vector<Node*>>(*world, "G", "children").size(), 1u);
   send(*world, "G", "removeChildren", std::vector<Node*>{box});
   EXPECT_TRUE(read<std::vector<Node*>>(*world, "G", "children").empty());
+}
+
+TEST(EventsCascade, NodesAddedAtRunTimeTakePartInEvents) {
+  auto world = parsed(vrml(R"(Viewpoint { position 0 0 10 } DEF G Group {} DEF Spare Group {})"));
+  Scene& scene = world->scene();
+  auto make = [&](std::string_view type) {
+    return scene.createNode(NodeRegistry::builtin().find(type), {});
+  };
+  auto set = [](Node* node, std::string_view field, const FieldValue& value) {
+    node->value(static_cast<size_t>(node->type().findField(field))) = value;
+  };
+  Node* clock = make("TimeSensor");
+  set(clock, "loop", true);
+  set(clock, "cycleInterval", 2.0);
+  Node* touch = make("TouchSensor");
+  Node* shape = make("Shape");
+  set(shape, "geometry", make("Box"));
+  Node* group = make("Group");
+  set(group, "children", std::vector<Node*>{touch, shape});
+  send(*world, "G", "addChildren", std::vector<Node*>{clock});
+  send(*world, "Spare", "set_children", std::vector<Node*>{group});
+  // The added TimeSensor ticks: running since startTime 0, a quarter through its cycle.
+  ASSERT_EQ(world->setTime(0.5), "");
+  ASSERT_NE(clock->find<float>("fraction_changed"), nullptr);
+  EXPECT_FLOAT_EQ(*clock->find<float>("fraction_changed"), 0.25f);
+  EXPECT_TRUE(*clock->find<bool>("isActive"));
+  // The added TouchSensor is found over its sibling Box and clicked.
+  world->renderList({});
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), false});
+  EXPECT_TRUE(*touch->find<bool>("isOver"));
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), true});
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), false});
+  EXPECT_EQ(*touch->find<double>("touchTime"), 0.5);
 }
 
 TEST(EventsApi, BadEventsAreClearErrors) {
@@ -546,6 +580,10 @@ ROUTE Touch.touchTime TO Clock.set_startTime)"));
   EXPECT_TRUE(read<bool>(*world, "Touch", "isOver"));
   expectVec(read<glm::vec3>(*world, "Touch", "hitPoint_changed"), glm::vec3(0.5f, 0, 1));
   expectVec(read<glm::vec3>(*world, "Touch", "hitNormal_changed"), glm::vec3(0, 0, 1));
+  // The Box's front face maps s = (x + 1) / 2, t = (y + 1) / 2 (VRML97 §6.4).
+  const glm::vec2 st = read<glm::vec2>(*world, "Touch", "hitTexCoord_changed");
+  EXPECT_NEAR(st.x, 0.75f, 1e-5f);
+  EXPECT_NEAR(st.y, 0.5f, 1e-5f);
   world->pointer({glm::vec3(0.5f, 0, 10), glm::vec3(0, 0, -1), true});
   world->pointer({glm::vec3(0.5f, 0, 10), glm::vec3(0, 0, -1), false});
   EXPECT_EQ(read<double>(*world, "Touch", "touchTime"), 0.5);
@@ -599,6 +637,33 @@ ROUTE V.level_changed TO Shown.set_whichChoice)"));
   send(*world, "V", "forceLevel", 0);
   world->renderList({});
   EXPECT_EQ(read<int32_t>(*world, "Shown", "whichChoice"), 0);
+}
+
+TEST(EventsLod, VolumeLodShowsItsInteractionLevelWhileNavigatingOrDragging) {
+  // Level 0 draws the box, level 1 (the interaction level) nothing.
+  auto world = parsed(vrml(R"(Viewpoint { position 0 0 10 }
+DEF V VolumeLOD { interactionLevel 1 level [
+  Group { children [ DEF Drag PlaneSensor {} Shape { geometry Box {} } ] }
+  Group {}
+] })"));
+  TraversalOptions navigating;
+  navigating.interacting = true;
+  auto shown = [&](const TraversalOptions& options) {
+    return world->renderList(options).surfaces.empty() ? 1 : 0;
+  };
+  EXPECT_EQ(shown({}), 0);
+  EXPECT_EQ(shown(navigating), 1);
+  EXPECT_EQ(read<int32_t>(*world, "V", "level_changed"), 1);
+  EXPECT_EQ(shown({}), 0);
+  // While the PlaneSensor is dragged, and not after.
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), true});
+  ASSERT_TRUE(read<bool>(*world, "Drag", "isActive"));
+  EXPECT_EQ(shown({}), 1);
+  world->pointer({glm::vec3(0, 0, 10), glm::vec3(0, 0, -1), false});
+  EXPECT_EQ(shown({}), 0);
+  // forceLevel wins over interaction.
+  send(*world, "V", "forceLevel", 0);
+  EXPECT_EQ(shown(navigating), 0);
 }
 
 TEST(EventsLod, X3dLodSendsLevelChanged) {
