@@ -77,11 +77,27 @@ if(VOLSCENE_FUZZERS)
   target_compile_options(volscene PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
+# The interactive viewer (`volscene view`) is its own library, so the core never depends
+# on Dear ImGui; it is built when GLFW and Debian's libimgui-dev are there.
+pkg_check_modules(imgui QUIET IMPORTED_TARGET imgui)
+if(glfw3_FOUND AND imgui_FOUND)
+  file(GLOB VOLSCENE_VIEWER_SOURCES CONFIGURE_DEPENDS viewer/*.cpp)
+  add_library(volscene_viewer STATIC ${VOLSCENE_VIEWER_SOURCES})
+  target_link_libraries(volscene_viewer PUBLIC volscene
+                        PRIVATE PkgConfig::imgui glfw ${CMAKE_DL_LIBS} volscene_warnings)
+  target_compile_definitions(volscene_viewer PUBLIC VOLSCENE_HAVE_VIEWER)
+else()
+  message(WARNING "GLFW or imgui (libimgui-dev) not found: `volscene view` is not built")
+endif()
+
 file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 if(VOLSCENE_TOOL_SOURCES)
   add_executable(volscene_cli ${VOLSCENE_TOOL_SOURCES})
   set_target_properties(volscene_cli PROPERTIES OUTPUT_NAME volscene)
   target_link_libraries(volscene_cli PRIVATE volscene volscene_warnings)
+  if(TARGET volscene_viewer)
+    target_link_libraries(volscene_cli PRIVATE volscene_viewer)
+  endif()
 endif()
 
 # The embedding example: a program that uses only the public header volscene.h.

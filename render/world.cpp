@@ -112,6 +112,19 @@ RenderList World::renderList(const TraversalOptions& options, int width, int hei
   return list;
 }
 
+RenderList World::renderListOf(Node& node, const TraversalOptions& options) {
+  // A scene that lists the node as its only root and owns nothing: urls, Inlines and the
+  // header are the world's.
+  Scene alone;
+  alone.url = scene_->url;
+  alone.header = scene_->header;
+  alone.inlineScenes = scene_->inlineScenes;
+  alone.rootNodes = {&node};
+  TraversalOptions frame = options;
+  frame.observations = nullptr;
+  return buildRenderList(alone, frame, resources_, diagnostics_);
+}
+
 RenderResult World::render(const RenderSettings& settings) {
   RenderResult result;
   if (settings.width <= 0 || settings.height <= 0) {

@@ -83,6 +83,10 @@ class World {
   /// The render list of one frame, for an image of width x height pixels (for the
   /// VisibilitySensor's frustum); the environmental sensors and LODs then send their events.
   RenderList renderList(const TraversalOptions& options, int width = 1, int height = 1);
+  /// The render list of `node` alone, in its own frame (the transforms above it left
+  /// out), read through the world's caches; no sensor or LOD sends events for it. The
+  /// camera is the default one.
+  RenderList renderListOf(Node& node, const TraversalOptions& options);
   /// Renders one frame with `settings.method`.
   RenderResult render(const RenderSettings& settings);
   /// How many volume files were actually read so far.

@@ -200,6 +200,17 @@ int cycleIndex(int current, int count, int delta) {
   return next < 0 ? next + count : next;
 }
 
+PointerInput pointerRay(const Camera& camera, glm::vec2 pixel, glm::ivec2 size) {
+  glm::vec2 ndc(2.0f * pixel.x / static_cast<float>(size.x) - 1.0f,
+                1.0f - 2.0f * pixel.y / static_cast<float>(size.y));
+  glm::mat4 toWorld = glm::inverse(camera.projectionMatrix(size.x, size.y) * camera.viewMatrix());
+  glm::vec4 far = toWorld * glm::vec4(ndc, 1.0f, 1.0f);
+  PointerInput input;
+  input.origin = camera.position;
+  input.direction = glm::normalize(glm::vec3(far) / far.w - camera.position);
+  return input;
+}
+
 Camera frameBounds(const Bounds& box, float fieldOfView) {
   Camera camera;
   camera.fieldOfView = fieldOfView;

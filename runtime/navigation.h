@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "nodes/node.h"
+#include "runtime/events.h"
 #include "runtime/render_list.h"
 
 namespace volscene {
@@ -98,6 +99,10 @@ glm::vec3 centreOfRotation(const Node& viewpoint, const Camera& camera, glm::vec
 /// Index `current` moved `delta` places through `count` entries, wrapping around; 0 when
 /// there are none.
 int cycleIndex(int current, int count, int delta);
+
+/// The pointing ray through window position `pixel` (x right, y down; pixel centres at
+/// +0.5) of a viewport `size` pixels large seen by `camera`; the button is up.
+PointerInput pointerRay(const Camera& camera, glm::vec2 pixel, glm::ivec2 size);
 
 /// A camera whose view fits `box` (a sphere around it) in a square image with field of
 /// view `fieldOfView`, looking down -z from in front of it.

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config ccache
-  libglm-dev libglfw3-dev libosmesa6-dev libgl-dev
+  libglm-dev libglfw3-dev libosmesa6-dev libgl-dev libimgui-dev
   libopenimageio-dev openimageio-tools
   zlib1g-dev libbz2-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -202,6 +202,18 @@ TEST(Navigation, CentreOfRotationFollowsTheViewpointTransform) {
   expectVec(centreOfRotation(*plain[0].node, plain[0].camera, glm::vec3(3.0f)), glm::vec3(3.0f));
 }
 
+TEST(Navigation, PointerRayGoesThroughThePixel) {
+  Camera camera;  // at (0 0 10), fieldOfView across the smaller (vertical) side
+  PointerInput centre = pointerRay(camera, {100.0f, 50.0f}, {200, 100});
+  expectVec(centre.origin, {0, 0, 10});
+  expectVec(centre.direction, {0, 0, -1});
+  // The right edge lies tan(fov/2)·(200/100) to the side, one unit ahead.
+  PointerInput edge = pointerRay(camera, {200.0f, 0.0f}, {200, 100});
+  float t = std::tan(camera.fieldOfView / 2);
+  expectVec(edge.direction, glm::normalize(glm::vec3(2.0f * t, t, -1.0f)));
+  EXPECT_FALSE(edge.buttonDown);
+}
+
 TEST(Navigation, CycleIndexWrapsBothWays) {
   EXPECT_EQ(cycleIndex(0, 3, 1), 1);
   EXPECT_EQ(cycleIndex(2, 3, 1), 0);

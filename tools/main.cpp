@@ -17,8 +17,12 @@ constexpr Command commands[] = {
     {"render", volscene::runRender,
      "WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S] [--frames N "
      "[--orbit DEG]] [--depth OUT.exr] [--threads N]"},
+    {"view", volscene::runView,
+     "WORLD [--method M] [--step S] [--size WxH] [--viewpoint NAME|N] [--screenshot FILE "
+     "[--after N]] [--replay FILE] [--record FILE]   interactive window"},
     {"bench", volscene::runBenchCommand, "WORLD... --out DIR [--quick] [--size WxH] [--frames N]"},
-    {"generate", volscene::runGenerate, "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]   write a procedural volume"},
+    {"generate", volscene::runGenerate,
+     "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]   write a procedural volume"},
 };
 
 }  // namespace

@@ -9,23 +9,11 @@
 #include <vector>
 
 #include "render/world.h"
+#include "tools/args.h"
 #include "tools/commands.h"
 
 namespace volscene {
 namespace {
-
-template <class T>
-bool parseNumber(std::string_view text, T& out) {
-  auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return error == std::errc() && end == text.data() + text.size();
-}
-
-bool parseSize(std::string_view text, int& width, int& height) {
-  size_t x = text.find('x');
-  return x != std::string_view::npos && parseNumber(text.substr(0, x), width) &&
-         parseNumber(text.substr(x + 1), height) && width > 0 && height > 0 && width <= 16384 &&
-         height <= 16384;
-}
 
 // OUT may hold %d: each frame is written with its number.
 std::string framePath(const std::string& pattern, int frame) {

@@ -1007,6 +1007,22 @@ bool GlRenderer::resize(int width, int height) {
   return m.makeTargets({width, height}, ignored);
 }
 
+bool GlRenderer::resizeFrame(int width, int height) {
+  Impl& m = *impl_;
+  if (width <= 0 || height <= 0 || !m.platform->makeCurrent()) return false;
+  if (m.size == glm::ivec2(width, height)) return true;
+  Diagnostics ignored;
+  return m.makeTargets({width, height}, ignored);
+}
+
+void GlRenderer::blitInto(glm::ivec4 from, glm::ivec4 to, uint32_t target) {
+  Impl& m = *impl_;
+  if (!m.platform->makeCurrent()) return;
+  m.gl.BlitNamedFramebuffer(m.outputFbo, target, from.x, from.y, from.x + from.z, from.y + from.w,
+                            to.x, to.y, to.x + to.z, to.y + to.w, GL_COLOR_BUFFER_BIT,
+                            from.z == to.z && from.w == to.w ? GL_NEAREST : GL_LINEAR);
+}
+
 void GlRenderer::finish() {
   if (impl_->platform->makeCurrent()) impl_->gl.Finish();
 }

@@ -83,6 +83,13 @@ class GlRenderer {
   void present();
   /// Changes the image size (and the window's or off-screen buffer's).
   bool resize(int width, int height);
+  /// Changes the image size only, the window keeping its own: for viewers that show the
+  /// frame in part of a window.
+  bool resizeFrame(int width, int height);
+  /// Copies the rectangle `from` (x, y from the bottom left, width, height) of the last
+  /// frame into the rectangle `to` of framebuffer `target` (0: the window's), scaling
+  /// linearly, without swapping: for viewers with several viewports.
+  void blitInto(glm::ivec4 from, glm::ivec4 to, uint32_t target = 0);
   /// Blocks until the GL has finished the submitted work (for timing).
   void finish();
 

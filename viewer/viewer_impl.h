@@ -1,0 +1,99 @@
+#pragma once
+// The viewer's state, shared by the frame loop (viewer.cpp) and the ImGui panel
+// (panel.cpp). Not installed: only the viewer's own sources include it.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include <fstream>
+#include <vector>
+
+#include "render/gl/gl_functions.h"
+#include "viewer/viewer.h"
+
+namespace volscene {
+
+struct Viewer::Impl {
+  Impl(World& w, const ViewerOptions& o) : world(w), options(o) {}
+  ~Impl();
+
+  World& world;
+  ViewerOptions options;
+  Diagnostics diagnostics;
+  std::unique_ptr<GlRenderer> renderer;
+  GLFWwindow* window = nullptr;
+  gl::Functions gl;
+  bool imgui = false;
+
+  // Navigation and the viewpoints it starts from.
+  Navigator navigator;
+  const Node* boundViewpoint = nullptr;
+  std::vector<ViewpointInfo> viewpoints;
+
+  // Input: events from the window's callbacks wait here for the next frame.
+  std::vector<InputEvent> pending;
+  size_t replayNext = 0;
+  std::ofstream record;
+  glm::vec2 pointer{0.0f};
+  bool navigating = false;
+  DragButton navigationButton = DragButton::left;
+  bool sensorDragged = false;
+  MoveKeys keys;
+  double lastWheel = -1e9;
+
+  // Time: seconds since the window opened (1/30 s a frame when replaying).
+  double clock = 0.0;
+  double lastRealTime = 0.0;
+  uint64_t frameCount = 0;
+
+  // Layout, in framebuffer pixels from the top left.
+  glm::ivec2 windowSize{0};
+  ViewportRect scene;
+  int panelWidth = 0;
+
+  // What the scene viewport shows and when it must be drawn again.
+  RenderList sceneList;
+  bool sceneDirty = true;
+  bool drewInteracting = false;
+  uint64_t drawnEvents = ~uint64_t{0};
+  Camera drawnCamera;
+  bool drawnHeadlight = true;
+  GlRenderOptions drawnRender;
+
+  // The selected node alone, drawn into its own texture.
+  Node* selected = nullptr;
+  bool nodeDirty = false;
+  uint32_t nodeTexture = 0, nodeFramebuffer = 0;
+  int nodeSide = 0;
+  size_t nodeVolumes = 0, nodeSurfaces = 0;
+
+  // Frame times of the scene's draws (ms), and whether each one was an interaction frame.
+  struct FrameTime {
+    float ms = 0.0f;
+    bool interacting = false;
+  };
+  /// The graph's last 240 draws, and every draw for timings().
+  std::vector<FrameTime> frameTimes, allFrameTimes;
+  std::string screenshotRequest;
+  bool failed = false;
+
+  bool interacting() const;
+  void handle(InputEvent event);
+  void key(const std::string& name, bool down);
+  void select(Node* node);
+  /// Sends a value through the event runtime, as sendEvent does, and records it.
+  void edit(Node& node, const std::string& field, const FieldValue& value);
+  void bindViewpoint(int index);
+  void resetNavigation();
+  void layout();
+  void drawNodeView();
+  void drawScene();
+  void writeScreenshot(const std::string& path);
+  PointerInput ray(bool buttonDown) const;
+  bool inScene(glm::vec2 p) const;
+  void queue(InputEvent event);
+};
+
+/// Draws the ImGui panel at the right of the window.
+void drawPanel(Viewer::Impl& viewer);
+
+}  // namespace volscene
