@@ -32,3 +32,13 @@ add_test(NAME Check.ReportsTheVolumesAWorldNames
   COMMAND volscene_cli check ${PROJECT_BINARY_DIR}/worlds/example.wrl)
 set_tests_properties(Check.ReportsTheVolumesAWorldNames PROPERTIES
   PASS_REGULAR_EXPRESSION "volume data/engine-block.nrrd: NRRD 128x128x128 uint8 spacing 0.015625")
+
+# `volscene view` says what it needs when it was built without GLFW or imgui.
+if(TARGET volscene_viewer)
+  add_test(NAME View.WantsAWorld COMMAND volscene_cli view)
+  set_tests_properties(View.WantsAWorld PROPERTIES PASS_REGULAR_EXPRESSION "WORLD is required")
+else()
+  add_test(NAME View.SaysItWasBuiltWithoutTheViewer COMMAND volscene_cli view world.wrl)
+  set_tests_properties(View.SaysItWasBuiltWithoutTheViewer PROPERTIES
+    PASS_REGULAR_EXPRESSION "built without the viewer")
+endif()

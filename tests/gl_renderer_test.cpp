@@ -3,22 +3,12 @@
 #include "render/gl/gl_renderer.h"
 
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <glm/gtc/matrix_transform.hpp>
-#include <thread>
-#if defined(__SANITIZE_ADDRESS__)
-#include <sanitizer/lsan_interface.h>
-#endif
 
-extern char** environ;
+#include "tests/test_display.h"
 
 namespace volscene {
 namespace {
@@ -370,55 +360,9 @@ TEST_F(GlRendererTest, EmptyBricksAreSkippedWithoutChangingTheImage) {
   expectColor(c, glm::vec3(1.0f, 0.5f, 0.0f) * opacityInner, 2.0f * tolerance);
 }
 
-// Starts an X server on a free display number for the GLFW test; skips when none starts.
-class Xvfb {
- public:
-  Xvfb() {
-    for (int display = 91; display < 99 && pid_ == 0; ++display) {
-      if (std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(display))) continue;
-      std::string name = ":" + std::to_string(display);
-      const char* argv[] = {"Xvfb",       name.c_str(), "-screen", "0",
-                            "320x240x24", "-nolisten",  "tcp",     nullptr};
-      pid_t pid = 0;
-      if (posix_spawnp(&pid, "Xvfb", nullptr, nullptr, const_cast<char* const*>(argv), environ) !=
-          0)
-        return;
-      for (int wait = 0; wait < 50; ++wait) {
-        if (std::filesystem::exists("/tmp/.X11-unix/X" + std::to_string(display))) {
-          pid_ = pid;
-          display_ = name;
-          return;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      }
-      kill(pid, SIGTERM);
-      waitpid(pid, nullptr, 0);
-    }
-  }
-  ~Xvfb() {
-    if (pid_ == 0) return;
-    kill(pid_, SIGTERM);
-    waitpid(pid_, nullptr, 0);
-  }
-  Xvfb(const Xvfb&) = delete;
-  Xvfb& operator=(const Xvfb&) = delete;
-  const std::string& display() const { return display_; }
-
- private:
-  pid_t pid_ = 0;
-  std::string display_;
-};
-
 TEST(GlWindow, RendersTheConstantBoxInAHiddenGlfwWindow) {
   if (!gl::glfwAvailable()) GTEST_SKIP() << "built without GLFW";
-#if defined(__SANITIZE_ADDRESS__)
-  // GLX allocates per-process state in libraries that glfwTerminate unloads, so
-  // LeakSanitizer can neither free nor name them.
-  struct LeakCheckOff {
-    LeakCheckOff() { __lsan_disable(); }
-    ~LeakCheckOff() { __lsan_enable(); }
-  } mesaGlxLeaks;
-#endif
+  [[maybe_unused]] GlxLeakCheckOff mesaGlxLeaks;
   std::unique_ptr<Xvfb> server;
   const char* existing = std::getenv("DISPLAY");
   if (existing == nullptr || *existing == '\0') {

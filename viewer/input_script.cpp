@@ -149,7 +149,7 @@ InputScript parseInputScript(std::string_view text) {
         if (event.name.empty()) return fail("screenshot wants a file");
         break;
       case K::set:
-        if (parts.size() < 4) return fail("set wants DEF FIELD VALUE");
+        if (parts.size() < 5) return fail("set wants DEF FIELD VALUE");
         event.name = parts[2];
         event.field = parts[3];
         event.value = restAfter(line, 4);

@@ -140,7 +140,9 @@ PointerInput Viewer::Impl::ray(bool buttonDown) const {
 void Viewer::Impl::handle(InputEvent event) {
   // Recorded to the tenth of a millisecond: the frame clock's sums are not worth more.
   event.time = std::round(clock * 1e4) / 1e4;
-  if (record.is_open()) record << formatInputEvent(event) << '\n';
+  // A `set` is recorded by edit(), which the panel's widgets call too.
+  if (record.is_open() && event.kind != InputEvent::Kind::set)
+    record << formatInputEvent(event) << '\n';
   using K = InputEvent::Kind;
   switch (event.kind) {
     case K::move: {
@@ -208,8 +210,7 @@ void Viewer::Impl::handle(InputEvent event) {
                                   "\" is no " + std::string(fieldTypeName(type)));
         return;
       }
-      std::string error = world.events().sendEvent(*found->second, event.field, *value);
-      if (!error.empty()) diagnostics.error({}, error);
+      edit(*found->second, event.field, *value);
       return;
     }
     case K::screenshot:
