@@ -10,6 +10,7 @@
 
 #include "render/image.h"
 #include "tests/test_display.h"
+#include "viewer/transfer_editor.h"
 #include "viewer/viewer.h"
 
 namespace volscene {
@@ -66,7 +67,7 @@ TEST(ViewerScript, FieldValuesRoundTripAsText) {
   EXPECT_EQ(fieldValueText(glm::vec3(0.1f, 0.8f, 0.2f), FieldType::SFColor), "0.1 0.8 0.2");
   EXPECT_EQ(fieldValueText(Rotation{{0, 1, 0}, 1.5f}, FieldType::SFRotation), "0 1 0 1.5");
   EXPECT_EQ(fieldValueText(true, FieldType::SFBool), "TRUE");
-  EXPECT_EQ(fieldValueText(std::vector<float>{1.0f}, FieldType::MFFloat), std::nullopt);
+  EXPECT_EQ(fieldValueText(std::vector<int32_t>{1}, FieldType::MFInt32), std::nullopt);
   EXPECT_EQ(parseFieldValueText("0.1 0.8 0.2", FieldType::SFColor),
             FieldValue(glm::vec3(0.1f, 0.8f, 0.2f)));
   EXPECT_EQ(parseFieldValueText("7", FieldType::SFInt32), FieldValue(int32_t{7}));
@@ -77,6 +78,57 @@ TEST(ViewerScript, FieldValuesRoundTripAsText) {
   EXPECT_EQ(parseFieldValueText("1 2", FieldType::SFVec3f), std::nullopt);
   EXPECT_EQ(parseFieldValueText("1 x 2", FieldType::SFVec3f), std::nullopt);
   EXPECT_EQ(parseFieldValueText("yes", FieldType::SFBool), std::nullopt);
+}
+
+TEST(ViewerScript, ListsOfFloatsAndColoursRoundTripAsText) {
+  std::vector<glm::vec3> colours{{0, 0.5f, 1}, {1, 0.25f, 0}};
+  EXPECT_EQ(fieldValueText(colours, FieldType::MFColor), "0 0.5 1 1 0.25 0");
+  EXPECT_EQ(parseFieldValueText("0 0.5 1 1 0.25 0", FieldType::MFColor), FieldValue(colours));
+  EXPECT_EQ(parseFieldValueText("0 0.5 1 1", FieldType::MFColor), std::nullopt);
+  EXPECT_EQ(parseFieldValueText("0.25 1", FieldType::MFFloat),
+            FieldValue(std::vector<float>{0.25f, 1.0f}));
+  EXPECT_EQ(parseFieldValueText("", FieldType::MFFloat), FieldValue(std::vector<float>{}));
+}
+
+TEST(TransferEditor, HistogramCountsTheMappedValuesPerBin) {
+  // 4x2x1 uint8 voxels: 0, 10, 20, ..., 70 over the range 0..80 in four bins.
+  VolumeData data;
+  data.dims = {4, 2, 1};
+  std::vector<std::byte> bytes;
+  for (int v = 0; v < 8; ++v) bytes.push_back(static_cast<std::byte>(v * 10));
+  data.voxels = makeOwnedVoxels(bytes);
+  std::vector<float> bins = valueHistogram(data, {0.0f, 80.0f}, 4);
+  EXPECT_EQ(bins, (std::vector<float>{2, 2, 2, 2}));
+  // Values past the range fall into the end bins; a stride reads every other voxel.
+  EXPECT_EQ(valueHistogram(data, {20.0f, 40.0f}, 2), (std::vector<float>{3, 5}));
+  EXPECT_EQ(valueHistogram(data, {0.0f, 80.0f}, 4, 4), (std::vector<float>{1, 1, 1, 1}));
+}
+
+TEST(TransferEditor, ControlPointsStayOrderedAndInRange) {
+  std::vector<float> keys{0.0f, 0.3f, 0.7f, 1.0f}, opacity{0.0f, 0.0f, 0.35f, 0.6f};
+  EXPECT_TRUE(moveControlPoint(keys, opacity, 1, 0.9f, 1.5f));
+  EXPECT_EQ(keys, (std::vector<float>{0.0f, 0.7f, 0.7f, 1.0f}));
+  EXPECT_EQ(opacity, (std::vector<float>{0.0f, 1.0f, 0.35f, 0.6f}));
+  EXPECT_TRUE(moveControlPoint(keys, opacity, 0, -1.0f, 0.2f));
+  EXPECT_EQ(keys[0], 0.0f);
+  EXPECT_EQ(opacity[0], 0.2f);
+  EXPECT_FALSE(moveControlPoint(keys, opacity, 4, 0.5f, 0.5f));
+}
+
+TEST(TransferEditor, FindsTheTransferFunctionAndTheShapeItClassifies) {
+  auto world = World::parse(
+      "#VRML V2.0 utf8\n"
+      "Transform { children DEF S Shape { appearance Appearance { texture DEF T "
+      "TransferFunction {} } geometry Box {} } }\n"
+      "DEF Plain Shape { appearance Appearance { material Material {} } geometry Box {} }\n",
+      "tf.wrl");
+  Node* shape = world->scene().namedNodes.at("S");
+  Node* transfer = world->scene().namedNodes.at("T");
+  EXPECT_EQ(transferFunctionOf(*shape), transfer);
+  EXPECT_EQ(transferFunctionOf(*transfer), transfer);
+  EXPECT_EQ(transferFunctionOf(*world->scene().namedNodes.at("Plain")), nullptr);
+  EXPECT_EQ(shapeUsing(world->scene(), *transfer), shape);
+  EXPECT_EQ(shapeUsing(world->scene(), *shape), nullptr);
 }
 
 glm::vec2 project(const Camera& camera, glm::vec3 point, glm::ivec2 size) {

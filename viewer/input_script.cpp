@@ -92,6 +92,26 @@ std::string vectorText(const V& v) {
   return join(&v[0], V::length());
 }
 
+// MFFloat and the MF vector types: all components in a row.
+template <class V>
+std::optional<FieldValue> listOf(std::string_view text, int components) {
+  size_t count = words(text).size();
+  if (count % static_cast<size_t>(components) != 0) return std::nullopt;
+  auto parsed = numbers<float>(text, count);
+  if (!parsed) return std::nullopt;
+  std::vector<V> out(count / static_cast<size_t>(components));
+  for (size_t i = 0; i < parsed->size(); ++i)
+    reinterpret_cast<float*>(out.data())[i] = (*parsed)[i];
+  return out;
+}
+
+template <class V>
+std::string listText(const std::vector<V>& values, int components) {
+  return values.empty() ? std::string()
+                        : join(reinterpret_cast<const float*>(values.data()),
+                               static_cast<int>(values.size()) * components);
+}
+
 }  // namespace
 
 InputScript parseInputScript(std::string_view text) {
@@ -225,6 +245,11 @@ std::optional<std::string> fieldValueText(const FieldValue& value, FieldType typ
       const Rotation& r = std::get<Rotation>(value);
       return vectorText(glm::vec4(r.axis, r.angle));
     }
+    case FieldType::MFFloat:
+      return listText(std::get<std::vector<float>>(value), 1);
+    case FieldType::MFVec3f:
+    case FieldType::MFColor:
+      return listText(std::get<std::vector<glm::vec3>>(value), 3);
     default:
       return std::nullopt;
   }
@@ -271,6 +296,11 @@ std::optional<FieldValue> parseFieldValueText(std::string_view text, FieldType t
       glm::vec4 r = std::get<glm::vec4>(*v);
       return Rotation{glm::vec3(r), r.w};
     }
+    case FieldType::MFFloat:
+      return listOf<float>(text, 1);
+    case FieldType::MFVec3f:
+    case FieldType::MFColor:
+      return listOf<glm::vec3>(text, 3);
     default:
       return std::nullopt;
   }

@@ -63,8 +63,9 @@ InputScript readInputScript(const std::string& path);
 /// One event as a script line (no newline); parseInputScript reads it back.
 std::string formatInputEvent(const InputEvent& event);
 
-/// A single field value as text: numbers separated by spaces, TRUE/FALSE, a string as is.
-/// Empty for the types the viewer does not edit (nodes, images, matrices, MF types).
+/// A field value as text: numbers separated by spaces (MFFloat, MFVec3f and MFColor list
+/// every component in a row), TRUE/FALSE, a string as is. Empty for the types the viewer
+/// does not edit (nodes, images, matrices, the other MF types).
 std::optional<std::string> fieldValueText(const FieldValue& value, FieldType type);
 /// Reads text as fieldValueText writes it into a value of `type`; nullopt when the text
 /// is not one (wrong count of numbers, not a number, a type the viewer does not edit).

@@ -3,9 +3,11 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
+#include "viewer/transfer_editor.h"
 #include "viewer/viewer_impl.h"
 
 namespace volscene {
@@ -136,6 +138,74 @@ void fieldEditor(Viewer::Impl& viewer, Node& node, size_t index) {
   ImGui::PopID();
 }
 
+// Control points over the histogram: drag one to move its key and opacity; the colour of
+// the chosen one is edited below. Every change goes through the event runtime.
+void transferSection(Viewer::Impl& viewer) {
+  Node& node = *viewer.transferNode;
+  auto keys = valueOr(node, "key", std::vector<float>{});
+  auto opacity = valueOr(node, "opacity", std::vector<float>{});
+  auto colors = valueOr(node, "color", std::vector<glm::vec3>{});
+  ImVec2 origin = ImGui::GetCursorScreenPos();
+  ImVec2 size(std::max(ImGui::GetContentRegionAvail().x, 64.0f), 120.0f);
+  ImGui::InvisibleButton("##transfer", size);
+  bool active = ImGui::IsItemActive();
+  ImDrawList& draw = *ImGui::GetWindowDrawList();
+  draw.AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y),
+                     IM_COL32(20, 20, 24, 255));
+  auto at = [&](float key, float value) {
+    return ImVec2(origin.x + key * size.x, origin.y + (1.0f - value) * size.y);
+  };
+  // Log counts, so both the background's peak and the material's are visible.
+  const auto& bins = viewer.histogram;
+  float top = 0.0f;
+  for (float count : bins) top = std::max(top, std::log1p(count));
+  for (size_t b = 0; b < bins.size() && top > 0.0f; ++b) {
+    float x0 = static_cast<float>(b) / static_cast<float>(bins.size());
+    float x1 = static_cast<float>(b + 1) / static_cast<float>(bins.size());
+    draw.AddRectFilled(at(x0, std::log1p(bins[b]) / top), at(x1, 0.0f), IM_COL32(90, 90, 100, 255));
+  }
+  size_t points = std::min(keys.size(), opacity.size());
+  for (size_t i = 0; i + 1 < points; ++i)
+    draw.AddLine(at(keys[i], opacity[i]), at(keys[i + 1], opacity[i + 1]),
+                 IM_COL32(255, 255, 255, 255), 2.0f);
+  ImVec2 mouse = ImGui::GetIO().MousePos;
+  if (ImGui::IsItemClicked()) {
+    viewer.activePoint = -1;
+    for (size_t i = 0; i < points; ++i) {
+      ImVec2 p = at(keys[i], opacity[i]);
+      if (std::abs(p.x - mouse.x) < 7.0f && std::abs(p.y - mouse.y) < 7.0f)
+        viewer.activePoint = static_cast<int>(i);
+    }
+  }
+  for (size_t i = 0; i < points; ++i) {
+    glm::vec3 c = i < colors.size() ? colors[i] : glm::vec3(1.0f);
+    draw.AddCircleFilled(at(keys[i], opacity[i]), 5.0f,
+                         ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, 1.0f)));
+    if (static_cast<int>(i) == viewer.activePoint)
+      draw.AddCircle(at(keys[i], opacity[i]), 7.0f, IM_COL32(255, 220, 0, 255), 0, 2.0f);
+  }
+  int chosen = viewer.activePoint;
+  if (active && chosen >= 0 && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0.0f)) {
+    float key = (mouse.x - origin.x) / size.x;
+    float value = 1.0f - (mouse.y - origin.y) / size.y;
+    if (moveControlPoint(keys, opacity, static_cast<size_t>(chosen), key, value)) {
+      viewer.edit(node, "key", keys);
+      viewer.edit(node, "opacity", opacity);
+    }
+  }
+  if (chosen >= 0 && static_cast<size_t>(chosen) < colors.size()) {
+    glm::vec3 c = colors[static_cast<size_t>(chosen)];
+    ImGui::Text("point %d: key %.3f opacity %.3f", chosen, keys[static_cast<size_t>(chosen)],
+                opacity[static_cast<size_t>(chosen)]);
+    if (ImGui::ColorEdit3("colour", &c.x)) {
+      colors[static_cast<size_t>(chosen)] = c;
+      viewer.edit(node, "color", colors);
+    }
+  } else {
+    ImGui::TextDisabled("click a point to choose it; drag to move it");
+  }
+}
+
 void renderingSection(Viewer::Impl& viewer) {
   GlRenderOptions& render = viewer.options.render;
   int current = 0;
@@ -230,7 +300,7 @@ void drawPanel(Viewer::Impl& viewer) {
     ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(viewer.nodeTexture)),
                  ImVec2(static_cast<float>(viewer.nodeSide), static_cast<float>(viewer.nodeSide)),
                  ImVec2(0, 1), ImVec2(1, 0));
-    ImGui::Text("%s: %zu surfaces, %zu volumes", labelOf(*viewer.selected).c_str(),
+    ImGui::Text("%s: %zu surfaces, %zu volumes", labelOf(*viewer.shown).c_str(),
                 viewer.nodeSurfaces, viewer.nodeVolumes);
   } else {
     ImGui::TextDisabled("select a node in the tree to see it alone");
@@ -243,6 +313,9 @@ void drawPanel(Viewer::Impl& viewer) {
     int id = 0;
     for (Node* node : viewer.world.scene().rootNodes) nodeTree(viewer, node, 0, id);
   }
+  if (viewer.transferNode &&
+      ImGui::CollapsingHeader("Transfer function", ImGuiTreeNodeFlags_DefaultOpen))
+    transferSection(viewer);
   if (viewer.selected && ImGui::CollapsingHeader("Fields", ImGuiTreeNodeFlags_DefaultOpen))
     for (size_t i = 0; i < viewer.selected->type().fields.size(); ++i)
       fieldEditor(viewer, *viewer.selected, i);

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "render/image.h"
+#include "viewer/transfer_editor.h"
 #include "viewer/viewer_impl.h"
 
 namespace volscene {
@@ -249,6 +250,17 @@ void Viewer::Impl::key(const std::string& name, bool down) {
 void Viewer::Impl::select(Node* node) {
   selected = node;
   nodeDirty = true;
+  shown = node;
+  transferNode = node ? transferFunctionOf(*node) : nullptr;
+  histogram.clear();
+  activePoint = -1;
+  if (!transferNode) return;
+  Node* shape = shapeUsing(world.scene(), *transferNode);
+  if (!shape) return;
+  shown = shape;
+  RenderList list = world.renderListOf(*shape, {});
+  if (!list.volumes.empty() && list.volumes[0].data)
+    histogram = valueHistogram(*list.volumes[0].data, list.volumes[0].valueRange, 128);
 }
 
 void Viewer::Impl::edit(Node& node, const std::string& field, const FieldValue& value) {
@@ -305,7 +317,7 @@ void Viewer::Impl::layout() {
 
 void Viewer::Impl::drawNodeView() {
   nodeDirty = false;
-  if (!selected) return;
+  if (!shown) return;
   int side = std::max(16, panelWidth - 24);
   if (side != nodeSide) {
     gl.DeleteFramebuffers(1, &nodeFramebuffer);
@@ -318,7 +330,7 @@ void Viewer::Impl::drawNodeView() {
     gl.NamedFramebufferTexture(nodeFramebuffer, GL_COLOR_ATTACHMENT0, nodeTexture, 0);
     nodeSide = side;
   }
-  RenderList list = world.renderListOf(*selected, {});
+  RenderList list = world.renderListOf(*shown, {});
   nodeSurfaces = list.surfaces.size();
   nodeVolumes = list.volumes.size();
   list.camera = frameBounds(list.bounds(), 0.8f);

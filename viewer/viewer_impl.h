@@ -65,6 +65,13 @@ struct Viewer::Impl {
   uint32_t nodeTexture = 0, nodeFramebuffer = 0;
   int nodeSide = 0;
   size_t nodeVolumes = 0, nodeSurfaces = 0;
+  // The transfer function of the selection, and the histogram of the volume it classifies.
+  Node* transferNode = nullptr;
+  /// What the node view draws: the selection, or for a transfer function the Shape it
+  /// classifies.
+  Node* shown = nullptr;
+  std::vector<float> histogram;
+  int activePoint = -1;
 
   // Frame times of the scene's draws (ms), and whether each one was an interaction frame.
   struct FrameTime {
