@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "render/image.h"
@@ -104,6 +105,8 @@ DragButton dragButtonOf(std::string_view name) {
 }  // namespace
 
 Viewer::Impl::~Impl() {
+  // Reading cannot be cut short; a window closed while loading waits for it.
+  if (loader.joinable()) loader.join();
   if (imgui) {
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
@@ -437,6 +440,7 @@ std::unique_ptr<Viewer> Viewer::open(World& world, const ViewerOptions& options,
   m.imgui = true;
   m.viewpoints = listViewpoints(world.scene());
   m.layout();
+  m.lastRealTime = m.loadStart = realSeconds();
   if (!options.viewpoint.empty()) {
     // By DEF name, description or file-order index, as `render --viewpoint` reads it.
     int found = -1;
@@ -451,8 +455,11 @@ std::unique_ptr<Viewer> Viewer::open(World& world, const ViewerOptions& options,
     }
     m.bindViewpoint(found);
   }
-  m.resetNavigation();
-  m.lastRealTime = realSeconds();
+  glm::ivec2 size(m.scene.width, m.scene.height);
+  m.loader = std::thread([&m, size] {
+    m.world.renderList({}, size.x, size.y);
+    m.loadDone = true;
+  });
   return std::unique_ptr<Viewer>(new Viewer(std::move(impl)));
 }
 
@@ -464,6 +471,7 @@ bool Viewer::frame() {
   glfwPollEvents();
   if (glfwWindowShouldClose(m.window)) return false;
   m.renderer->platform().makeCurrent();
+  if (m.loading && m.showLoading()) return true;
   double now = realSeconds();
   double seconds =
       m.options.replay.empty() ? std::min(now - m.lastRealTime, 0.1) : replayFrameSeconds;
@@ -512,6 +520,43 @@ bool Viewer::frame() {
   m.clock = m.options.replay.empty() ? m.clock + seconds
                                      : static_cast<double>(m.frameCount) * replayFrameSeconds;
   return !glfwWindowShouldClose(m.window);
+}
+
+bool Viewer::Impl::showLoading() {
+  pending.clear();
+  if (loadDone) {
+    loader.join();
+    loading = false;
+    resetNavigation();
+    lastRealTime = realSeconds();
+    return false;
+  }
+  layout();
+  gl.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  float clear[] = {0.1f, 0.1f, 0.1f, 1.0f};
+  gl.ClearNamedFramebufferfv(0, GL_COLOR, 0, clear);
+  ImGui_ImplOpenGL3_NewFrame();
+  ImGui_ImplGlfw_NewFrame();
+  ImGui::NewFrame();
+  ImGui::SetNextWindowPos(
+      ImVec2(static_cast<float>(windowSize.x) * 0.5f, static_cast<float>(windowSize.y) * 0.5f),
+      ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::Begin("loading", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
+  double seconds = realSeconds() - loadStart;
+  ImGui::Text("Reading the volumes of %s", world.scene().url.c_str());
+  // Reading reports no fraction done, so the bar sweeps to show the window is alive.
+  float sweep = static_cast<float>(std::fmod(seconds, 2.0) / 2.0);
+  char label[32];
+  std::snprintf(label, sizeof label, "%.1f s", seconds);
+  ImGui::ProgressBar(sweep, ImVec2(320.0f, 0.0f), label);
+  ImGui::End();
+  ImGui::Render();
+  gl.Viewport(0, 0, windowSize.x, windowSize.y);
+  ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  glfwSwapBuffers(window);
+  // Polls at a modest rate: the reading thread wants the cores.
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  return true;
 }
 
 int Viewer::run() {

@@ -4,7 +4,9 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <atomic>
 #include <fstream>
+#include <thread>
 #include <vector>
 
 #include "render/gl/gl_functions.h"
@@ -23,6 +25,13 @@ struct Viewer::Impl {
   GLFWwindow* window = nullptr;
   gl::Functions gl;
   bool imgui = false;
+
+  // The first frame's volumes are read on this thread while the window shows progress;
+  // nothing else touches the world until it is done.
+  std::thread loader;
+  std::atomic<bool> loadDone{false};
+  bool loading = true;
+  double loadStart = 0.0;
 
   // Navigation and the viewpoints it starts from.
   Navigator navigator;
@@ -98,6 +107,8 @@ struct Viewer::Impl {
   PointerInput ray(bool buttonDown) const;
   bool inScene(glm::vec2 p) const;
   void queue(InputEvent event);
+  /// One frame of the loading screen; false once loading has finished (and was joined).
+  bool showLoading();
 };
 
 /// Draws the ImGui panel at the right of the window.
