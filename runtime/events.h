@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -25,6 +26,20 @@ struct PointerInput {
   glm::vec3 direction{0.0f, 0.0f, -1.0f};
   bool buttonDown = false;
 };
+
+/// Where a ray meets the nearest surface of a frame.
+struct SurfaceHit {
+  /// Index into RenderList::surfaces.
+  size_t surface = 0;
+  /// The ray parameter: the hit is origin + t * direction.
+  float t = 0.0f;
+  glm::vec3 point{0.0f};
+  glm::vec3 normal{0.0f};
+};
+
+/// The nearest triangle surface of `list` along the ray, as the pointing sensors pick.
+std::optional<SurfaceHit> pickSurface(const RenderList& list, glm::vec3 origin,
+                                      glm::vec3 direction);
 
 /// A field's value read from a node, or why it could not be read.
 struct FieldRead {

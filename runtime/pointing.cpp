@@ -79,6 +79,13 @@ float angleAboutY(glm::vec3 p) {
 
 }  // namespace
 
+std::optional<SurfaceHit> pickSurface(const RenderList& list, glm::vec3 origin,
+                                      glm::vec3 direction) {
+  std::optional<Hit> hit = pick(list, origin, direction);
+  if (!hit) return std::nullopt;
+  return SurfaceHit{hit->surface, hit->t, hit->point, hit->normal};
+}
+
 void EventRuntime::Impl::pointer(const PointerInput& input, const RenderList& list,
                                  const TraversalObservations& seen) {
   beginCascade();

@@ -17,6 +17,8 @@
 
 namespace volscene {
 
+class Node;
+
 /// The viewer's camera, from the bound Viewpoint (or the default one).
 struct Camera {
   glm::vec3 position{0.0f, 0.0f, 10.0f};
@@ -80,6 +82,8 @@ struct TextureImage {
 struct SurfaceBatch {
   /// Stable across frames for the same node path, so GPU caches can key on it.
   uint64_t id = 0;
+  /// The Shape node it was made from (for viewers that select what they pick).
+  const Node* shape = nullptr;
   std::shared_ptr<const Mesh> mesh;
   glm::mat4 modelMatrix{1.0f};
   SurfaceMaterial material;
@@ -132,6 +136,8 @@ struct ClipRegion {
 /// One volume to draw: its data, how it is placed and classified.
 struct VolumeInstance {
   uint64_t id = 0;
+  /// The Shape node whose Volume this is, or null (X3D volume nodes).
+  const Node* shape = nullptr;
   std::shared_ptr<const VolumeData> data;
   /// Voxel index (i, j, k) to world: the node's transform times the data's indexToLocal
   /// (or the `size` box). The box is index -0.5 .. dims-0.5.

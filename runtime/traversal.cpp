@@ -643,13 +643,16 @@ class Traverser {
     const Node* material = appearance ? nodeOf(*appearance, "material") : nullptr;
     const Node* texture = appearance ? nodeOf(*appearance, "texture") : nullptr;
     if (geometry->type().name == "Volume") {
+      size_t first = list_.volumes.size();
       addVolume(*geometry, material, texture, state);
+      for (size_t v = first; v < list_.volumes.size(); ++v) list_.volumes[v].shape = &shape;
       return;
     }
     auto mesh = meshOf(*geometry, state);
     if (!mesh || mesh->indices.empty()) return;
     SurfaceBatch batch;
     batch.id = state.path;
+    batch.shape = &shape;
     batch.mesh = std::move(mesh);
     batch.modelMatrix = state.model;
     batch.material = materialOf(material);

@@ -214,6 +214,27 @@ TEST(Navigation, PointerRayGoesThroughThePixel) {
   EXPECT_FALSE(edge.buttonDown);
 }
 
+TEST(Picking, FindsTheNearestSurfaceAndItsShape) {
+  auto world = World::parse(
+      "#VRML V2.0 utf8\n"
+      "DEF Far Transform { translation 0 0 -3 children DEF Back Shape { geometry Box {} } }\n"
+      "DEF Front Shape { geometry Box { size 1 1 1 } }\n",
+      "pick.wrl");
+  RenderList list = world->renderList({});
+  auto hit = pickSurface(list, {0.1f, 0.2f, 10.0f}, {0, 0, -1});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->t, 9.5f, 1e-5f);
+  expectVec(hit->point, {0.1f, 0.2f, 0.5f});
+  expectVec(hit->normal, {0, 0, 1});
+  EXPECT_EQ(list.surfaces[hit->surface].shape, world->scene().namedNodes.at("Front"));
+  // Beside the small box, the ray meets the far one.
+  auto beside = pickSurface(list, {0.8f, 0.0f, 10.0f}, {0, 0, -1});
+  ASSERT_TRUE(beside);
+  EXPECT_NEAR(beside->t, 12.0f, 1e-5f);
+  EXPECT_EQ(list.surfaces[beside->surface].shape, world->scene().namedNodes.at("Back"));
+  EXPECT_FALSE(pickSurface(list, {5.0f, 0.0f, 10.0f}, {0, 0, -1}));
+}
+
 TEST(Navigation, CycleIndexWrapsBothWays) {
   EXPECT_EQ(cycleIndex(0, 3, 1), 1);
   EXPECT_EQ(cycleIndex(2, 3, 1), 0);

@@ -154,7 +154,7 @@ std::string fmt(const char* format, double a, double b) {
 }
 
 // The drag-clip world: drag the ball's PlaneSensor, orbit, select a node, edit a colour,
-// take a screenshot and close; then compare against what the runtime and an off-screen
+// click the casting to select it, take a screenshot and close; then compare against what the runtime and an off-screen
 // render say that state is.
 TEST(Viewer, ReplaysADragAnOrbitAndAnEditAndMatchesTheOffscreenRender) {
   [[maybe_unused]] GlxLeakCheckOff glxLeaks;
@@ -187,6 +187,9 @@ TEST(Viewer, ReplaysADragAnOrbitAndAnEditAndMatchesTheOffscreenRender) {
                      "0.8 release left\n"
                      "0.9 select Cutter\n"
                      "1.0 set BallColour diffuseColor 0.1 0.8 0.2\n"
+      "1.1 move 190 200\n"
+      "1.15 press left\n"
+      "1.2 release left\n"
                      "1.6 screenshot " +
                      shot + "\n1.7 close\n";
   InputScript script = parseInputScript(text);
@@ -211,7 +214,13 @@ TEST(Viewer, ReplaysADragAnOrbitAndAnEditAndMatchesTheOffscreenRender) {
     EXPECT_EQ(viewer->run(), 0);
     EXPECT_GE(viewer->frames(), 51u);
     EXPECT_FALSE(viewer->diagnostics().hasErrors()) << viewer->diagnostics().str();
-    EXPECT_EQ(viewer->selected(), world->scene().namedNodes.at("Cutter"));
+    // The click at the viewport's centre picked the casting's Shape (after "select Cutter").
+    const Node* selected = viewer->selected();
+    ASSERT_NE(selected, nullptr);
+    EXPECT_EQ(selected->type().name, "Shape");
+    const Node* geometry = valueOr(*selected, "geometry", static_cast<Node*>(nullptr));
+    ASSERT_NE(geometry, nullptr);
+    EXPECT_EQ(geometry->type().name, "Volume");
     navigated = viewer->navigator();
     ViewerTimings timings = viewer->timings();
     // Interaction frames while dragging, then full-quality ones once input stopped.

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <utility>
 
 #include "render/image.h"
@@ -171,6 +172,7 @@ void Viewer::Impl::handle(InputEvent event) {
       }
       navigating = true;
       navigationButton = dragButtonOf(event.name);
+      pressedAt = pointer;
       return;
     case K::release:
       if (sensorDragged && event.name == "left") {
@@ -178,6 +180,9 @@ void Viewer::Impl::handle(InputEvent event) {
         sensorDragged = false;
       } else if (navigating && dragButtonOf(event.name) == navigationButton) {
         navigating = false;
+        // A click that did not drag selects what it points at.
+        if (navigationButton == DragButton::left && glm::distance(pointer, pressedAt) < 3.0f)
+          selectAtPointer();
       }
       return;
     case K::wheel:
@@ -264,6 +269,41 @@ void Viewer::Impl::select(Node* node) {
   RenderList list = world.renderListOf(*shape, {});
   if (!list.volumes.empty() && list.volumes[0].data)
     histogram = valueHistogram(*list.volumes[0].data, list.volumes[0].valueRange, 128);
+}
+
+void Viewer::Impl::selectAtPointer() {
+  PointerInput input = ray(false);
+  float nearest = std::numeric_limits<float>::infinity();
+  const Node* shape = nullptr;
+  if (auto hit = pickSurface(sceneList, input.origin, input.direction)) {
+    nearest = hit->t;
+    shape = sceneList.surfaces[hit->surface].shape;
+  }
+  for (const VolumeInstance& volume : sceneList.volumes) {
+    if (!volume.data || !volume.shape) continue;
+    // The slab test in index space, where the box is -0.5 .. dims - 0.5; an affine map
+    // keeps the ray parameter, so it compares with the surfaces'.
+    glm::mat4 toIndex = glm::inverse(volume.indexToWorld);
+    glm::vec3 o(toIndex * glm::vec4(input.origin, 1.0f));
+    glm::vec3 d = glm::mat3(toIndex) * input.direction;
+    glm::vec3 low(-0.5f), high = glm::vec3(volume.data->dims) - 0.5f;
+    float enter = 0.0f, leave = std::numeric_limits<float>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (std::abs(d[a]) < 1e-12f) {
+        if (o[a] < low[a] || o[a] > high[a]) leave = -1.0f;
+        continue;
+      }
+      float t0 = (low[a] - o[a]) / d[a], t1 = (high[a] - o[a]) / d[a];
+      enter = std::max(enter, std::min(t0, t1));
+      leave = std::min(leave, std::max(t0, t1));
+    }
+    if (enter <= leave && enter < nearest) {
+      nearest = enter;
+      shape = volume.shape;
+    }
+  }
+  // The render list hands out const nodes of this (mutable) world's scene.
+  if (shape) select(const_cast<Node*>(shape));
 }
 
 void Viewer::Impl::edit(Node& node, const std::string& field, const FieldValue& value) {

@@ -43,6 +43,7 @@ struct Viewer::Impl {
   size_t replayNext = 0;
   std::ofstream record;
   glm::vec2 pointer{0.0f};
+  glm::vec2 pressedAt{0.0f};
   bool navigating = false;
   DragButton navigationButton = DragButton::left;
   bool sensorDragged = false;
@@ -96,6 +97,8 @@ struct Viewer::Impl {
   void handle(InputEvent event);
   void key(const std::string& name, bool down);
   void select(Node* node);
+  /// Selects the Shape under the pointer: the nearest surface or volume box it meets.
+  void selectAtPointer();
   /// Sends a value through the event runtime, as sendEvent does, and records it.
   void edit(Node& node, const std::string& field, const FieldValue& value);
   void bindViewpoint(int index);
