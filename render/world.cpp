@@ -115,14 +115,20 @@ std::optional<PickResult> World::describe(const std::optional<PickHit>& hit) con
   return result;
 }
 
-void World::pointer(const PointerInput& input) {
+std::optional<PickHit> World::pickHit(glm::vec3 origin, glm::vec3 direction) {
   const RayPicker& rays = picker();
-  const float length = glm::length(input.direction);
-  std::optional<PickHit> hit;
-  if (length > 0.0f && std::isfinite(length))
-    hit = rays.pick({glm::dvec3(input.origin), glm::dvec3(input.direction / length)}, 0.0,
-                    std::numeric_limits<double>::infinity(), pickOptions_);
-  events_->pointer(input, hit, lastSeen_);
+  const float length = glm::length(direction);
+  if (!(length > 0.0f) || !std::isfinite(length)) return std::nullopt;
+  return rays.pick({glm::dvec3(origin), glm::dvec3(direction / length)}, 0.0,
+                   std::numeric_limits<double>::infinity(), pickOptions_);
+}
+
+void World::pointer(const PointerInput& input) {
+  events_->pointer(input, pickHit(input.origin, input.direction), lastSeen_);
+}
+
+std::optional<PickResult> World::pick(glm::vec3 origin, glm::vec3 direction) {
+  return describe(pickHit(origin, direction));
 }
 
 std::optional<PickResult> World::pick(int x, int y, int width, int height) {
@@ -149,6 +155,19 @@ RenderList World::renderList(const TraversalOptions& options, int width, int hei
                           "the volumes one frame shows exceed the volume memory budget of " +
                               std::to_string(volumes_.budget()) + " bytes; they are kept");
   return list;
+}
+
+RenderList World::renderListOf(Node& node, const TraversalOptions& options) {
+  // A scene that lists the node as its only root and owns nothing: urls, Inlines and the
+  // header are the world's.
+  Scene alone;
+  alone.url = scene_->url;
+  alone.header = scene_->header;
+  alone.inlineScenes = scene_->inlineScenes;
+  alone.rootNodes = {&node};
+  TraversalOptions frame = options;
+  frame.observations = nullptr;
+  return buildRenderList(alone, frame, resources_, diagnostics_);
 }
 
 RenderResult World::render(const RenderSettings& settings) {

@@ -94,6 +94,9 @@ class World {
   /// What the ray through the centre of pixel (x, y) of a width x height image of the last
   /// frame built hits first (between the near and far planes); none when it hits nothing.
   std::optional<PickResult> pick(int x, int y, int width, int height);
+  /// What a world-space ray (from `origin` along `direction`) hits first in the last frame
+  /// built; none when it hits nothing.
+  std::optional<PickResult> pick(glm::vec3 origin, glm::vec3 direction);
   /// How picks treat volumes (the opacity threshold), for pick() and pointer().
   PickOptions& pickOptions() { return pickOptions_; }
   EventRuntime& events() { return *events_; }
@@ -101,6 +104,10 @@ class World {
   /// The render list of one frame, for an image of width x height pixels (for the
   /// VisibilitySensor's frustum); the environmental sensors and LODs then send their events.
   RenderList renderList(const TraversalOptions& options, int width = 1, int height = 1);
+  /// The render list of `node` alone, in its own frame (the transforms above it left
+  /// out), read through the world's caches; no sensor or LOD sends events for it. The
+  /// camera is the default one.
+  RenderList renderListOf(Node& node, const TraversalOptions& options);
   /// Renders one frame with `settings.method`.
   RenderResult render(const RenderSettings& settings);
   /// How many volume files were actually read so far.
@@ -118,6 +125,7 @@ class World {
   /// The last frame, built when there is none yet, with its picker.
   const RayPicker& picker();
   std::optional<PickResult> describe(const std::optional<PickHit>& hit) const;
+  std::optional<PickHit> pickHit(glm::vec3 origin, glm::vec3 direction);
   static std::unique_ptr<World> assemble(ParseResult parsed);
 
   std::unique_ptr<Scene> scene_;
