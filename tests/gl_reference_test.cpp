@@ -153,6 +153,24 @@ Transform { rotation 0 1 0 -0.5 children Shape {
                   62.0);
 }
 
+TEST_F(GlVsReference, LinesAndPointsThroughAVolume) {
+  // Opaque and translucent polylines crossing the volume, one with a colour per vertex, and
+  // points in front of, inside and behind it: one-pixel footprints in both methods.
+  expectAgreement(world(unlitView, std::string(blobsShape) + R"(
+Shape {
+  appearance Appearance { material Material { emissiveColor 0.9 0.9 0.2 } }
+  geometry IndexedLineSet { coord Coordinate { point [-0.9 -0.63 0.37, 0.81 0.22 -0.29, -0.27 0.87 0.13, 0.31 -0.91 0.07] }
+                            coordIndex [0 1 2 3 -1] } }
+Shape {
+  appearance Appearance { material Material { emissiveColor 0.2 0.9 0.9 transparency 0.5 } }
+  geometry IndexedLineSet { coord Coordinate { point [-0.83 0.41 -0.4, 0.77 0.53 0.45, 0.13 -0.71 -0.2] }
+                            color Color { color [1 0 0, 0 1 0, 0 0 1] } coordIndex [0 1 2 0 -1] } }
+Shape {
+  geometry PointSet { coord Coordinate { point [0.13 0.27 0.9, -0.33 -0.21 0.01, 0.52 -0.37 -0.6, -0.61 0.7 0.3] }
+                      color Color { color [1 1 1, 1 0.3 0.3, 0.3 1 0.3, 0.3 0.3 1] } } })"),
+                  44.0);
+}
+
 TEST_F(GlVsReference, OpaqueBoxInsideAVolume) {
   expectAgreement(world(R"(NavigationInfo { headlight TRUE }
 Background { skyColor 0 0 0 }

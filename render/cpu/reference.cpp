@@ -9,6 +9,7 @@
 
 #include "render/cpu/bvh.h"
 #include "render/cpu/clip.h"
+#include "render/cpu/lines.h"
 #include "render/cpu/shading.h"
 
 namespace volscene {
@@ -78,6 +79,7 @@ struct Frame {
   std::vector<PreparedBatch> batches;
   std::vector<PreparedVolume> volumes;  ///< integrated along the ray
   std::vector<PreparedVolume> slices;   ///< `slice k`: one rectangle each
+  ScreenLines lines;                    ///< line and point batches
   std::vector<PreparedClipRegion> clips;
 };
 
@@ -177,6 +179,7 @@ Frame prepareFrame(const RenderList& list, int width, int height, const Referenc
     }
   }
   frame.bvh = TriangleBvh(std::move(triangles));
+  frame.lines = ScreenLines(list, width, height);
 
   for (const VolumeInstance& instance : list.volumes) {
     PreparedVolume volume;
@@ -380,6 +383,26 @@ VolumeSpan spanFor(const Frame& frame, const PreparedVolume& v, const Ray& ray) 
   return span;
 }
 
+/// Adds the line and point fragments on the ray before tEnd, unlit (VRML97 §4.14.2): the
+/// colour per vertex, else the Material's emissiveColor (white without a Material).
+void addLineFragments(const Frame& frame, const Ray& ray, double tNear, double tEnd,
+                      std::vector<SurfaceFragment>& fragments) {
+  frame.lines.forEachHit(ray, tNear, tEnd, [&](const LineHit& hit) {
+    const SurfaceBatch& batch = frame.list->surfaces[hit.batch];
+    if (!keptByClips(frame, batch.clipRegions, hit.point)) return;
+    const SurfaceMaterial& material = batch.material;
+    bool hasColor = batch.mesh->colors.size() == batch.mesh->positions.size();
+    glm::dvec3 base =
+        hasColor ? glm::dvec3(hit.color)
+                 : glm::dvec3(material.lit ? material.emissiveColor : material.diffuseColor);
+    double alpha =
+        (1.0 - static_cast<double>(material.transparency)) * (hasColor ? hit.color.a : 1.0);
+    fragments.push_back(
+        {hit.t, applyFog(frame, glm::clamp(base, 0.0, 1.0), hit.point), std::clamp(alpha, 0.0, 1.0),
+         (uint64_t{1} << 62) | (static_cast<uint64_t>(hit.batch) << 32) | hit.index});
+  });
+}
+
 /// Adds the `slice k` rectangles the ray crosses before tEnd as fragments.
 void addSliceFragments(const Frame& frame, const Ray& ray, double tNear, double tEnd,
                        std::vector<SurfaceFragment>& fragments) {
@@ -505,11 +528,20 @@ bool collectFragments(const Frame& frame, const Ray& ray, double tNear, double t
       break;
     }
   }
+  addLineFragments(frame, ray, tNear, tEnd, fragments);
   addSliceFragments(frame, ray, tNear, tEnd, fragments);
   std::sort(fragments.begin(), fragments.end(),
             [](const SurfaceFragment& a, const SurfaceFragment& b) {
               return a.t != b.t ? a.t < b.t : a.order < b.order;
             });
+  // An opaque line or point in front of the first opaque triangle ends the ray there.
+  auto firstOpaque = std::find_if(fragments.begin(), fragments.end(),
+                                  [](const SurfaceFragment& f) { return f.alpha >= 1.0; });
+  if (firstOpaque != fragments.end()) {
+    tEnd = firstOpaque->t;
+    opaque = true;
+    fragments.erase(firstOpaque + 1, fragments.end());
+  }
   return opaque;
 }
 
@@ -608,13 +640,13 @@ struct SurfaceTracer::Impl {
   Frame frame;
 };
 
-SurfaceTracer::SurfaceTracer(const RenderList& list)
-    : impl_(std::make_unique<Impl>(Impl{prepareFrame(list, 1, 1, {})})) {}
+SurfaceTracer::SurfaceTracer(const RenderList& list, int width, int height)
+    : impl_(std::make_unique<Impl>(Impl{prepareFrame(list, width, height, {})})) {}
 
 SurfaceTracer::~SurfaceTracer() = default;
 
 bool SurfaceTracer::empty() const {
-  return impl_->frame.bvh.size() == 0 && impl_->frame.slices.empty();
+  return impl_->frame.bvh.size() == 0 && impl_->frame.slices.empty() && impl_->frame.lines.empty();
 }
 
 bool SurfaceTracer::trace(const Ray& ray, double tNear, double tFar, std::vector<BvhHit>& hits,

@@ -37,12 +37,14 @@ struct SurfaceFragment {
   uint64_t order = 0;  ///< ties at equal t: batch and triangle, slices after surfaces
 };
 
-/// The surfaces and `slice k` rectangles of a render list prepared as the reference prepares
-/// them, for CPU methods that composite volumes their own way (shear-warp). Read-only after
+/// The surfaces, lines, points and `slice k` rectangles of a render list prepared as the
+/// reference prepares them, for CPU methods that composite volumes their own way
+/// (shear-warp). Read-only after
 /// construction, so many threads may trace at once; `list` must outlive it.
 class SurfaceTracer {
  public:
-  explicit SurfaceTracer(const RenderList& list);
+  /// Lines and points are drawn with their footprint in an image of width × height pixels.
+  SurfaceTracer(const RenderList& list, int width, int height);
   ~SurfaceTracer();
   SurfaceTracer(const SurfaceTracer&) = delete;
   SurfaceTracer& operator=(const SurfaceTracer&) = delete;

@@ -718,7 +718,7 @@ RgbaImage renderShearWarp(const RenderList& list, int width, int height,
       glm::normalize(glm::dvec3(glm::mat3_cast(camera.orientation) * glm::vec3(0, 0, -1)));
   frame.nearDistance = camera.nearDistance;
   frame.farDistance = camera.farDistance;
-  frame.tracer = std::make_unique<SurfaceTracer>(list);
+  frame.tracer = std::make_unique<SurfaceTracer>(list, width, height);
   for (const ClipRegion& region : list.clipRegions) frame.clips.emplace_back(region);
   frame.threads = options.threads > 0
                       ? options.threads

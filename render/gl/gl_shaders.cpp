@@ -151,7 +151,7 @@ vec4 surfaceColor() {
     diffuse = textureComponents <= 2 ? diffuse * t.r : t.rgb;
     if (textureComponents == 2 || textureComponents == 4) alpha = t.a;
   }
-  if (triangles == 0) return vec4(hasColors != 0 ? vertexColor.rgb : (lit != 0 ? emissiveColor : vec3(1.0)), alpha);
+  if (triangles == 0) return vec4(hasColors != 0 ? vertexColor.rgb : (lit != 0 ? emissiveColor : diffuseColor), alpha);
   if (lit == 0) return vec4(diffuse, alpha);
   vec3 n = hasNormals != 0 ? normalize(worldNormal)
                            : normalize(cross(dFdx(worldPosition), dFdy(worldPosition)));
