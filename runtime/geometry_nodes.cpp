@@ -47,6 +47,11 @@ std::vector<glm::vec3> normalsOf(const Node* normal) {
 
 std::vector<glm::vec2> texCoordsOf(const Node* texCoord) {
   std::vector<glm::vec2> out;
+  // MultiTexture draws one coordinate set: the first.
+  if (texCoord && texCoord->type().name == "MultiTextureCoordinate") {
+    const auto* sets = texCoord->find<std::vector<Node*>>("texCoord");
+    texCoord = sets && !sets->empty() ? renderedNode(sets->front()) : nullptr;
+  }
   if (texCoord) read(*texCoord, "point", out);
   return out;
 }

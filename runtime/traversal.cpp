@@ -11,6 +11,7 @@
 #include "runtime/geometry_nodes.h"
 #include "runtime/interpolate.h"
 #include "runtime/isosurface.h"
+#include "runtime/texture_generation.h"
 
 namespace volscene {
 namespace {
@@ -200,6 +201,11 @@ SurfaceMaterial materialOf(const Node* material) {
 }
 
 glm::mat3 textureTransformOf(const Node* node) {
+  // MultiTexture draws one coordinate set, transformed by the first transform.
+  if (node && node->type().name == "MultiTextureTransform") {
+    const auto& transforms = nodesOf(*node, "textureTransform");
+    node = transforms.empty() ? nullptr : renderedNode(transforms.front());
+  }
   if (!node) return glm::mat3(1.0f);
   // VRML97 §6.49: Tc' = −C × S × R × C × T × Tc, in homogeneous 2D.
   auto translate = [](glm::vec2 t) {
@@ -631,9 +637,52 @@ class Traverser {
       image->repeatT = valueOr(texture, "repeatT", true);
       return image;
     }
+    if (type == "MultiTexture") return multiTextureOf(texture, scene);
     diagnostics_.warnOnce("unrendered-" + type, texture.location(),
                           type + " is parsed but not rendered");
     return nullptr;
+  }
+
+  // The stages combined into one image; where they cannot be, the first stage alone.
+  std::shared_ptr<const TextureImage> multiTextureOf(const Node& multi, const Scene& scene) {
+    std::vector<std::shared_ptr<const TextureImage>> stages;
+    for (const Node* stage : nodesOf(multi, "texture"))
+      if (const Node* texture = renderedNode(stage)) stages.push_back(textureOf(*texture, scene));
+    if (stages.empty()) return nullptr;
+    std::string why;
+    auto modes = valueOr(multi, "mode", std::vector<std::string>{});
+    if (!valueOr(multi, "source", std::vector<std::string>{}).empty() ||
+        !valueOr(multi, "function", std::vector<std::string>{}).empty())
+      why = "source and function are not drawn";
+    else if (auto combined = combineTextureStages(stages, modes, why))
+      return combined;
+    diagnostics_.warnOnce("multitexture-" + why, multi.location(),
+                          "MultiTexture: " + why + "; only its first texture is drawn");
+    return stages.front();
+  }
+
+  // Texture coordinates from a TextureCoordinateGenerator (or the first coordinate set of a
+  // MultiTextureCoordinate that is one), made each frame: most modes follow the camera.
+  std::shared_ptr<const Mesh> generatedTexCoords(const Node& geometry,
+                                                 std::shared_ptr<const Mesh> mesh,
+                                                 const State& state) {
+    const Node* source = nodeOf(geometry, "texCoord");
+    if (source && source->type().name == "MultiTextureCoordinate") {
+      const auto& sets = nodesOf(*source, "texCoord");
+      source = sets.empty() ? nullptr : renderedNode(sets.front());
+    }
+    if (!source || source->type().name != "TextureCoordinateGenerator" ||
+        mesh->primitive != Primitive::triangles)
+      return mesh;
+    std::string name = valueOr(*source, "mode", std::string("SPHERE"));
+    auto mode = texCoordModeOf(name);
+    if (!mode) {
+      diagnostics_.warnOnce("texcoordgen-" + name, source->location(),
+                            "TextureCoordinateGenerator: mode \"" + name +
+                                "\" is not drawn; the default texture coordinates are used");
+      return mesh;
+    }
+    return withGeneratedTexCoords(*mesh, *mode, list_.camera.viewMatrix() * state.model);
   }
 
   void addShape(const Node& shape, const State& state) {
@@ -648,6 +697,7 @@ class Traverser {
     }
     auto mesh = meshOf(*geometry, state);
     if (!mesh || mesh->indices.empty()) return;
+    mesh = generatedTexCoords(*geometry, std::move(mesh), state);
     SurfaceBatch batch;
     batch.id = state.path;
     batch.mesh = std::move(mesh);
