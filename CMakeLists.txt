@@ -34,6 +34,9 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # OSMesa is the headless GL backend; GLFW (windows) is optional. Neither libGL nor
 # libOSMesa's gl* exports are called directly: render/gl loads entry points per context.
 pkg_check_modules(OSMesa REQUIRED IMPORTED_TARGET osmesa)
+# Text: fontconfig finds a system font, FreeType reads its outlines.
+pkg_check_modules(FreeType REQUIRED IMPORTED_TARGET freetype2)
+pkg_check_modules(Fontconfig REQUIRED IMPORTED_TARGET fontconfig)
 find_package(glfw3 3.3 QUIET)
 if(NOT glfw3_FOUND)
   message(WARNING "GLFW not found: the GL renderer is built without windows")
@@ -67,6 +70,7 @@ target_link_libraries(volscene PUBLIC glm::glm Threads::Threads
                       PRIVATE ZLIB::ZLIB BZip2::BZip2 PkgConfig::OpenImageIO volscene_warnings)
 target_link_libraries(volscene PUBLIC volscene_sanitizers)
 target_link_libraries(volscene PRIVATE PkgConfig::OSMesa)
+target_link_libraries(volscene PRIVATE PkgConfig::FreeType PkgConfig::Fontconfig)
 if(glfw3_FOUND)
   target_link_libraries(volscene PRIVATE glfw)
   target_compile_definitions(volscene PRIVATE VOLSCENE_HAVE_GLFW)

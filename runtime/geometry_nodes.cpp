@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "runtime/tessellate.h"
+#include "runtime/text.h"
 
 namespace volscene {
 namespace {
@@ -198,6 +199,27 @@ const std::unordered_map<std::string_view, Tessellator>& tessellators() {
        [](const Node& n) {
          PointSetDesc d;
          readAttributes(n, d);
+         return tessellate(d);
+       }},
+      {"Text",
+       [](const Node& n) {
+         TextDesc d;
+         read(n, "string", d.string);
+         read(n, "length", d.length);
+         read(n, "maxExtent", d.maxExtent);
+         read(n, "solid", d.solid);
+         if (const Node* style = child(n, "fontStyle")) {
+           FontStyleDesc& f = d.fontStyle;
+           read(*style, "family", f.family);
+           read(*style, "horizontal", f.horizontal);
+           read(*style, "justify", f.justify);
+           read(*style, "language", f.language);
+           read(*style, "leftToRight", f.leftToRight);
+           read(*style, "size", f.size);
+           read(*style, "spacing", f.spacing);
+           read(*style, "style", f.style);
+           read(*style, "topToBottom", f.topToBottom);
+         }
          return tessellate(d);
        }},
       {"Rectangle2D",
