@@ -171,6 +171,18 @@ Shape {
                   44.0);
 }
 
+TEST_F(GlVsReference, TextInFrontOfAndInsideAVolume) {
+  // Glyphs with holes, opaque in front and translucent through the middle of the volume.
+  expectAgreement(world(unlitView, std::string(blobsShape) + R"(
+Transform { translation 0 0.3 0.6 children Shape {
+  appearance Appearance { material Material { emissiveColor 1 0.9 0.3 diffuseColor 0 0 0 } }
+  geometry Text { string "Bog" fontStyle FontStyle { family "SANS" size 0.5 justify ["MIDDLE" "MIDDLE"] } } } }
+Transform { translation 0 -0.3 0 children Shape {
+  appearance Appearance { material Material { emissiveColor 0.3 1 0.6 diffuseColor 0 0 0 transparency 0.5 } }
+  geometry Text { string "@8" fontStyle FontStyle { family "SERIF" style "BOLD" size 0.6 justify "MIDDLE" } } } })"),
+                  62.0);
+}
+
 TEST_F(GlVsReference, OpaqueBoxInsideAVolume) {
   expectAgreement(world(R"(NavigationInfo { headlight TRUE }
 Background { skyColor 0 0 0 }
