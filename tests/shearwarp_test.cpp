@@ -172,6 +172,29 @@ TEST(ShearWarpSurfaces, OpaqueBoxInsideTheVolume) {
   EXPECT_NEAR(a.b, b.b, 0.03f);
 }
 
+TEST(ShearWarpSurfaces, LinesAndPointsOutsideAndInsideTheVolume) {
+  VolumeInstance v = generated(GeneratedVolume::blobs);
+  RenderList list = scene(v, orbiting(20.0f));
+  auto mesh = std::make_shared<Mesh>();
+  mesh->primitive = Primitive::lines;
+  // One polyline from outside the box, through it and out again; the tracer draws its
+  // outside parts at pixel rays and its inside parts in the base plane.
+  mesh->positions = {{-1.6f, -1.2f, 0.4f}, {0.5f, 0.3f, -0.2f}, {1.5f, 1.3f, 0.1f}};
+  mesh->indices = {0, 1, 1, 2};
+  SurfaceBatch lines;
+  lines.mesh = mesh;
+  lines.material.emissiveColor = {0.2f, 1.0f, 0.4f};
+  list.surfaces.push_back(lines);
+  auto dots = std::make_shared<Mesh>();
+  dots->primitive = Primitive::points;
+  dots->positions = {{1.4f, -1.3f, 0.0f}, {-1.2f, 1.4f, 0.5f}};
+  dots->indices = {0, 1};
+  SurfaceBatch points = lines;
+  points.mesh = dots;
+  list.surfaces.push_back(points);
+  EXPECT_GT(accuracy(list, "lines and points through blobs, 20 deg"), 30.0);
+}
+
 /// A uint8 volume of one value, filling lo .. hi, classified to `color` and `alpha` per
 /// `unit` world units.
 VolumeInstance constantBox(glm::vec3 lo, glm::vec3 hi, glm::vec3 color, float alpha, float unit,
