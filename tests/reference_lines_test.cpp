@@ -206,5 +206,19 @@ TEST(ReferenceLines, LineCrossingTheNearPlaneIsCutThere) {
       }
 }
 
+TEST(ReferenceLines, HugeCoordinatesGiveAFiniteImage) {
+  RenderList list = scene();
+  // Far beyond the image on both sides: the part on the image is still drawn.
+  list.surfaces.push_back(lines({{-1e30f, 0.1f, 0.0f}, {1e30f, 0.1f, 0.0f}}, {0, 1}));
+  list.surfaces.push_back(lines({{-3e38f, 2.1f, 0.0f}, {0.5f, 2.1f, 0.0f}}, {0, 1}));
+  list.surfaces.push_back(lines({{-3e38f, 3e38f, 9.95f}, {3e38f, -3e38f, 9.95f}}, {0, 1}));
+  RgbaImage image = renderReference(list, kSize, kSize);
+  for (const glm::vec4& p : image.pixels) ASSERT_TRUE(std::isfinite(p.r));
+  EXPECT_TRUE(lit(image, 5, 19));
+  EXPECT_TRUE(lit(image, 35, 19));
+  EXPECT_TRUE(lit(image, 5, 15));  // y = 2.1: row position 15.8
+  EXPECT_FALSE(lit(image, 35, 15));
+}
+
 }  // namespace
 }  // namespace volscene

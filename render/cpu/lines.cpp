@@ -9,6 +9,17 @@ namespace {
 
 constexpr int kCellSize = 16;
 
+// Where along its minor axis a segment's image crosses major coordinate m: measured from
+// the nearer end, so that a far-off other end costs no precision. covers() and the binning
+// share it, so what one finds the other has binned.
+double minorAt(const glm::dvec2& w0, const glm::dvec2& w1, int major, double m) {
+  int minor = 1 - major;
+  glm::dvec2 d = w1 - w0;
+  if (std::abs(m - w0[major]) <= std::abs(w1[major] - m))
+    return w0[minor] + (m - w0[major]) / d[major] * d[minor];
+  return w1[minor] - (w1[major] - m) / d[major] * d[minor];
+}
+
 bool finite(const glm::dvec4& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
 }
@@ -58,18 +69,22 @@ ScreenLines::ScreenLines(const RenderList& list, int width, int height)
       binCells(binned, i, p.window0 - 1.0, p.window0 + 1.0);
       continue;
     }
-    // Walk the segment one cell length at a time along its major axis.
+    // Walk the segment's part on the image (one pixel wider) one cell length at a time
+    // along its major axis, in image coordinates: a segment reaching far off the image
+    // still takes at most the image side over the cell size steps.
     glm::dvec2 d = p.window1 - p.window0;
-    int major = std::abs(d.x) >= std::abs(d.y) ? 0 : 1;
-    double length = std::abs(d[major]);
+    int major = std::abs(d.x) >= std::abs(d.y) ? 0 : 1, minor = 1 - major;
     double limit = major == 0 ? width_ : height_;
-    // The part of the segment whose major coordinate lies on the image, one pixel wider.
-    double sA = (-1.0 - p.window0[major]) / d[major],
-           sB = (limit + 1.0 - p.window0[major]) / d[major];
-    double sFirst = std::max(0.0, std::min(sA, sB)), sLast = std::min(1.0, std::max(sA, sB));
-    double chunk = kCellSize / length;
-    for (double s = sFirst; s < sLast; s += chunk) {
-      glm::dvec2 a = p.window0 + d * s, b = p.window0 + d * std::min(s + chunk, 1.0);
+    double first = std::max(std::min(p.window0[major], p.window1[major]), -1.0);
+    double last = std::min(std::max(p.window0[major], p.window1[major]), limit + 1.0);
+    auto at = [&](double m) {
+      glm::dvec2 q;
+      q[major] = m;
+      q[minor] = minorAt(p.window0, p.window1, major, m);
+      return q;
+    };
+    for (double m = first; m < last; m += kCellSize) {
+      glm::dvec2 a = at(m), b = at(std::min(m + kCellSize, last));
       binCells(binned, i, glm::min(a, b) - 1.0, glm::max(a, b) + 1.0);
     }
   }
@@ -115,6 +130,7 @@ void ScreenLines::add(const Piece& given) {
   p.w0 = c0.w;
   p.w1 = c1.w;
   glm::dvec2 d = p.window1 - p.window0;
+  if (!std::isfinite(d.x) || !std::isfinite(d.y)) return;
   // A segment whose image is a single point covers no pixel centre's column or row.
   if (!p.point && std::max(std::abs(d.x), std::abs(d.y)) <= 0.0) return;
   primitives_.push_back(p);
@@ -151,9 +167,13 @@ bool ScreenLines::covers(uint32_t i, const Ray& ray, glm::dvec2 q, LineHit& hit)
   } else {
     glm::dvec2 d = p.window1 - p.window0;
     int major = std::abs(d.x) >= std::abs(d.y) ? 0 : 1, minor = 1 - major;
-    double s = (q[major] - p.window0[major]) / d[major];
-    if (!(s >= 0.0 && s < 1.0)) return false;
-    double across = q[minor] - (p.window0[minor] + s * d[minor]);
+    // The fractions of the segment before and after q's major coordinate: q is covered in
+    // [start, end), and s is taken from the nearer end.
+    double before = (q[major] - p.window0[major]) / d[major];
+    double after = (p.window1[major] - q[major]) / d[major];
+    if (!(before >= 0.0 && after > 0.0)) return false;
+    double s = before <= after ? before : 1.0 - after;
+    double across = q[minor] - minorAt(p.window0, p.window1, major, q[major]);
     if (!(across > -0.5 && across <= 0.5)) return false;
     // Image-space s to the segment's own parameter: linear in 1/w.
     u = (s / p.w1) / ((1.0 - s) / p.w0 + s / p.w1);
