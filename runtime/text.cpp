@@ -14,6 +14,9 @@ namespace volscene {
 
 namespace {
 
+// A world file's strings can be megabytes long: past this many glyphs the text is cut.
+constexpr size_t kMaxGlyphs = 1 << 16;
+
 // FreeType faces by file, shared by every Text; FreeType objects are not thread-safe, so
 // every use holds the mutex.
 struct FontLibrary {
@@ -272,9 +275,16 @@ TessellationResult tessellateText(const TextDesc& text, const std::string& fontF
   };
   std::vector<Line> lines;
   double longest = 0.0;
-  for (size_t i = 0; i < text.string.size(); ++i) {
+  size_t glyphCount = 0;
+  for (size_t i = 0; i < text.string.size() && glyphCount < kMaxGlyphs; ++i) {
     Line line;
     line.chars = codePoints(text.string[i]);
+    if (glyphCount + line.chars.size() > kMaxGlyphs) {
+      line.chars.resize(kMaxGlyphs - glyphCount);
+      result.warnings.push_back("more than " + std::to_string(kMaxGlyphs) +
+                                " characters; the rest is not drawn");
+    }
+    glyphCount += line.chars.size();
     for (char32_t c : line.chars) line.natural += horizontal ? glyphOf(c).advance * scale : size;
     if (i < text.length.size() && text.length[i] > 0.0f && line.natural > 0.0)
       line.factor = text.length[i] / line.natural;

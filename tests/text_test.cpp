@@ -150,6 +150,13 @@ TEST(Text, AMissingFontIsAWarningNotACrash) {
   EXPECT_TRUE(result.mesh.indices.empty());
 }
 
+TEST(Text, HugeStringsAreCutWithAWarning) {
+  TessellationResult result = tessellate(sans({std::string(70000, 'i')}));
+  ASSERT_EQ(result.warnings.size(), 1u);
+  EXPECT_EQ(result.warnings[0], "more than 65536 characters; the rest is not drawn");
+  EXPECT_FALSE(result.mesh.indices.empty());
+}
+
 TEST(Text, RenderedGlyphKeepsItsHole) {
   // "O" centred on the view axis: the counter (hole) shows the background, the ring the text.
   auto world = World::parse(R"(#VRML V2.0 utf8
