@@ -330,11 +330,13 @@ class Traverser {
 
   void traverseChildren(const std::vector<Node*>& children, const State& state) {
     State inner = state;
-    // DirectionalLights light their siblings and the siblings' descendants only.
+    // Scoped lights light their siblings and the siblings' descendants only.
     for (const Node* child : children) {
       const Node* light = renderedNode(child);
-      if (light && kindOf(light->type()) == Kind::directionalLight &&
-          !valueOr(*light, "global", false) && addLight(*light, state.model, false))
+      Kind kind = light ? kindOf(light->type()) : Kind::other;
+      bool isLight =
+          kind == Kind::directionalLight || kind == Kind::pointLight || kind == Kind::spotLight;
+      if (isLight && !globalLight(*light) && addLight(*light, state.model, false))
         inner.scopedLights.push_back(static_cast<uint32_t>(list_.lights.size() - 1));
     }
     if (TraversalObservations* seen = options_.observations) {
@@ -396,10 +398,8 @@ class Traverser {
         break;
       case Kind::pointLight:
       case Kind::spotLight:
-        addLight(*node, state.model, true);
-        break;
       case Kind::directionalLight:
-        if (valueOr(*node, "global", false)) addLight(*node, state.model, true);
+        if (globalLight(*node)) addLight(*node, state.model, true);
         break;
       case Kind::clip:
         traverseClip(*node, state);
@@ -499,6 +499,12 @@ class Traverser {
     State inner = state;
     inner.scene = it->second;
     traverseChildren(it->second->rootNodes, inner);
+  }
+
+  // VRML97 DirectionalLights are scoped and its point and spot lights global; X3D's
+  // `global` field says so for each (its defaults are the same).
+  static bool globalLight(const Node& light) {
+    return valueOr(light, "global", kindOf(light.type()) != Kind::directionalLight);
   }
 
   bool addLight(const Node& node, const glm::mat4& model, bool global) {

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "render/cpu/reference.h"
+#include "render/world.h"
 
 namespace volscene {
 namespace {
@@ -95,6 +96,28 @@ TEST(ReferenceLights, SpotLightFallsOffBetweenBeamWidthAndCutOffAngle) {
   EXPECT_GT(image.at(20, 19).r, image.at(22, 19).r + 0.05f);
   EXPECT_GT(image.at(22, 19).r, 0.01f);
   EXPECT_LT(image.at(23, 19).r, kTolerance);
+}
+
+TEST(ReferenceLights, X3dGlobalFieldScopesAnyLight) {
+  auto world = World::parse(R"(#X3D V3.3 utf8
+PROFILE Full
+NavigationInfo { headlight FALSE }
+Group { children [ PointLight { global FALSE location 0 5 0 } Shape { geometry Box {} } ] }
+Shape { geometry Sphere {} }
+SpotLight { location 0 0 5 }
+Group { children [ DirectionalLight { global TRUE } ] })",
+                            "lights.x3dv");
+  ASSERT_TRUE(world && world->ok()) << world->diagnostics().str();
+  RenderList list = world->renderList({});
+  ASSERT_EQ(list.lights.size(), 3u);
+  ASSERT_EQ(list.surfaces.size(), 2u);
+  EXPECT_EQ(list.lights[0].kind, Light::Kind::point);
+  EXPECT_FALSE(list.lights[0].global);
+  EXPECT_TRUE(list.lights[1].global);  // SpotLight: global by default
+  EXPECT_EQ(list.lights[2].kind, Light::Kind::directional);
+  EXPECT_TRUE(list.lights[2].global);
+  EXPECT_EQ(list.surfaces[0].scopedLights, std::vector<uint32_t>{0});
+  EXPECT_TRUE(list.surfaces[1].scopedLights.empty());
 }
 
 }  // namespace
