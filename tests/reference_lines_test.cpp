@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "render/cpu/reference.h"
+#include "render/world.h"
 
 namespace volscene {
 namespace {
@@ -204,6 +205,37 @@ TEST(ReferenceLines, LineCrossingTheNearPlaneIsCutThere) {
       if (lit(image, x, y)) {
         EXPECT_TRUE(x >= 20 && y <= 19) << x << ", " << y;
       }
+}
+
+TEST(ReferenceLines, X3dLineSetAndPointSetFromAWorld) {
+  // The same camera as scene(); a LineSet with a ColorRGBA per vertex (half transparent at
+  // its right end) and an IndexedLineSet with a colour per polyline.
+  auto world = World::parse(R"(#X3D V3.3 utf8
+PROFILE Full
+NavigationInfo { headlight FALSE }
+Viewpoint { position 0 0 10 fieldOfView 1.5707963 }
+Shape { geometry LineSet { vertexCount [2]
+  coord Coordinate { point [-3.1 0.1 0, 3.1 0.1 0] }
+  color ColorRGBA { color [1 0 0 1, 0 0 1 0] } } }
+Shape { geometry IndexedLineSet { colorPerVertex FALSE coordIndex [0 1 -1]
+  coord Coordinate { point [-3.1 -2.1 0, 3.1 -2.1 0] } color Color { color [0.2 0.9 0.3] } } }
+Shape { geometry PointSet { coord Coordinate { point [1.3 -5.2 0] } color Color { color [1 1 0] } } })",
+                            "lines.x3dv");
+  ASSERT_TRUE(world && world->ok()) << world->diagnostics().str();
+  RenderSettings settings;
+  settings.width = settings.height = kSize;
+  settings.method = RenderMethod::reference;
+  RenderResult result = world->render(settings);
+  ASSERT_EQ(result.error, "");
+  // Row 19 at column 20: s = (20.5 − 13.8)/12.4 of the way, colour and alpha interpolated.
+  double s = (20.5 - 13.8) / 12.4, alpha = 1.0 - s;
+  expectColor(result.image.at(20, 19), glm::dvec3(1.0 - s, 0.0, s) * alpha);
+  // y = −2.1: row position 24.2, row 24; one colour for the whole polyline.
+  expectColor(result.image.at(15, 24), {0.2, 0.9, 0.3});
+  expectColor(result.image.at(25, 24), {0.2, 0.9, 0.3});
+  // (1.3, −5.2) projects to (22.6, 30.4).
+  expectColor(result.image.at(22, 30), {1.0, 1.0, 0.0});
+  EXPECT_FALSE(lit(result.image, 22, 29));
 }
 
 TEST(ReferenceLines, HugeCoordinatesGiveAFiniteImage) {
