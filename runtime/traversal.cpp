@@ -11,6 +11,7 @@
 #include "runtime/geometry_nodes.h"
 #include "runtime/interpolate.h"
 #include "runtime/isosurface.h"
+#include "runtime/texture_generation.h"
 
 namespace volscene {
 namespace {
@@ -200,6 +201,11 @@ SurfaceMaterial materialOf(const Node* material) {
 }
 
 glm::mat3 textureTransformOf(const Node* node) {
+  // MultiTexture draws one coordinate set, transformed by the first transform.
+  if (node && node->type().name == "MultiTextureTransform") {
+    const auto& transforms = nodesOf(*node, "textureTransform");
+    node = transforms.empty() ? nullptr : renderedNode(transforms.front());
+  }
   if (!node) return glm::mat3(1.0f);
   // VRML97 §6.49: Tc' = −C × S × R × C × T × Tc, in homogeneous 2D.
   auto translate = [](glm::vec2 t) {
@@ -324,11 +330,13 @@ class Traverser {
 
   void traverseChildren(const std::vector<Node*>& children, const State& state) {
     State inner = state;
-    // DirectionalLights light their siblings and the siblings' descendants only.
+    // Scoped lights light their siblings and the siblings' descendants only.
     for (const Node* child : children) {
       const Node* light = renderedNode(child);
-      if (light && kindOf(light->type()) == Kind::directionalLight &&
-          !valueOr(*light, "global", false) && addLight(*light, state.model, false))
+      Kind kind = light ? kindOf(light->type()) : Kind::other;
+      bool isLight =
+          kind == Kind::directionalLight || kind == Kind::pointLight || kind == Kind::spotLight;
+      if (isLight && !globalLight(*light) && addLight(*light, state.model, false))
         inner.scopedLights.push_back(static_cast<uint32_t>(list_.lights.size() - 1));
     }
     if (TraversalObservations* seen = options_.observations) {
@@ -390,10 +398,8 @@ class Traverser {
         break;
       case Kind::pointLight:
       case Kind::spotLight:
-        addLight(*node, state.model, true);
-        break;
       case Kind::directionalLight:
-        if (valueOr(*node, "global", false)) addLight(*node, state.model, true);
+        if (globalLight(*node)) addLight(*node, state.model, true);
         break;
       case Kind::clip:
         traverseClip(*node, state);
@@ -493,6 +499,12 @@ class Traverser {
     State inner = state;
     inner.scene = it->second;
     traverseChildren(it->second->rootNodes, inner);
+  }
+
+  // VRML97 DirectionalLights are scoped and its point and spot lights global; X3D's
+  // `global` field says so for each (its defaults are the same).
+  static bool globalLight(const Node& light) {
+    return valueOr(light, "global", kindOf(light.type()) != Kind::directionalLight);
   }
 
   bool addLight(const Node& node, const glm::mat4& model, bool global) {
@@ -631,9 +643,52 @@ class Traverser {
       image->repeatT = valueOr(texture, "repeatT", true);
       return image;
     }
+    if (type == "MultiTexture") return multiTextureOf(texture, scene);
     diagnostics_.warnOnce("unrendered-" + type, texture.location(),
                           type + " is parsed but not rendered");
     return nullptr;
+  }
+
+  // The stages combined into one image; where they cannot be, the first stage alone.
+  std::shared_ptr<const TextureImage> multiTextureOf(const Node& multi, const Scene& scene) {
+    std::vector<std::shared_ptr<const TextureImage>> stages;
+    for (const Node* stage : nodesOf(multi, "texture"))
+      if (const Node* texture = renderedNode(stage)) stages.push_back(textureOf(*texture, scene));
+    if (stages.empty()) return nullptr;
+    std::string why;
+    auto modes = valueOr(multi, "mode", std::vector<std::string>{});
+    if (!valueOr(multi, "source", std::vector<std::string>{}).empty() ||
+        !valueOr(multi, "function", std::vector<std::string>{}).empty())
+      why = "source and function are not drawn";
+    else if (auto combined = combineTextureStages(stages, modes, why))
+      return combined;
+    diagnostics_.warnOnce("multitexture-" + why, multi.location(),
+                          "MultiTexture: " + why + "; only its first texture is drawn");
+    return stages.front();
+  }
+
+  // Texture coordinates from a TextureCoordinateGenerator (or the first coordinate set of a
+  // MultiTextureCoordinate that is one), made each frame: most modes follow the camera.
+  std::shared_ptr<const Mesh> generatedTexCoords(const Node& geometry,
+                                                 std::shared_ptr<const Mesh> mesh,
+                                                 const State& state) {
+    const Node* source = nodeOf(geometry, "texCoord");
+    if (source && source->type().name == "MultiTextureCoordinate") {
+      const auto& sets = nodesOf(*source, "texCoord");
+      source = sets.empty() ? nullptr : renderedNode(sets.front());
+    }
+    if (!source || source->type().name != "TextureCoordinateGenerator" ||
+        mesh->primitive != Primitive::triangles)
+      return mesh;
+    std::string name = valueOr(*source, "mode", std::string("SPHERE"));
+    auto mode = texCoordModeOf(name);
+    if (!mode) {
+      diagnostics_.warnOnce("texcoordgen-" + name, source->location(),
+                            "TextureCoordinateGenerator: mode \"" + name +
+                                "\" is not drawn; the default texture coordinates are used");
+      return mesh;
+    }
+    return withGeneratedTexCoords(*mesh, *mode, list_.camera.viewMatrix() * state.model);
   }
 
   void addShape(const Node& shape, const State& state) {
@@ -649,6 +704,7 @@ class Traverser {
     }
     auto mesh = meshOf(*geometry, state);
     if (!mesh || mesh->indices.empty()) return;
+    mesh = generatedTexCoords(*geometry, std::move(mesh), state);
     SurfaceBatch batch;
     batch.id = state.path;
     batch.mesh = std::move(mesh);

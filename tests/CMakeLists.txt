@@ -7,6 +7,8 @@ target_link_libraries(volscene_tests PRIVATE volscene volscene_warnings GTest::g
 if(TARGET volscene_viewer)
   target_link_libraries(volscene_tests PRIVATE volscene_viewer)
 endif()
+# The Text tests measure the font's advance widths with FreeType themselves.
+target_link_libraries(volscene_tests PRIVATE PkgConfig::FreeType)
 target_compile_definitions(volscene_tests PRIVATE
   VOLSCENE_CORPUS_DIR="${VOLSCENE_CORPUS_DIR}"
   VOLSCENE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
