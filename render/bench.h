@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "render/chart.h"
 #include "render/world.h"
 
 namespace volscene {
@@ -16,6 +17,8 @@ struct BenchOptions {
   std::vector<RenderMethod> methods{RenderMethod::raycast, RenderMethod::slices3d,
                                     RenderMethod::slices2d, RenderMethod::shearwarp};
   std::vector<float> steps{2.0f, 1.0f, 0.5f, 0.25f};
+  /// Also measure the methods that have it pre-integrated, as curves of their own.
+  bool preIntegration = true;
   /// Timed frames after one warm-up frame; the median is reported.
   int frames = 5;
   int threads = 0;
@@ -26,6 +29,7 @@ struct BenchRow {
   std::string world;
   RenderMethod method = RenderMethod::reference;
   float step = 1.0f;
+  bool preIntegrated = false;
   double firstMs = 0.0;
   double medianMs = 0.0;
   /// Against the reference image of the same world and size; +inf for the reference itself.
@@ -38,8 +42,19 @@ struct BenchRow {
 std::vector<BenchRow> runBench(const BenchOptions& options,
                                const std::function<void(const std::string&)>& progress);
 
+/// A curve's name: the method, with " pre-int" when pre-integrated.
+std::string benchCurveName(RenderMethod method, bool preIntegrated);
+
+/// A method's colour in every bench chart ("#rrggbb").
+const char* benchCurveColour(RenderMethod method);
+
+/// The speed-against-accuracy chart of one world: milliseconds per frame (log) against
+/// PSNR, one curve per method and pre-integration, each point labelled with its step.
+/// Rows with an error and the reference itself are left out.
+Chart paretoChart(const std::string& world, const std::vector<const BenchRow*>& rows);
+
 /// Writes DIR/results.csv, DIR/results.md and one speed-against-accuracy chart per world
-/// (DIR/<world>.svg: milliseconds per frame, log scale, against PSNR, one curve per method).
+/// (DIR/<world>.svg and .png, as paretoChart).
 /// Returns an error message, empty on success.
 std::string writeBenchResults(const std::vector<BenchRow>& rows, const std::string& dir);
 

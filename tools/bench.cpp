@@ -60,7 +60,7 @@ int runBenchCommand(int argc, char** argv) {
     std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
     return 1;
   }
-  std::printf("wrote %s/results.csv, %s/results.md and one chart per world\n", out.c_str(),
+  std::printf("wrote %s/results.csv, %s/results.md and one chart per world (.svg, .png)\n", out.c_str(),
               out.c_str());
   return 0;
 }
