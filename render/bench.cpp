@@ -33,32 +33,20 @@ std::string number(double v, int precision) {
   return out.str();
 }
 
-// Times one configuration: a first frame (uploads and caches included), then the median
-// of the timed frames.
-BenchRow measure(World& world, const std::string& name, RenderSettings settings, int frames,
+BenchRow measure(World& world, const std::string& name, const RenderSettings& settings, int frames,
                  const RgbaImage* reference, RgbaImage* image) {
   BenchRow row;
   row.world = name;
   row.method = settings.method;
   row.step = settings.step;
   row.preIntegrated = settings.preIntegrated;
-  auto start = Clock::now();
-  RenderResult first = world.render(settings);
-  row.firstMs = msSince(start);
-  if (!first.error.empty()) {
-    row.error = first.error;
-    return row;
-  }
-  std::vector<double> times;
-  for (int i = 0; i < frames; ++i) {
-    start = Clock::now();
-    world.render(settings);
-    times.push_back(msSince(start));
-  }
-  std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
-  row.medianMs = times.empty() ? row.firstMs : times[times.size() / 2];
-  row.psnr = reference ? psnr(first.image, *reference) : std::numeric_limits<double>::infinity();
-  if (image) *image = std::move(first.image);
+  FrameTiming timing = timeFrames(world, settings, frames);
+  row.firstMs = timing.firstMs;
+  row.medianMs = timing.medianMs;
+  row.error = timing.error;
+  if (!row.error.empty()) return row;
+  row.psnr = reference ? psnr(timing.image, *reference) : std::numeric_limits<double>::infinity();
+  if (image) *image = std::move(timing.image);
   return row;
 }
 
@@ -69,6 +57,27 @@ bool hasPreIntegration(RenderMethod method) {
 }
 
 }  // namespace
+
+FrameTiming timeFrames(World& world, const RenderSettings& settings, int frames) {
+  FrameTiming timing;
+  auto start = Clock::now();
+  RenderResult first = world.render(settings);
+  timing.firstMs = msSince(start);
+  if (!first.error.empty()) {
+    timing.error = first.error;
+    return timing;
+  }
+  std::vector<double> times;
+  for (int i = 0; i < frames; ++i) {
+    start = Clock::now();
+    world.render(settings);
+    times.push_back(msSince(start));
+  }
+  std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());
+  timing.medianMs = times.empty() ? timing.firstMs : times[times.size() / 2];
+  timing.image = std::move(first.image);
+  return timing;
+}
 
 const char* benchCurveColour(RenderMethod method) {
   switch (method) {

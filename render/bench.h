@@ -38,6 +38,17 @@ struct BenchRow {
   std::string error;
 };
 
+/// One configuration timed: a first frame (uploads and caches included), then the median
+/// of `frames` more; the first frame's image.
+struct FrameTiming {
+  double firstMs = 0.0;
+  double medianMs = 0.0;
+  RgbaImage image;
+  /// Empty, or why the frame could not be rendered.
+  std::string error;
+};
+FrameTiming timeFrames(World& world, const RenderSettings& settings, int frames);
+
 /// Renders every world with every method and step; `progress` gets one line per row.
 std::vector<BenchRow> runBench(const BenchOptions& options,
                                const std::function<void(const std::string&)>& progress);

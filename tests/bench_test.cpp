@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
 #include <string>
 
+#include "render/bench_scaling.h"
 #include "render/chart.h"
+#include "runtime/volume_generate.h"
+#include "runtime/volume_write.h"
 
 namespace volscene {
 namespace {
@@ -182,6 +186,81 @@ TEST(BenchCharts, ResultsCsvHasOneLinePerRowWithItsPreIntegration) {
   EXPECT_NE(readText(dir + "/results.md").find("| w | slices3d | yes | 2.00 | 25.0 | 12.5 | 33.2"),
             std::string::npos);
   EXPECT_FALSE(readImage(dir + "/w.png").image.empty());
+}
+
+// The render list of a scaling world, its volume an 8³ blobs file beside it.
+RenderList scalingList(ScalingAxis axis, int value) {
+  std::string dir = testing::TempDir();
+  EXPECT_EQ(writeNrrd(dir + "volscene_scaling_blobs.nrrd",
+                      *generateVolume(GeneratedVolume::blobs, glm::ivec3(8)), false),
+            "");
+  auto world = World::parse(scalingWorldText(axis, value, "volscene_scaling_blobs.nrrd"),
+                            dir + "volscene_scaling.wrl");
+  EXPECT_TRUE(world->ok()) << world->diagnostics().str();
+  RenderList list = world->renderList({});
+  EXPECT_TRUE(world->ok()) << world->diagnostics().str();
+  return list;
+}
+
+size_t translucentTriangles(const RenderList& list) {
+  size_t count = 0;
+  for (const SurfaceBatch& s : list.surfaces)
+    if (s.translucent() && s.mesh->primitive == Primitive::triangles)
+      count += s.mesh->indices.size() / 3;
+  return count;
+}
+
+TEST(BenchScaling, TriangleWorldsHoldTheStatedNumberOfTranslucentTrianglesInTheBox) {
+  for (int count : {10, 100000}) {
+    RenderList list = scalingList(ScalingAxis::triangles, count);
+    EXPECT_EQ(translucentTriangles(list), static_cast<size_t>(count));
+    ASSERT_EQ(list.volumes.size(), 1u);
+    Bounds box = list.bounds();
+    EXPECT_GE(box.min.x, -1.0f);
+    EXPECT_LE(box.max.z, 1.0f);
+  }
+  EXPECT_EQ(translucentTriangles(scalingList(ScalingAxis::volumeSize, 0)), 0u);
+}
+
+TEST(BenchScaling, VolumeWorldsHoldTheStatedNumberOfVolumesAtDistinctPlaces) {
+  for (int count : {1, 3, 8}) {
+    RenderList list = scalingList(ScalingAxis::volumes, count);
+    ASSERT_EQ(list.volumes.size(), static_cast<size_t>(count));
+    EXPECT_TRUE(list.surfaces.empty());
+    std::vector<glm::vec3> centres;
+    for (const VolumeInstance& v : list.volumes) {
+      glm::vec3 centre = glm::vec3(v.indexToWorld * glm::vec4(3.5f, 3.5f, 3.5f, 1.0f));
+      for (glm::vec3 other : centres) EXPECT_GT(glm::length(centre - other), 0.8f);
+      centres.push_back(centre);
+      // Half the box: 8 voxels span 1 unit.
+      EXPECT_NEAR(glm::length(glm::vec3(v.indexToWorld[0])), 0.125f, 1e-5f);
+    }
+  }
+}
+
+TEST(BenchScaling, ChartHasACurvePerMethodOverTheAxisValuesLeavingOutFailures) {
+  std::vector<ScalingRow> rows{{ScalingAxis::triangles, 1000, RenderMethod::raycast, 30, ""},
+                               {ScalingAxis::triangles, 10, RenderMethod::raycast, 3, ""},
+                               {ScalingAxis::triangles, 10, RenderMethod::slices2d, 0, "no GL"},
+                               {ScalingAxis::volumes, 2, RenderMethod::raycast, 9, ""}};
+  Chart chart = scalingChart(ScalingAxis::triangles, rows);
+  EXPECT_EQ(chart.xTicks, (std::vector<double>{10, 1000}));
+  ASSERT_EQ(chart.series.size(), 1u);
+  EXPECT_EQ(chart.series[0].name, "raycast");
+  ASSERT_EQ(chart.series[0].points.size(), 2u);
+  EXPECT_EQ(chart.series[0].points[0].x, 10);
+  EXPECT_EQ(chart.series[0].points[0].y, 3);
+  EXPECT_EQ(chart.series[0].points[1].y, 30);
+  std::string dir = testing::TempDir() + "volscene_scaling_results";
+  ASSERT_EQ(writeScalingResults(rows, dir), "");
+  EXPECT_EQ(readText(dir + "/scaling-triangles.csv"),
+            "axis,value,method,median_ms,error\n"
+            "triangles,1000,raycast,30.00,\"\"\n"
+            "triangles,10,raycast,3.00,\"\"\n"
+            "triangles,10,slices2d,0.00,\"no GL\"\n");
+  EXPECT_EQ(readText(dir + "/scaling-volumes.csv"),
+            "axis,value,method,median_ms,error\nvolumes,2,raycast,9.00,\"\"\n");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/scaling-image-size.csv"));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N]`: speed against
-// accuracy for every method, as tables and charts.
+// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N] [--no-scaling]`:
+// speed against accuracy for every method, and its cost as the scene grows, as tables and
+// charts.
 #include "render/bench.h"
 
 #include <charconv>
@@ -7,12 +8,15 @@
 #include <string>
 #include <string_view>
 
+#include "render/bench_scaling.h"
 #include "tools/commands.h"
 
 namespace volscene {
 
 int runBenchCommand(int argc, char** argv) {
   BenchOptions options;
+  ScalingOptions scaling;
+  bool runScalingCharts = true;
   std::string out;
   for (int i = 0; i < argc; ++i) {
     std::string_view arg = argv[i];
@@ -23,6 +27,12 @@ int runBenchCommand(int argc, char** argv) {
       options.width = options.height = 128;
       options.steps = {2.0f, 1.0f, 0.5f};
       options.frames = 2;
+      // The large sizes take minutes: they are left to the full run.
+      scaling.volumeSizes = {64, 128};
+      scaling.imageSizes = {64, 128, 256};
+      scaling.triangleCounts = {10, 100, 1000, 10000};
+    } else if (arg == "--no-scaling") {
+      runScalingCharts = false;
     } else if (arg == "--frames" && i + 1 < argc) {
       std::string_view v = argv[++i];
       if (std::from_chars(v.data(), v.data() + v.size(), options.frames).ec != std::errc() ||
@@ -48,20 +58,34 @@ int runBenchCommand(int argc, char** argv) {
       options.worlds.emplace_back(arg);
     }
   }
-  if (out.empty() || options.worlds.empty()) {
+  if (out.empty() || (options.worlds.empty() && !runScalingCharts)) {
     std::fprintf(stderr,
-                 "usage: volscene bench WORLD... --out DIR [--quick] [--size WxH] [--frames N]\n");
+                 "usage: volscene bench [WORLD...] --out DIR [--quick] [--size WxH] [--frames N] "
+                 "[--no-scaling]\n");
     return 2;
   }
-  auto rows = runBench(
-      options, [](const std::string& line) { std::fprintf(stderr, "bench: %s\n", line.c_str()); });
-  std::string error = writeBenchResults(rows, out);
-  if (!error.empty()) {
-    std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
-    return 1;
+  auto progress = [](const std::string& line) {
+    std::fprintf(stderr, "bench: %s\n", line.c_str());
+  };
+  if (!options.worlds.empty()) {
+    std::string error = writeBenchResults(runBench(options, progress), out);
+    if (!error.empty()) {
+      std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("wrote %s/results.csv, %s/results.md and one chart per world (.svg, .png)\n",
+                out.c_str(), out.c_str());
   }
-  std::printf("wrote %s/results.csv, %s/results.md and one chart per world (.svg, .png)\n", out.c_str(),
-              out.c_str());
+  if (runScalingCharts) {
+    scaling.baseImageSize = options.width;
+    scaling.frames = options.frames;
+    std::string error = writeScalingResults(runScaling(scaling, progress), out);
+    if (!error.empty()) {
+      std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("wrote %s/scaling-*.csv and their charts (.svg, .png)\n", out.c_str());
+  }
   return 0;
 }
 
