@@ -58,6 +58,8 @@ endif()
 # file needs no edit here.
 file(GLOB_RECURSE VOLSCENE_SOURCES CONFIGURE_DEPENDS
      parser/*.cpp nodes/*.cpp runtime/*.cpp render/*.cpp)
+# render/volpack/ is the optional VolPack piece, a library of its own (below).
+list(FILTER VOLSCENE_SOURCES EXCLUDE REGEX "/render/volpack/")
 add_library(volscene STATIC ${VOLSCENE_SOURCES})
 add_library(volscene::volscene ALIAS volscene)
 target_include_directories(volscene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -77,11 +79,28 @@ if(VOLSCENE_FUZZERS)
   target_compile_options(volscene PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
+# VolPack (Lacroute's shear-warp library, Debian libvolpack1-dev) is optional: where found,
+# the bench sets our shear-warp beside it. The core library never depends on it.
+find_path(VOLPACK_INCLUDE_DIR volpack.h)
+find_library(VOLPACK_LIBRARY volpack)
+if(VOLPACK_INCLUDE_DIR AND VOLPACK_LIBRARY)
+  add_library(volscene_volpack STATIC render/volpack/volpack_render.cpp
+                                      render/volpack/volpack_bench.cpp)
+  target_include_directories(volscene_volpack SYSTEM PRIVATE ${VOLPACK_INCLUDE_DIR})
+  target_link_libraries(volscene_volpack PUBLIC volscene PRIVATE ${VOLPACK_LIBRARY} volscene_warnings)
+  target_compile_definitions(volscene_volpack PUBLIC VOLSCENE_HAVE_VOLPACK)
+else()
+  message(WARNING "VolPack not found: the bench runs without its VolPack comparison")
+endif()
+
 file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 if(VOLSCENE_TOOL_SOURCES)
   add_executable(volscene_cli ${VOLSCENE_TOOL_SOURCES})
   set_target_properties(volscene_cli PROPERTIES OUTPUT_NAME volscene)
   target_link_libraries(volscene_cli PRIVATE volscene volscene_warnings)
+  if(TARGET volscene_volpack)
+    target_link_libraries(volscene_cli PRIVATE volscene_volpack)
+  endif()
 endif()
 
 # The embedding example: a program that uses only the public header volscene.h.

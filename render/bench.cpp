@@ -40,7 +40,7 @@ BenchRow measure(World& world, const std::string& name, const RenderSettings& se
   row.method = settings.method;
   row.step = settings.step;
   row.preIntegrated = settings.preIntegrated;
-  FrameTiming timing = timeFrames(world, settings, frames);
+  FrameTiming timing = timeFrames([&] { return world.render(settings); }, frames);
   row.firstMs = timing.firstMs;
   row.medianMs = timing.medianMs;
   row.error = timing.error;
@@ -58,10 +58,10 @@ bool hasPreIntegration(RenderMethod method) {
 
 }  // namespace
 
-FrameTiming timeFrames(World& world, const RenderSettings& settings, int frames) {
+FrameTiming timeFrames(const std::function<RenderResult()>& renderFrame, int frames) {
   FrameTiming timing;
   auto start = Clock::now();
-  RenderResult first = world.render(settings);
+  RenderResult first = renderFrame();
   timing.firstMs = msSince(start);
   if (!first.error.empty()) {
     timing.error = first.error;
@@ -70,7 +70,7 @@ FrameTiming timeFrames(World& world, const RenderSettings& settings, int frames)
   std::vector<double> times;
   for (int i = 0; i < frames; ++i) {
     start = Clock::now();
-    world.render(settings);
+    renderFrame();
     times.push_back(msSince(start));
   }
   std::nth_element(times.begin(), times.begin() + static_cast<long>(times.size() / 2), times.end());

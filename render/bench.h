@@ -38,8 +38,8 @@ struct BenchRow {
   std::string error;
 };
 
-/// One configuration timed: a first frame (uploads and caches included), then the median
-/// of `frames` more; the first frame's image.
+/// One configuration timed: a first frame of `renderFrame` (uploads and caches included),
+/// then the median of `frames` more; the first frame's image.
 struct FrameTiming {
   double firstMs = 0.0;
   double medianMs = 0.0;
@@ -47,7 +47,7 @@ struct FrameTiming {
   /// Empty, or why the frame could not be rendered.
   std::string error;
 };
-FrameTiming timeFrames(World& world, const RenderSettings& settings, int frames);
+FrameTiming timeFrames(const std::function<RenderResult()>& renderFrame, int frames);
 
 /// Renders every world with every method and step; `progress` gets one line per row.
 std::vector<BenchRow> runBench(const BenchOptions& options,

@@ -217,7 +217,7 @@ std::vector<ScalingRow> runScaling(const ScalingOptions& options,
         settings.width = settings.height = imageSize;
         settings.method = method;
         settings.threads = options.threads;
-        FrameTiming timing = timeFrames(*world, settings, options.frames);
+        FrameTiming timing = timeFrames([&] { return world->render(settings); }, options.frames);
         rows.push_back({axis, value, method, timing.medianMs, timing.error});
         progress("[" + std::to_string(++done) + "/" + std::to_string(total) + "] scaling " +
                  std::string(scalingAxisName(axis)) + " " + std::to_string(value) + " " +

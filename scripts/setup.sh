@@ -6,6 +6,7 @@ packages=(
   libglm-dev libglfw3-dev libosmesa6-dev libgl-dev
   libopenimageio-dev openimageio-tools
   zlib1g-dev libbz2-dev
+  libvolpack1-dev  # optional: the bench sets shear-warp beside VolPack where it is found
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   xvfb xauth

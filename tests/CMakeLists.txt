@@ -4,6 +4,9 @@ include(GoogleTest)
 file(GLOB VOLSCENE_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
 add_executable(volscene_tests ${VOLSCENE_TEST_SOURCES})
 target_link_libraries(volscene_tests PRIVATE volscene volscene_warnings GTest::gtest_main)
+if(TARGET volscene_volpack)
+  target_link_libraries(volscene_tests PRIVATE volscene_volpack)
+endif()
 target_compile_definitions(volscene_tests PRIVATE
   VOLSCENE_CORPUS_DIR="${VOLSCENE_CORPUS_DIR}"
   VOLSCENE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -9,6 +9,9 @@
 #include <string_view>
 
 #include "render/bench_scaling.h"
+#ifdef VOLSCENE_HAVE_VOLPACK
+#include "render/volpack/volpack_bench.h"
+#endif
 #include "tools/commands.h"
 
 namespace volscene {
@@ -75,6 +78,19 @@ int runBenchCommand(int argc, char** argv) {
     }
     std::printf("wrote %s/results.csv, %s/results.md and one chart per world (.svg, .png)\n",
                 out.c_str(), out.c_str());
+#ifdef VOLSCENE_HAVE_VOLPACK
+    // VolPack renders on one thread: our shear-warp is timed on one as well.
+    error = writeVolpackResults(runVolpackComparison(options.worlds, options.width, options.height,
+                                                     options.frames, 1, progress),
+                                out);
+    if (!error.empty()) {
+      std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("wrote %s/volpack.csv and %s/volpack.md\n", out.c_str(), out.c_str());
+#else
+    std::fprintf(stderr, "bench: built without VolPack: no VolPack comparison\n");
+#endif
   }
   if (runScalingCharts) {
     scaling.baseImageSize = options.width;
