@@ -1,5 +1,6 @@
 #include "render/volpack/volpack_bench.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -32,6 +33,10 @@ VolpackRow compare(const std::string& path, int width, int height, int frames, i
     row.error = "VolPack draws one volume without surfaces; this world has " +
                 std::to_string(list.volumes.size()) + " volumes and " +
                 std::to_string(list.surfaces.size()) + " surfaces";
+    return row;
+  }
+  if (list.volumes.front().material) {
+    row.error = "VolPack is compared unlit; this world's volume has a Material";
     return row;
   }
   list.volumes.front().perspective = false;

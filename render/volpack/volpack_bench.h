@@ -22,9 +22,9 @@ struct VolpackRow {
   std::string error;
 };
 
-/// Renders each world's single volume (worlds with surfaces or several volumes are
-/// reported, not compared) with VolPack, our shear-warp and `reference`, all with the
-/// parallel projection VolPack has (`perspective FALSE`); times are the median of `frames`
+/// Renders each world's single unlit volume (worlds with surfaces, several volumes or a
+/// lit volume are reported, not compared) with VolPack, our shear-warp and `reference`, all with
+/// the parallel projection VolPack has (`perspective FALSE`); times are the median of `frames`
 /// after a warm-up frame that classifies; our shear-warp and the reference run on `threads`
 /// workers (VolPack on one). `progress` gets one line per world.
 std::vector<VolpackRow> runVolpackComparison(

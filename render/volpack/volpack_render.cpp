@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace volscene {
@@ -55,11 +56,11 @@ struct VolpackRenderer::Impl {
       return {};
     if (vpc) vpDestroyContext(vpc);
     vpc = vpCreateContext();
-    data = v.data;
-    transfer = v.transfer;
-    valueRange = v.valueRange;
-    voxelOpticalScale = scale;
+    // Forgotten until the classification succeeds, so that a failed one is tried again.
+    data = nullptr;
     const VolumeData& d = *v.data;
+    if (d.voxelCount() * sizeof(RawVoxel) > static_cast<size_t>(std::numeric_limits<int>::max()))
+      return "VolPack: the volume is too large for VolPack's int sizes";
     // The data value, mapped to [0,1] as the other methods map it, quantised to a byte.
     double lo = v.valueRange.x, hi = v.valueRange.y;
     double toUnit = hi > lo ? 1.0 / (hi - lo) : 0.0;
@@ -103,6 +104,10 @@ struct VolpackRenderer::Impl {
       return volpackError(vpc, "shader");
     // Rays stop where our shear-warp stops them (transmittance 1e-4).
     vpSetd(vpc, VP_MAX_RAY_OPACITY, 1.0 - 1e-4);
+    data = v.data;
+    transfer = v.transfer;
+    valueRange = v.valueRange;
+    voxelOpticalScale = scale;
     return {};
   }
 };
