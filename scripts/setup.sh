@@ -7,6 +7,7 @@ packages=(
   libopenimageio-dev openimageio-tools
   zlib1g-dev libbz2-dev
   libfreetype-dev libfontconfig-dev fonts-dejavu-core
+  libvolpack1-dev  # optional: the bench sets shear-warp beside VolPack where it is found
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev
   xvfb xauth

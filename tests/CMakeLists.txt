@@ -9,6 +9,9 @@ if(TARGET volscene_viewer)
 endif()
 # The Text tests measure the font's advance widths with FreeType themselves.
 target_link_libraries(volscene_tests PRIVATE PkgConfig::FreeType)
+if(TARGET volscene_volpack)
+  target_link_libraries(volscene_tests PRIVATE volscene_volpack)
+endif()
 target_compile_definitions(volscene_tests PRIVATE
   VOLSCENE_CORPUS_DIR="${VOLSCENE_CORPUS_DIR}"
   VOLSCENE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
