@@ -129,6 +129,72 @@ struct ClipRegion {
   std::vector<ClipShape> shapes;
 };
 
+/// An X3D volume render style (ISO/IEC 19775-1 §41.4) as plain data: its kind and the
+/// node's parameters; Composed holds its styles in order, Blended its one style in `styles`.
+/// Styles act per sample on the normalised value v and the classified colour and opacity.
+struct VolumeStyle {
+  enum class Kind : uint8_t {
+    opacityMap,
+    projection,
+    shaded,
+    boundaryEnhancement,
+    edgeEnhancement,
+    silhouetteEnhancement,
+    toneMapped,
+    cartoon,
+    composed,
+    blended,
+  };
+  enum class Projection : uint8_t { max, min, average };
+  /// BlendedVolumeStyle weightFunction1/2: CONSTANT, ALPHA1, ALPHA2, ONE_MINUS_ALPHA1,
+  /// ONE_MINUS_ALPHA2, TABLE.
+  enum class Weight : uint8_t { constant, alpha1, alpha2, oneMinusAlpha1, oneMinusAlpha2, table };
+
+  Kind kind = Kind::opacityMap;
+  bool enabled = true;
+  TransferFunction transfer;  ///< opacityMap
+  Projection type = Projection::max;
+  float intensityThreshold = 0.0f;
+  /// shaded with lighting TRUE: the material that lights it.
+  std::optional<SurfaceMaterial> material;
+  float retainedOpacity = 0.2f, boundaryOpacity = 0.9f, opacityFactor = 2.0f;
+  glm::vec4 edgeColor{0.0f, 0.0f, 0.0f, 1.0f};
+  float gradientThreshold = 0.4f;
+  float silhouetteRetainedOpacity = 1.0f, silhouetteBoundaryOpacity = 0.0f,
+        silhouetteSharpness = 0.5f;
+  glm::vec4 coolColor{0.0f, 0.0f, 1.0f, 0.0f}, warmColor{1.0f, 1.0f, 0.0f, 0.0f};
+  int32_t colorSteps = 4;
+  glm::vec4 orthogonalColor{1.0f}, parallelColor{0.0f, 0.0f, 0.0f, 1.0f};
+  std::vector<VolumeStyle> styles;  ///< composed; blended: the style of `voxels`
+  /// blended: the second volume (sampled at the same relative position) and its value range.
+  std::shared_ptr<const VolumeData> voxels;
+  glm::vec2 voxelsRange{0.0f, 1.0f};
+  float weightConstant1 = 0.5f, weightConstant2 = 0.5f;
+  Weight weightFunction1 = Weight::constant, weightFunction2 = Weight::constant;
+  /// TABLE weights: looked up at (s, t) = (opacity 1, opacity 2).
+  std::shared_ptr<const TextureImage> weightTransferFunction1, weightTransferFunction2;
+};
+
+/// How an X3D volume data node styles its samples; absent for a Volume node and for a
+/// VolumeData whose style is a plain opacity map or Shaded (`transfer` and `material` say it).
+struct VolumeStyling {
+  enum class Data : uint8_t { volume, segmented, isoSurface };
+  Data data = Data::volume;
+  /// volume: one style; segmented: one per segment identifier; isoSurface: one per surface
+  /// value, the last one for the rest. A missing style is the default classification.
+  std::vector<VolumeStyle> styles;
+  /// segmented: the identifier per voxel (nearest voxel, its value), same relative placement;
+  /// null: every voxel is segment 0.
+  std::shared_ptr<const VolumeData> segmentIdentifiers;
+  /// segmented: a segment whose entry is FALSE is not drawn; missing entries are TRUE.
+  std::vector<bool> segmentEnabled;
+  /// isoSurface: normalised values, contourStepSize multiples already added.
+  std::vector<float> surfaceValues;
+  /// isoSurface: crossings where the gradient magnitude (normalised value per voxel) is
+  /// below this are not drawn.
+  float surfaceTolerance = 0.0f;
+};
+
 /// One volume to draw: its data, how it is placed and classified.
 struct VolumeInstance {
   uint64_t id = 0;
@@ -152,6 +218,8 @@ struct VolumeInstance {
   /// Volumes with the same non-negative group belong to one `sorted` MultiVolume: each
   /// is composited whole, back to front. -1: mixed exactly with every other volume.
   int32_t sortedGroup = -1;
+  /// X3D render styles, segments and iso-surfaces (SegmentedVolumeData, IsoSurfaceVolumeData).
+  std::optional<VolumeStyling> styling;
 };
 
 /// Background colours (VRML97 Background without textures).

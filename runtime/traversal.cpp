@@ -331,6 +331,15 @@ class Traverser {
           !valueOr(*light, "global", false) && addLight(*light, state.model, false))
         inner.scopedLights.push_back(static_cast<uint32_t>(list_.lights.size() - 1));
     }
+    // An enabled ClipPlane clips its siblings and their descendants (X3D Rendering §11.4.1).
+    for (const Node* child : children) {
+      const Node* plane = renderedNode(child);
+      if (plane && plane->type().name == "ClipPlane" && valueOr(*plane, "enabled", true))
+        if (auto region = clipPlaneRegion(*plane, state.model)) {
+          list_.clipRegions.push_back(std::move(*region));
+          inner.clipRegions.push_back(static_cast<uint32_t>(list_.clipRegions.size() - 1));
+        }
+    }
     if (TraversalObservations* seen = options_.observations) {
       // The sensors among these children take over from those of the groups above.
       std::vector<TraversalObservations::Placed> sensors;
@@ -349,6 +358,21 @@ class Traverser {
       childState.path = mixHash(state.path, i);
       traverse(children[i], childState);
     }
+  }
+
+  // The half-space dot(plane.xyz, p) + plane.w >= 0 of the plane's local frame.
+  static std::optional<ClipRegion> clipPlaneRegion(const Node& node, const glm::mat4& model) {
+    glm::vec4 plane = valueOr(node, "plane", glm::vec4(0.0f, 1.0f, 0.0f, 0.0f));
+    float det = glm::determinant(glm::mat3(model));
+    if (glm::length(glm::vec3(plane)) == 0.0f || det == 0.0f || !std::isfinite(det))
+      return std::nullopt;
+    ClipShape shape;
+    shape.kind = ClipShape::Kind::halfSpace;
+    shape.worldToShape = glm::inverse(model);
+    shape.plane = plane;
+    ClipRegion region;
+    region.shapes.push_back(shape);
+    return region;
   }
 
   void traverse(const Node* node, State state) {
@@ -761,6 +785,13 @@ class Traverser {
     return made;
   }
 
+  // Texture values are normalised by their type's range, as a texture unit would.
+  static glm::vec2 textureValueRange(const VolumeData& data) {
+    if (data.type == VoxelType::uint8) return {0.0f, 255.0f};
+    if (data.type == VoxelType::uint16) return {0.0f, 65535.0f};
+    return glm::vec2(data.valueRange);
+  }
+
   void addX3dVolume(const Node& node, const State& state) {
     const Node* voxels = nodeOf(node, "voxels");
     if (!voxels) return;
@@ -775,16 +806,13 @@ class Traverser {
     volume.indexToWorld =
         state.model * glm::mat4(glm::translate(glm::dmat4(1.0), -size * 0.5 + scale * 0.5) *
                                 glm::scale(glm::dmat4(1.0), scale));
-    // Texture values are normalised by their type's range, as a texture unit would.
-    volume.valueRange = glm::vec2(data->valueRange);
-    if (data->type == VoxelType::uint8) volume.valueRange = {0.0f, 255.0f};
-    if (data->type == VoxelType::uint16) volume.valueRange = {0.0f, 65535.0f};
-    const Node* style = nodeOf(node, "renderStyle");
-    if (!style) {
-      const auto& styles = nodesOf(node, "renderStyle");
-      style = styles.empty() ? nullptr : renderedNode(styles.front());
+    volume.valueRange = textureValueRange(*data);
+    if (node.type().name == "VolumeData") {
+      if (const Node* style = nodeOf(node, "renderStyle"))
+        applyVolumeStyle(*style, volume, *state.scene);
+    } else {
+      volume.styling = stylingOf(node, *state.scene);
     }
-    if (style) applyVolumeStyle(*style, volume, *state.scene);
     volume.unitDistanceWorld =
         static_cast<float>(std::min({scale.x, scale.y, scale.z})) * meanScale(state.model);
     if (volume.transfer.unitDistance > 0.0f)
@@ -795,32 +823,177 @@ class Traverser {
     list_.volumes.push_back(std::move(volume));
   }
 
-  // OpacityMapVolumeStyle classifies by its transferFunction texture; ShadedVolumeStyle
-  // lights with its material. The other X3D styles are drawn as an opacity map.
+  // A VolumeData's own style: an opacity map and Shaded map onto the transfer function and
+  // material every method draws; the other styles go into the volume's styling.
   void applyVolumeStyle(const Node& style, VolumeInstance& volume, const Scene& scene) {
-    const std::string& type = style.type().name;
-    if (type == "OpacityMapVolumeStyle") {
-      if (const Node* table = nodeOf(style, "transferFunction")) {
-        if (table->type().name == "TransferFunction") {
-          volume.transfer = transferFromTable(*table);
-        } else if (auto image = textureOf(*table, scene);
-                   image && image->width > 0 && image->height > 0) {
-          volume.transfer = transferFromImage(*image);
+    if (!valueOr(style, "enabled", true)) return;
+    VolumeStyle made = styleOf(style, scene, true, 0);
+    if (made.kind == VolumeStyle::Kind::opacityMap) {
+      volume.transfer = made.transfer;
+      return;
+    }
+    if (made.kind == VolumeStyle::Kind::shaded) {
+      volume.material = made.material;
+      return;
+    }
+    volume.styling = VolumeStyling{};
+    volume.styling->styles.push_back(std::move(made));
+  }
+
+  // SegmentedVolumeData and IsoSurfaceVolumeData: a style per segment or per surface.
+  VolumeStyling stylingOf(const Node& node, const Scene& scene) {
+    VolumeStyling styling;
+    for (const Node* style : nodesOf(node, "renderStyle"))
+      if (const Node* shown = renderedNode(style))
+        styling.styles.push_back(styleOf(*shown, scene, false, 0));
+    if (node.type().name == "SegmentedVolumeData") {
+      styling.data = VolumeStyling::Data::segmented;
+      styling.segmentEnabled = valueOr(node, "segmentEnabled", std::vector<bool>{});
+      if (const Node* ids = nodeOf(node, "segmentIdentifiers"))
+        styling.segmentIdentifiers = x3dVoxelsOf(*ids, scene);
+      return styling;
+    }
+    styling.data = VolumeStyling::Data::isoSurface;
+    styling.surfaceTolerance = valueOr(node, "surfaceTolerance", 0.0f);
+    styling.surfaceValues = valueOr(node, "surfaceValues", std::vector<float>{});
+    if (nodeOf(node, "gradients"))
+      diagnostics_.warnOnce("isosurface-gradients", node.location(),
+                            "IsoSurfaceVolumeData: gradients is not used; the gradient is "
+                            "computed from the voxels");
+    // One surface value and a contour step: contours at every step within [0, 1], all
+    // drawn with the first style (X3D §41.4.3).
+    float step = valueOr(node, "contourStepSize", 0.0f);
+    if (styling.surfaceValues.size() == 1 && step > 0.0f && std::isfinite(step)) {
+      constexpr int kMaxContours = 256;
+      step = std::max(step, 1.0f / kMaxContours);
+      float first = styling.surfaceValues[0];
+      for (float v = first - step; v >= 0.0f; v -= step) styling.surfaceValues.push_back(v);
+      for (float v = first + step; v <= 1.0f; v += step) styling.surfaceValues.push_back(v);
+      std::sort(styling.surfaceValues.begin(), styling.surfaceValues.end());
+    }
+    return styling;
+  }
+
+  static VolumeStyle::Weight weightOf(const Node& node, std::string_view field) {
+    using W = VolumeStyle::Weight;
+    static const std::unordered_map<std::string_view, W> weights = {
+        {"CONSTANT", W::constant},
+        {"ALPHA1", W::alpha1},
+        {"ALPHA2", W::alpha2},
+        {"ONE_MINUS_ALPHA1", W::oneMinusAlpha1},
+        {"ONE_MINUS_ALPHA2", W::oneMinusAlpha2},
+        {"TABLE", W::table},
+    };
+    auto it = weights.find(valueOr(node, field, std::string("CONSTANT")));
+    return it == weights.end() ? W::constant : it->second;
+  }
+
+  // One render style node as plain data. `topLevel`: a VolumeData's own style, where a
+  // ProjectionVolumeStyle may stand (it is not composable).
+  VolumeStyle styleOf(const Node& node, const Scene& scene, bool topLevel, int depth) {
+    using K = VolumeStyle::Kind;
+    static const std::unordered_map<std::string_view, K> kinds = {
+        {"OpacityMapVolumeStyle", K::opacityMap},
+        {"ProjectionVolumeStyle", K::projection},
+        {"ShadedVolumeStyle", K::shaded},
+        {"BoundaryEnhancementVolumeStyle", K::boundaryEnhancement},
+        {"EdgeEnhancementVolumeStyle", K::edgeEnhancement},
+        {"SilhouetteEnhancementVolumeStyle", K::silhouetteEnhancement},
+        {"ToneMappedVolumeStyle", K::toneMapped},
+        {"CartoonVolumeStyle", K::cartoon},
+        {"ComposedVolumeStyle", K::composed},
+        {"BlendedVolumeStyle", K::blended},
+    };
+    VolumeStyle style;
+    const std::string& type = node.type().name;
+    auto kind = kinds.find(type);
+    if (kind == kinds.end() || depth > 16) {
+      diagnostics_.warnOnce("volume-style-" + type, node.location(),
+                            type +
+                                " is not a volume render style here; the default "
+                                "classification is used");
+      return style;
+    }
+    style.kind = kind->second;
+    style.enabled = valueOr(node, "enabled", true);
+    if (style.kind == K::projection && !topLevel) {
+      diagnostics_.warnOnce("volume-style-projection-nested", node.location(),
+                            "ProjectionVolumeStyle is drawn only as a VolumeData's own "
+                            "renderStyle; here the default classification is used");
+      style.kind = K::opacityMap;
+      return style;
+    }
+    switch (style.kind) {
+      case K::opacityMap:
+        if (const Node* table = nodeOf(node, "transferFunction")) {
+          if (table->type().name == "TransferFunction") {
+            style.transfer = transferFromTable(*table);
+          } else if (auto image = textureOf(*table, scene);
+                     image && image->width > 0 && image->height > 0) {
+            style.transfer = transferFromImage(*image);
+          }
         }
+        break;
+      case K::projection: {
+        std::string projection = valueOr(node, "type", std::string("MAX"));
+        style.type = projection == "MIN"       ? VolumeStyle::Projection::min
+                     : projection == "AVERAGE" ? VolumeStyle::Projection::average
+                                               : VolumeStyle::Projection::max;
+        style.intensityThreshold = valueOr(node, "intensityThreshold", 0.0f);
+        break;
       }
-      return;
+      case K::shaded:
+        if (valueOr(node, "lighting", false)) {
+          style.material = materialOf(nodeOf(node, "material"));
+          style.material->lit = true;
+        }
+        break;
+      case K::boundaryEnhancement:
+        style.retainedOpacity = valueOr(node, "retainedOpacity", style.retainedOpacity);
+        style.boundaryOpacity = valueOr(node, "boundaryOpacity", style.boundaryOpacity);
+        style.opacityFactor = valueOr(node, "opacityFactor", style.opacityFactor);
+        break;
+      case K::edgeEnhancement:
+        style.edgeColor = valueOr(node, "edgeColor", style.edgeColor);
+        style.gradientThreshold = valueOr(node, "gradientThreshold", style.gradientThreshold);
+        break;
+      case K::silhouetteEnhancement:
+        style.silhouetteRetainedOpacity =
+            valueOr(node, "silhouetteRetainedOpacity", style.silhouetteRetainedOpacity);
+        style.silhouetteBoundaryOpacity =
+            valueOr(node, "silhouetteBoundaryOpacity", style.silhouetteBoundaryOpacity);
+        style.silhouetteSharpness = valueOr(node, "silhouetteSharpness", style.silhouetteSharpness);
+        break;
+      case K::toneMapped:
+        style.coolColor = valueOr(node, "coolColor", style.coolColor);
+        style.warmColor = valueOr(node, "warmColor", style.warmColor);
+        break;
+      case K::cartoon:
+        style.colorSteps = std::clamp(valueOr(node, "colorSteps", style.colorSteps), 1, 64);
+        style.orthogonalColor = valueOr(node, "orthogonalColor", style.orthogonalColor);
+        style.parallelColor = valueOr(node, "parallelColor", style.parallelColor);
+        break;
+      case K::composed:
+        for (const Node* inner : nodesOf(node, "renderStyle"))
+          if (const Node* shown = renderedNode(inner))
+            style.styles.push_back(styleOf(*shown, scene, false, depth + 1));
+        break;
+      case K::blended:
+        if (const Node* inner = nodeOf(node, "renderStyle"))
+          style.styles.push_back(styleOf(*inner, scene, false, depth + 1));
+        if (const Node* voxels = nodeOf(node, "voxels")) style.voxels = x3dVoxelsOf(*voxels, scene);
+        if (style.voxels) style.voxelsRange = textureValueRange(*style.voxels);
+        style.weightConstant1 = valueOr(node, "weightConstant1", style.weightConstant1);
+        style.weightConstant2 = valueOr(node, "weightConstant2", style.weightConstant2);
+        style.weightFunction1 = weightOf(node, "weightFunction1");
+        style.weightFunction2 = weightOf(node, "weightFunction2");
+        for (auto [field, table] :
+             {std::pair{"weightTransferFunction1", &style.weightTransferFunction1},
+              std::pair{"weightTransferFunction2", &style.weightTransferFunction2}})
+          if (const Node* texture = nodeOf(node, field)) *table = textureOf(*texture, scene);
+        break;
     }
-    if (type == "ShadedVolumeStyle") {
-      if (valueOr(style, "lighting", false)) {
-        const Node* material = nodeOf(style, "material");
-        volume.material = materialOf(material);
-        volume.material->lit = true;
-      }
-      return;
-    }
-    diagnostics_.warnOnce(
-        "volume-style-" + type, style.location(),
-        type + " is drawn as an OpacityMapVolumeStyle with the default transfer function");
+    return style;
   }
 
   void addVolume(const Node& node, const Node* material, const Node* texture, const State& state) {

@@ -46,6 +46,7 @@ struct PreparedVolume {
   double valueLo = 0.0, valueScale = 0.0;
   int rank = 0;  ///< order within its sorted group, nearest box centre first
   std::vector<ShadingLight> lights;
+  const VolumeStyling* styling = nullptr;
 };
 
 /// One volume along one pixel's ray: world point = worldA + t·worldB (the pixel ray itself,
@@ -78,6 +79,8 @@ struct Frame {
   std::vector<PreparedBatch> batches;
   std::vector<PreparedVolume> volumes;  ///< integrated along the ray
   std::vector<PreparedVolume> slices;   ///< `slice k`: one rectangle each
+  /// Projection and iso-surface volumes: their samples along a ray become fragments.
+  std::vector<PreparedVolume> fragmentVolumes;
   std::vector<PreparedClipRegion> clips;
 };
 
@@ -138,7 +141,17 @@ bool prepareVolume(const RenderList& list, const VolumeInstance& instance, Prepa
   // A degenerate range maps every value to 0.
   out.valueScale = hi > lo ? 1.0 / (hi - lo) : 0.0;
   out.lights = lightsFor(list, instance.scopedLights);
+  out.styling = instance.styling ? &*instance.styling : nullptr;
   return true;
+}
+
+/// A projection or iso-surface volume: drawn as fragments, not integrated.
+bool drawnAsFragments(const PreparedVolume& v) {
+  const VolumeStyling* styling = v.styling;
+  if (!styling) return false;
+  if (styling->data == VolumeStyling::Data::isoSurface) return true;
+  return styling->data == VolumeStyling::Data::volume && !styling->styles.empty() &&
+         styling->styles[0].enabled && styling->styles[0].kind == VolumeStyle::Kind::projection;
 }
 
 Frame prepareFrame(const RenderList& list, int width, int height, const ReferenceOptions& options) {
@@ -183,6 +196,8 @@ Frame prepareFrame(const RenderList& list, int width, int height, const Referenc
     if (!prepareVolume(list, instance, volume)) continue;
     if (instance.slice >= 0)
       frame.slices.push_back(std::move(volume));
+    else if (drawnAsFragments(volume))
+      frame.fragmentVolumes.push_back(std::move(volume));
     else
       frame.volumes.push_back(std::move(volume));
   }
@@ -266,28 +281,207 @@ double sampleVolume(const VolumeData& data, const glm::dvec3& index) {
   return stored * data.valueScale + data.valueOffset;
 }
 
-/// Classified colour (lit where the volume has a Material, fogged) and opacity at a point.
+/// The index-space gradient of the stored values, by central differences.
+glm::dvec3 gradientAt(const VolumeData& data, const glm::dvec3& index) {
+  glm::dvec3 g(0.0);
+  for (int axis = 0; axis < 3; ++axis) {
+    glm::dvec3 e(0.0);
+    e[axis] = 1.0;
+    g[axis] = 0.5 * (sampleVolume(data, index + e) - sampleVolume(data, index - e));
+  }
+  return g;
+}
+
+/// The unit world-space normal for an index-space gradient, turned toward the viewer (two
+/// sided); zero where there is no gradient.
+glm::dvec3 normalOf(const PreparedVolume& v, const glm::dvec3& gradient,
+                    const glm::dvec3& toViewer) {
+  glm::dvec3 g = v.gradientToWorld * gradient;
+  double len = glm::length(g);
+  if (!(len > 0.0)) return glm::dvec3(0.0);
+  glm::dvec3 normal = g / len;
+  return glm::dot(normal, toViewer) < 0.0 ? -normal : normal;
+}
+
+/// What a render style sees at one sample of one volume.
+struct StyleSample {
+  const PreparedVolume* volume = nullptr;
+  glm::dvec3 index{0.0}, world{0.0}, toViewer{0.0};
+  /// The index of the same point in a Blended style's second volume is found from this one.
+  glm::ivec3 dims{1};
+  glm::dvec3 normal{0.0};          ///< unit, toward the viewer; zero where the gradient is zero
+  double gradientMagnitude = 0.0;  ///< normalised value per voxel
+};
+
+StyleSample styleSample(const PreparedVolume& v, const VolumeData& data, double valueScale,
+                        const glm::dvec3& index, const glm::dvec3& world,
+                        const glm::dvec3& toViewer) {
+  glm::dvec3 g = gradientAt(data, index) * valueScale;
+  return {&v, index, world, toViewer, data.dims, normalOf(v, g, toViewer), glm::length(g)};
+}
+
+/// The direction toward a light from a point.
+glm::dvec3 toLight(const ShadingLight& shading, const glm::dvec3& point) {
+  if (shading.light->kind == Light::Kind::directional) return -shading.direction;
+  glm::dvec3 offset = glm::dvec3(shading.light->position) - point;
+  double len = glm::length(offset);
+  return len > 0.0 ? offset / len : -shading.direction;
+}
+
+double blendWeight(VolumeStyle::Weight weight, double constant, const TextureImage* table,
+                   double alpha1, double alpha2) {
+  switch (weight) {
+    case VolumeStyle::Weight::constant:
+      return constant;
+    case VolumeStyle::Weight::alpha1:
+      return alpha1;
+    case VolumeStyle::Weight::alpha2:
+      return alpha2;
+    case VolumeStyle::Weight::oneMinusAlpha1:
+      return 1.0 - alpha1;
+    case VolumeStyle::Weight::oneMinusAlpha2:
+      return 1.0 - alpha2;
+    case VolumeStyle::Weight::table:
+      return table && table->width > 0 ? sampleTexture(*table, {alpha1, alpha2}).r : constant;
+  }
+  return constant;
+}
+
+/// One style's per-sample equation (ISO/IEC 19775-1 §41.4) applied to colour and opacity c
+/// (opacity as classified: reached over unitDistance). Styles that need a normal leave a
+/// sample without gradient as it is.
+glm::dvec4 applyStyle(const VolumeStyle& style, const StyleSample& at, double value, glm::dvec4 c) {
+  using K = VolumeStyle::Kind;
+  if (!style.enabled) return c;
+  const glm::dvec3 n = at.normal;
+  const bool hasNormal = glm::dot(n, n) > 0.0;
+  const double nv = hasNormal ? std::min(1.0, std::abs(glm::dot(n, at.toViewer))) : 1.0;
+  switch (style.kind) {
+    case K::opacityMap:
+      return glm::dvec4(style.transfer.evaluate(static_cast<float>(value)));
+    case K::projection:
+      return c;
+    case K::shaded:
+      if (style.material && hasNormal)
+        c = glm::dvec4(glm::clamp(vrmlLighting(at.volume->lights, *style.material, glm::dvec3(c),
+                                               at.world, n, at.toViewer),
+                                  0.0, 1.0),
+                       c.a);
+      return c;
+    case K::boundaryEnhancement:
+      // Og = Ov·(kgc + kgs·|∇f|^kge)
+      c.a *= style.retainedOpacity +
+             style.boundaryOpacity * std::pow(at.gradientMagnitude, double(style.opacityFactor));
+      c.a = std::clamp(c.a, 0.0, 1.0);
+      return c;
+    case K::silhouetteEnhancement:
+      // Os = Ov·(ksc + kss·(1 − |n·V|)^kse)
+      if (!hasNormal) return c;
+      c.a *=
+          style.silhouetteRetainedOpacity +
+          style.silhouetteBoundaryOpacity * std::pow(1.0 - nv, double(style.silhouetteSharpness));
+      c.a = std::clamp(c.a, 0.0, 1.0);
+      return c;
+    case K::edgeEnhancement:
+      // Where the normal turns away from the view by more than gradientThreshold:
+      // Cg = Cv·|n·V| + Ce·(1 − |n·V|).
+      if (hasNormal && nv < std::cos(double(style.gradientThreshold)))
+        c = glm::dvec4(glm::dvec3(c) * nv + glm::dvec3(style.edgeColor) * (1.0 - nv), c.a);
+      return c;
+    case K::toneMapped: {
+      // Gooch: Σ over lights of ((1 + L·n)/2)·warm + (1 − (1 + L·n)/2)·cool.
+      if (!hasNormal) return c;
+      glm::dvec3 tone(0.0);
+      for (const ShadingLight& light : at.volume->lights) {
+        double f = 0.5 * (1.0 + glm::dot(toLight(light, at.world), n));
+        tone += f * glm::dvec3(style.warmColor) + (1.0 - f) * glm::dvec3(style.coolColor);
+      }
+      return glm::dvec4(glm::clamp(tone, 0.0, 1.0), c.a);
+    }
+    case K::cartoon: {
+      // colorSteps flat bands of the angle between normal and view, from parallelColor
+      // (facing the viewer) to orthogonalColor (edge on).
+      if (!hasNormal) return c;
+      double angle = std::acos(nv);
+      int steps = std::max(1, style.colorSteps);
+      int band = std::min(steps - 1, static_cast<int>(angle / (0.5 * M_PI) * steps));
+      double t = steps > 1 ? static_cast<double>(band) / (steps - 1) : 0.0;
+      return glm::dvec4(
+          glm::mix(glm::dvec3(style.parallelColor), glm::dvec3(style.orthogonalColor), t), c.a);
+    }
+    case K::composed:
+      for (const VolumeStyle& inner : style.styles) c = applyStyle(inner, at, value, c);
+      return c;
+    case K::blended: {
+      if (!style.voxels || !style.voxels->voxels) return c;
+      const VolumeData& other = *style.voxels;
+      // The same relative position in the second volume's grid.
+      glm::dvec3 index2 = (at.index + 0.5) * glm::dvec3(other.dims) / glm::dvec3(at.dims) - 0.5;
+      double lo = style.voxelsRange.x, hi = style.voxelsRange.y;
+      double scale = hi > lo ? 1.0 / (hi - lo) : 0.0;
+      double value2 = (sampleVolume(other, index2) - lo) * scale;
+      StyleSample at2 = at;
+      glm::dvec3 g2 =
+          gradientAt(other, index2) * scale * (glm::dvec3(at.dims) / glm::dvec3(other.dims));
+      at2.normal = normalOf(*at.volume, g2, at.toViewer);
+      at2.gradientMagnitude = glm::length(g2);
+      at2.index = index2;
+      at2.dims = other.dims;
+      glm::dvec4 c2(TransferFunction{}.evaluate(static_cast<float>(value2)));
+      for (const VolumeStyle& inner : style.styles) c2 = applyStyle(inner, at2, value2, c2);
+      double w1 = blendWeight(style.weightFunction1, style.weightConstant1,
+                              style.weightTransferFunction1.get(), c.a, c2.a);
+      double w2 = blendWeight(style.weightFunction2, style.weightConstant2,
+                              style.weightTransferFunction2.get(), c.a, c2.a);
+      return glm::clamp(c * w1 + c2 * w2, 0.0, 1.0);
+    }
+  }
+  return c;
+}
+
+/// The style for a sample of a styled volume, or null for the default classification;
+/// `visible` false where a disabled segment holds the sample.
+const VolumeStyle* styleFor(const PreparedVolume& v, const glm::dvec3& index, bool& visible) {
+  visible = true;
+  const VolumeStyling& styling = *v.styling;
+  size_t which = 0;
+  if (styling.data == VolumeStyling::Data::segmented && styling.segmentIdentifiers &&
+      styling.segmentIdentifiers->voxels) {
+    const VolumeData& ids = *styling.segmentIdentifiers;
+    // The nearest identifier voxel at the same relative position.
+    glm::dvec3 at =
+        glm::round((index + 0.5) * glm::dvec3(ids.dims) / glm::dvec3(v.data->dims) - 0.5);
+    double id = std::round(sampleVolume(ids, at));
+    which = id > 0.0 && id < 1e9 ? static_cast<size_t>(id) : 0;
+  }
+  if (styling.data == VolumeStyling::Data::segmented && which < styling.segmentEnabled.size() &&
+      !styling.segmentEnabled[which])
+    visible = false;
+  return which < styling.styles.size() ? &styling.styles[which] : nullptr;
+}
+
+/// Classified colour (lit where the volume has a Material, styled by its X3D render
+/// styles, fogged) and opacity at a point.
 glm::dvec4 classify(const Frame& frame, const PreparedVolume& v, const glm::dvec3& index,
                     const glm::dvec3& world, const glm::dvec3& toViewer) {
   double value = (sampleVolume(*v.data, index) - v.valueLo) * v.valueScale;
   glm::dvec4 classified(v.instance->transfer.evaluate(static_cast<float>(value)));
+  if (v.styling) {
+    bool visible = true;
+    const VolumeStyle* style = styleFor(v, index, visible);
+    if (!visible) return glm::dvec4(0.0);
+    if (style)
+      classified = applyStyle(*style, styleSample(v, *v.data, v.valueScale, index, world, toViewer),
+                              value, classified);
+    return glm::dvec4(applyFog(frame, glm::dvec3(classified), world), classified.a);
+  }
   glm::dvec3 color = glm::dvec3(classified);
   if (v.instance->material) {
-    glm::dvec3 g(0.0);
-    for (int axis = 0; axis < 3; ++axis) {
-      glm::dvec3 e(0.0);
-      e[axis] = 1.0;
-      g[axis] = 0.5 * (sampleVolume(*v.data, index + e) - sampleVolume(*v.data, index - e));
-    }
-    g = v.gradientToWorld * g;
-    double len = glm::length(g);
+    glm::dvec3 normal = normalOf(v, gradientAt(*v.data, index), toViewer);
     // No gradient, no normal: the sample keeps its classified colour.
-    if (len > 0.0) {
-      glm::dvec3 normal = g / len;
-      if (glm::dot(normal, toViewer) < 0.0) normal = -normal;  // two-sided
+    if (glm::dot(normal, normal) > 0.0)
       color = glm::clamp(
           vrmlLighting(v.lights, *v.instance->material, color, world, normal, toViewer), 0.0, 1.0);
-    }
   }
   return glm::dvec4(applyFog(frame, color, world), classified.a);
 }
@@ -513,6 +707,143 @@ bool collectFragments(const Frame& frame, const Ray& ray, double tNear, double t
   return opaque;
 }
 
+/// Visits the samples of a span in [t0, t1] front to back at the volume's step, those its clip
+/// regions keep, with their normalised value, until `visit` returns false.
+template <class Visit>
+void marchSpan(const Frame& frame, const VolumeSpan& span, double t0, double t1, Visit visit) {
+  const PreparedVolume& v = *span.volume;
+  double h = v.step * frame.stepFactor;
+  double steps = std::min(std::ceil((t1 - t0) / h), kMaxStepsPerInterval);
+  int n = std::max(1, static_cast<int>(steps));
+  h = (t1 - t0) / n;
+  for (int k = 0; k <= n; ++k) {
+    double t = t0 + k * h;
+    glm::dvec3 world = span.worldA + t * span.worldB;
+    if (!keptByClips(frame, v.instance->clipRegions, world)) continue;
+    glm::dvec3 index = span.indexA + t * span.indexB;
+    if (!visit(t, (sampleVolume(*v.data, index) - v.valueLo) * v.valueScale)) return;
+  }
+}
+
+/// ProjectionVolumeStyle: the MAX, MIN or AVERAGE of the samples in front of the first opaque
+/// surface, shown as an opaque grey fragment of that value at the extreme sample's depth (the
+/// span's entry for AVERAGE). With an intensityThreshold, MAX stops at the first local
+/// maximum at or above it and MIN at the first local minimum at or below it.
+void addProjectionFragment(const Frame& frame, const VolumeSpan& span, size_t order,
+                           std::vector<SurfaceFragment>& fragments) {
+  const VolumeStyle& style = span.volume->styling->styles[0];
+  using P = VolumeStyle::Projection;
+  const double threshold = style.intensityThreshold;
+  const double sign = style.type == P::min ? -1.0 : 1.0;
+  double best = -INFINITY, sum = 0.0, tBest = 0.0;
+  size_t count = 0;
+  marchSpan(frame, span, span.t0, span.t1, [&](double t, double value) {
+    if (count++ == 0) tBest = t;
+    if (style.type == P::average) {
+      sum += value;
+      return true;
+    }
+    if (sign * value > best) {
+      best = sign * value;
+      tBest = t;
+    } else if (threshold > 0.0 && sign * value < best && sign * best >= sign * threshold) {
+      return false;  // past the first local extreme beyond the threshold
+    }
+    return true;
+  });
+  if (count == 0) return;
+  double value = std::clamp(
+      style.type == P::average ? sum / static_cast<double>(count) : sign * best, 0.0, 1.0);
+  glm::dvec3 world = span.worldA + tBest * span.worldB;
+  fragments.push_back(
+      {tBest, applyFog(frame, glm::dvec3(value), world), 1.0, (uint64_t{1} << 62) | order});
+}
+
+/// IsoSurfaceVolumeData: a fragment where the samples cross a surface value and the gradient
+/// magnitude reaches surfaceTolerance, coloured by that surface's style from the default
+/// classification of the value made opaque. Ends at the first opaque one.
+void addIsoFragments(const Frame& frame, const VolumeSpan& span, size_t order,
+                     std::vector<SurfaceFragment>& fragments) {
+  const PreparedVolume& v = *span.volume;
+  const VolumeStyling& styling = *v.styling;
+  double tPrev = 0.0, prev = 0.0;
+  bool first = true;
+  marchSpan(frame, span, span.t0, span.t1, [&](double t, double value) {
+    if (first) {
+      first = false;
+      tPrev = t;
+      prev = value;
+      return true;
+    }
+    double tHit = INFINITY;
+    size_t surface = 0;
+    for (size_t i = 0; i < styling.surfaceValues.size(); ++i) {
+      double s = styling.surfaceValues[i];
+      if (!((prev - s) * (value - s) < 0.0 || (value == s && prev != s))) continue;
+      double tc = tPrev + (s - prev) / (value - prev) * (t - tPrev);
+      if (tc < tHit) {
+        tHit = tc;
+        surface = i;
+      }
+    }
+    tPrev = t;
+    prev = value;
+    if (!std::isfinite(tHit)) return true;
+    glm::dvec3 world = span.worldA + tHit * span.worldB;
+    glm::dvec3 index = span.indexA + tHit * span.indexB;
+    glm::dvec3 toViewer = span.parallel ? -frame.forward : glm::normalize(frame.eye - world);
+    StyleSample at = styleSample(v, *v.data, v.valueScale, index, world, toViewer);
+    if (at.gradientMagnitude < styling.surfaceTolerance) return true;
+    double s = styling.surfaceValues[surface];
+    glm::dvec4 c(glm::dvec3(v.instance->transfer.evaluate(static_cast<float>(s))), 1.0);
+    if (!styling.styles.empty())
+      c = applyStyle(styling.styles[std::min(surface, styling.styles.size() - 1)], at, s, c);
+    fragments.push_back({tHit, applyFog(frame, glm::dvec3(c), world), std::clamp(c.a, 0.0, 1.0),
+                         (uint64_t{1} << 62) | order});
+    return fragments.back().alpha < 1.0;
+  });
+}
+
+/// Adds the fragments of the projection and iso-surface volumes in front of tEnd: first the
+/// iso-surfaces, which may end the ray earlier, then the projections of what lies in front.
+bool addVolumeFragments(const Frame& frame, const Ray& ray, double tNear, double& tEnd,
+                        std::vector<SurfaceFragment>& fragments) {
+  if (frame.fragmentVolumes.empty()) return false;
+  bool opaque = false;
+  auto cutAtFirstOpaque = [&]() {
+    std::sort(fragments.begin(), fragments.end(),
+              [](const SurfaceFragment& a, const SurfaceFragment& b) {
+                return a.t != b.t ? a.t < b.t : a.order < b.order;
+              });
+    for (size_t i = 0; i < fragments.size(); ++i)
+      if (fragments[i].alpha >= 1.0) {
+        if (fragments[i].t <= tEnd) {
+          tEnd = fragments[i].t;
+          opaque = true;
+        }
+        fragments.resize(i + 1);
+        break;
+      }
+  };
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t i = 0; i < frame.fragmentVolumes.size(); ++i) {
+      const PreparedVolume& v = frame.fragmentVolumes[i];
+      bool iso = v.styling->data == VolumeStyling::Data::isoSurface;
+      if (iso != (pass == 0)) continue;
+      VolumeSpan span = spanFor(frame, v, ray);
+      span.t0 = std::max(span.t0, tNear);
+      span.t1 = std::min(span.t1, tEnd);
+      if (!(span.t0 < span.t1)) continue;
+      if (iso)
+        addIsoFragments(frame, span, i, fragments);
+      else
+        addProjectionFragment(frame, span, i, fragments);
+    }
+    cutAtFirstOpaque();
+  }
+  return opaque;
+}
+
 glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth) {
   double ndcX = 2.0 * (x + 0.5) / frame.width - 1.0;
   double ndcY = 1.0 - 2.0 * (y + 0.5) / frame.height;
@@ -528,6 +859,7 @@ glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float
   auto& fragments = scratch.fragments;
   double tEnd = tFar;
   bool opaque = collectFragments(frame, ray, tNear, tFar, scratch.hits, fragments, tEnd);
+  opaque = addVolumeFragments(frame, ray, tNear, tEnd, fragments) || opaque;
 
   auto& bounds = scratch.bounds;
   bounds.assign({tNear, tEnd});
