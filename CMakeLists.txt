@@ -100,7 +100,7 @@ if(TARGET volscene_cli)
   # name kind dims
   set(VOLSCENE_WORLD_VOLUMES
       "engine-block engine-block 128" "shepp-logan shepp-logan 128" "blobs blobs 128"
-      "marschner-lobb marschner-lobb 64")
+      "marschner-lobb marschner-lobb 64" "sphere-distance sphere-distance 64")
   set(generated)
   foreach(entry ${VOLSCENE_WORLD_VOLUMES})
     separate_arguments(entry)

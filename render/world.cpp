@@ -112,6 +112,45 @@ RenderList World::renderList(const TraversalOptions& options, int width, int hei
   return list;
 }
 
+namespace {
+
+// The X3D node names behind a volume's styling, nested styles included.
+void styleNames(const std::vector<VolumeStyle>& styles, std::vector<std::string>& names) {
+  static constexpr const char* kNames[] = {
+      "OpacityMapVolumeStyle",      "ProjectionVolumeStyle",
+      "ShadedVolumeStyle",          "BoundaryEnhancementVolumeStyle",
+      "EdgeEnhancementVolumeStyle", "SilhouetteEnhancementVolumeStyle",
+      "ToneMappedVolumeStyle",      "CartoonVolumeStyle",
+      "ComposedVolumeStyle",        "BlendedVolumeStyle",
+  };
+  for (const VolumeStyle& style : styles) {
+    names.emplace_back(kNames[static_cast<size_t>(style.kind)]);
+    styleNames(style.styles, names);
+  }
+}
+
+// The methods other than `reference` classify a volume by its transfer function (and
+// Material) alone; they say so once per style they leave out.
+void warnUnstyled(const RenderList& list, RenderMethod method, Diagnostics& diagnostics) {
+  for (const VolumeInstance& volume : list.volumes) {
+    if (!volume.styling) continue;
+    std::vector<std::string> names;
+    if (volume.styling->data == VolumeStyling::Data::segmented)
+      names.emplace_back("SegmentedVolumeData");
+    if (volume.styling->data == VolumeStyling::Data::isoSurface)
+      names.emplace_back("IsoSurfaceVolumeData");
+    styleNames(volume.styling->styles, names);
+    std::string methodName(renderMethodName(method));
+    for (const std::string& name : names)
+      diagnostics.warnOnce(methodName + "-" + name, {},
+                           methodName + ": " + name +
+                               " is drawn by the reference method only; here the volume is "
+                               "classified by its transfer function");
+  }
+}
+
+}  // namespace
+
 RenderResult World::render(const RenderSettings& settings) {
   RenderResult result;
   if (settings.width <= 0 || settings.height <= 0) {
@@ -126,6 +165,7 @@ RenderResult World::render(const RenderSettings& settings) {
     for (Light& light : list.lights)
       if (light.headlight) light.direction = list.camera.orientation * glm::vec3(0, 0, -1);
   }
+  if (settings.method != RenderMethod::reference) warnUnstyled(list, settings.method, diagnostics_);
   switch (settings.method) {
     case RenderMethod::reference: {
       ReferenceOptions options;

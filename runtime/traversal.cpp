@@ -836,6 +836,13 @@ class Traverser {
       volume.material = made.material;
       return;
     }
+    // Methods that draw no styles still classify by the first opacity map of a sequence.
+    if (made.kind == VolumeStyle::Kind::composed)
+      for (const VolumeStyle& inner : made.styles)
+        if (inner.enabled && inner.kind == VolumeStyle::Kind::opacityMap) {
+          volume.transfer = inner.transfer;
+          break;
+        }
     volume.styling = VolumeStyling{};
     volume.styling->styles.push_back(std::move(made));
   }

@@ -238,6 +238,24 @@ TEST(VolumeStyles, CartoonBandsAndToneMappingFollowTheNormal) {
   expectColor(centre(list), slab({0.5, 0.5, 0.5}, 0.3));
 }
 
+TEST(VolumeStyles, ShadedLightsWithItsMaterialAndThinsByItsTransparency) {
+  VolumeStyle shaded = styleOf(VolumeStyle::Kind::shaded);
+  SurfaceMaterial material;
+  material.specularColor = glm::vec3(0.3f);
+  material.shininess = 0.5f;
+  material.ambientIntensity = 0.2f;
+  material.transparency = 0.25f;
+  shaded.material = material;
+  RenderList list = scene(styled(box(Ramp::z, {0.5f, 0.3f, 0.1f}), shaded));
+  Light light;  // straight down the view axis: N.L = N.H = 1
+  light.intensity = 0.8f;
+  light.ambientIntensity = 0.5f;
+  list.lights.push_back(light);
+  glm::dvec3 c(0.5, 0.3, 0.1);
+  glm::dvec3 lit = 0.5 * c * 0.2 + 0.8 * c + 0.8 * glm::dvec3(0.3);
+  expectColor(centre(list), slab(lit, 1.0 - std::pow(0.7, 0.75)));
+}
+
 TEST(VolumeStyles, ComposedAppliesItsStylesInOrder) {
   VolumeStyle map = styleOf(VolumeStyle::Kind::opacityMap);
   map.transfer.color = {glm::vec3(kBlue), glm::vec3(kBlue)};
@@ -295,6 +313,64 @@ Transform { translation 0 0 0.25 children [
   };
   // The Transform moves the volume (z -0.75 .. 1.25) and the plane (z = 0.25) alike.
   expectColor(centre(list), kept(1.0));
+}
+
+TEST(VolumeStyles, TraversalFillsSegmentsSurfacesAndNestedStyles) {
+  const std::string world = R"(#X3D V3.3 utf8
+PROFILE Full
+SegmentedVolumeData {
+  voxels PixelTexture3D { image [ 1 2 1 1 10 20 ] }
+  segmentIdentifiers PixelTexture3D { image [ 1 2 1 1 0 1 ] }
+  segmentEnabled [ TRUE FALSE ]
+  renderStyle [ CartoonVolumeStyle { colorSteps 99 } EdgeEnhancementVolumeStyle { gradientThreshold 0.2 } ]
+}
+IsoSurfaceVolumeData {
+  voxels PixelTexture3D { image [ 1 1 1 1 10 ] }
+  surfaceValues 0.5 contourStepSize 0.2 surfaceTolerance 0.1
+}
+VolumeData {
+  voxels PixelTexture3D { image [ 1 1 1 1 10 ] }
+  renderStyle BlendedVolumeStyle {
+    voxels PixelTexture3D { image [ 1 1 1 1 30 ] }
+    weightFunction1 "ONE_MINUS_ALPHA2" weightConstant2 0.25
+    renderStyle ComposedVolumeStyle { renderStyle [ ProjectionVolumeStyle { } ToneMappedVolumeStyle { } ] }
+  }
+}
+)";
+  auto loaded = World::parse(world, "styles.x3dv");
+  ASSERT_TRUE(loaded && loaded->ok()) << (loaded ? loaded->diagnostics().str() : "");
+  RenderList list = loaded->renderList({});
+  ASSERT_EQ(list.volumes.size(), 3u);
+  const VolumeStyling& segmented = *list.volumes[0].styling;
+  EXPECT_EQ(segmented.data, VolumeStyling::Data::segmented);
+  ASSERT_NE(segmented.segmentIdentifiers, nullptr);
+  EXPECT_EQ(segmented.segmentIdentifiers->dims, glm::ivec3(2, 1, 1));
+  EXPECT_EQ(segmented.segmentEnabled, (std::vector<bool>{true, false}));
+  ASSERT_EQ(segmented.styles.size(), 2u);
+  EXPECT_EQ(segmented.styles[0].kind, VolumeStyle::Kind::cartoon);
+  EXPECT_EQ(segmented.styles[0].colorSteps, 64);  // clamped to [1, 64]
+  EXPECT_FLOAT_EQ(segmented.styles[1].gradientThreshold, 0.2f);
+
+  const VolumeStyling& iso = *list.volumes[1].styling;
+  EXPECT_EQ(iso.data, VolumeStyling::Data::isoSurface);
+  ASSERT_EQ(iso.surfaceValues.size(), 5u);  // 0.5 and its contours 0.1, 0.3, 0.7, 0.9
+  for (size_t i = 0; i < 5; ++i)
+    EXPECT_NEAR(iso.surfaceValues[i], 0.1 + 0.2 * static_cast<double>(i), 1e-5);
+  EXPECT_FLOAT_EQ(iso.surfaceTolerance, 0.1f);
+
+  const VolumeStyle& blended = list.volumes[2].styling->styles.at(0);
+  EXPECT_EQ(blended.kind, VolumeStyle::Kind::blended);
+  EXPECT_EQ(blended.weightFunction1, VolumeStyle::Weight::oneMinusAlpha2);
+  EXPECT_EQ(blended.weightFunction2, VolumeStyle::Weight::constant);
+  EXPECT_FLOAT_EQ(blended.weightConstant2, 0.25f);
+  ASSERT_NE(blended.voxels, nullptr);
+  ASSERT_EQ(blended.styles.size(), 1u);
+  // A projection is not composable: inside the sequence it is the default classification.
+  ASSERT_EQ(blended.styles[0].styles.size(), 2u);
+  EXPECT_EQ(blended.styles[0].styles[0].kind, VolumeStyle::Kind::opacityMap);
+  EXPECT_EQ(blended.styles[0].styles[1].kind, VolumeStyle::Kind::toneMapped);
+  EXPECT_NE(loaded->diagnostics().str().find("ProjectionVolumeStyle is drawn only as"),
+            std::string::npos);
 }
 
 }  // namespace

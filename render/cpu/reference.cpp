@@ -311,13 +311,14 @@ struct StyleSample {
   glm::ivec3 dims{1};
   glm::dvec3 normal{0.0};          ///< unit, toward the viewer; zero where the gradient is zero
   double gradientMagnitude = 0.0;  ///< normalised value per voxel
+  bool surface = false;            ///< an iso-surface crossing, not a sample of extinction
 };
 
 StyleSample styleSample(const PreparedVolume& v, const VolumeData& data, double valueScale,
                         const glm::dvec3& index, const glm::dvec3& world,
                         const glm::dvec3& toViewer) {
   glm::dvec3 g = gradientAt(data, index) * valueScale;
-  return {&v, index, world, toViewer, data.dims, normalOf(v, g, toViewer), glm::length(g)};
+  return {&v, index, world, toViewer, data.dims, normalOf(v, g, toViewer), glm::length(g), false};
 }
 
 /// The direction toward a light from a point.
@@ -362,6 +363,12 @@ glm::dvec4 applyStyle(const VolumeStyle& style, const StyleSample& at, double va
     case K::projection:
       return c;
     case K::shaded:
+      // Material.transparency t scales a sample's extinction by (1 − t), as for a Volume,
+      // and an iso-surface's opacity by (1 − t), as for a surface (SPEC §2).
+      if (style.material) {
+        double keep = std::clamp(1.0 - double(style.material->transparency), 0.0, 1.0);
+        c.a = at.surface ? c.a * keep : 1.0 - std::pow(1.0 - std::min(c.a, kMaxOpacity), keep);
+      }
       if (style.material && hasNormal)
         c = glm::dvec4(glm::clamp(vrmlLighting(at.volume->lights, *style.material, glm::dvec3(c),
                                                at.world, n, at.toViewer),
@@ -794,6 +801,7 @@ void addIsoFragments(const Frame& frame, const VolumeSpan& span, size_t order,
     glm::dvec3 toViewer = span.parallel ? -frame.forward : glm::normalize(frame.eye - world);
     StyleSample at = styleSample(v, *v.data, v.valueScale, index, world, toViewer);
     if (at.gradientMagnitude < styling.surfaceTolerance) return true;
+    at.surface = true;
     double s = styling.surfaceValues[surface];
     glm::dvec4 c(glm::dvec3(v.instance->transfer.evaluate(static_cast<float>(s))), 1.0);
     if (!styling.styles.empty())
