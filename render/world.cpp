@@ -4,6 +4,7 @@
 
 #include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
+#include "render/gl/gl_styles.h"
 
 namespace volscene {
 namespace {
@@ -134,6 +135,7 @@ void styleNames(const std::vector<VolumeStyle>& styles, std::vector<std::string>
 void warnUnstyled(const RenderList& list, RenderMethod method, Diagnostics& diagnostics) {
   for (const VolumeInstance& volume : list.volumes) {
     if (!volume.styling) continue;
+    if (method == RenderMethod::raycast && gl::raycastStyleOps(*volume.styling)) continue;
     std::vector<std::string> names;
     if (volume.styling->data == VolumeStyling::Data::segmented)
       names.emplace_back("SegmentedVolumeData");

@@ -263,5 +263,49 @@ Viewpoint { position 0 0 1.6 fieldOfView 1.0 })",
   fs::remove_all(dir);
 }
 
+// X3D render styles the ray caster evaluates (render/gl/gl_styles.h) on the head phantom,
+// lit by a light from the side so that every style's normal term varies across the image.
+std::string styledHead(const std::string& styles) {
+  return R"(#X3D V3.3 utf8
+PROFILE Full
+NavigationInfo { headlight FALSE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0.3 0.4 3.4 orientation -0.6 1 0 0.15 }
+DirectionalLight { direction -0.6 -0.3 -0.7 }
+VolumeData {
+  dimensions 2 2 2
+  voxels ImageTexture3D { url "head.nrrd" }
+  renderStyle ComposedVolumeStyle { renderStyle [
+    OpacityMapVolumeStyle { transferFunction TransferFunction {
+      key [0 0.1 0.3 1] color [0 0 0, 0.5 0.3 0.2, 0.9 0.7 0.5, 1 1 1] opacity [0 0.05 0.2 0.6]
+    } }
+)" + styles +
+         R"(
+  ] }
+}
+)";
+}
+
+TEST_F(GlVsReference, EnhancementStyles) {
+  expectAgreement(styledHead(R"(
+    BoundaryEnhancementVolumeStyle { retainedOpacity 0.4 boundaryOpacity 3 opacityFactor 1 }
+    SilhouetteEnhancementVolumeStyle { silhouetteRetainedOpacity 0.3 silhouetteBoundaryOpacity 0.9 silhouetteSharpness 1 }
+    EdgeEnhancementVolumeStyle { edgeColor 0.1 0.3 0.9 1 gradientThreshold 0.5 })"),
+                  37.0);
+}
+
+TEST_F(GlVsReference, ToneMappedAndShadedStyles) {
+  expectAgreement(styledHead(R"(
+    ToneMappedVolumeStyle { coolColor 0.1 0.2 0.8 0 warmColor 0.9 0.7 0.2 0 }
+    ShadedVolumeStyle { lighting TRUE material Material { specularColor 0.3 0.3 0.3 shininess 0.4 transparency 0.3 } })"),
+                  37.0);
+}
+
+TEST_F(GlVsReference, CartoonStyle) {
+  expectAgreement(styledHead(R"(
+    CartoonVolumeStyle { colorSteps 3 parallelColor 0.9 0.6 0.3 1 orthogonalColor 0.2 0.1 0.05 1 })"),
+                  36.0);
+}
+
 }  // namespace
 }  // namespace volscene

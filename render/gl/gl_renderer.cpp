@@ -13,6 +13,7 @@
 #include "render/gl/gl_functions.h"
 #include "render/gl/gl_shaders.h"
 #include "render/gl/gl_slices.h"
+#include "render/gl/gl_styles.h"
 
 namespace volscene {
 namespace {
@@ -120,6 +121,8 @@ struct GlRenderer::Impl {
   uint64_t nodeCapacity = 0;
   GLuint lightBuffer = 0, clipShapeBuffer = 0, clipRegionBuffer = 0, indexBuffer = 0,
          volumeBuffer = 0;
+  /// X3D render styles: per volume (first op, op count), and the ops (gl_styles.h).
+  GLuint styleRangeBuffer = 0, styleOpBuffer = 0;
   GLint max3dTexture = 0;
   GLint64 maxStorageBlock = 0;
 
@@ -144,6 +147,8 @@ struct GlRenderer::Impl {
     GLuint buffers[] = {nodeBuffer,       counterBuffer, lightBuffer, clipShapeBuffer,
                         clipRegionBuffer, indexBuffer,   volumeBuffer};
     gl.DeleteBuffers(7, buffers);
+    GLuint styleBuffers[] = {styleRangeBuffer, styleOpBuffer};
+    gl.DeleteBuffers(2, styleBuffers);
   }
 
   void releaseMesh(MeshEntry& e) {
@@ -232,6 +237,10 @@ struct GlRenderer::Impl {
     clipRegionBuffer = buffers[4];
     indexBuffer = buffers[5];
     volumeBuffer = buffers[6];
+    GLuint styleBuffers[2];
+    gl.CreateBuffers(2, styleBuffers);
+    styleRangeBuffer = styleBuffers[0];
+    styleOpBuffer = styleBuffers[1];
     gl.NamedBufferData(counterBuffer, sizeof(GLuint), nullptr, GL_DYNAMIC_DRAW);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -811,6 +820,17 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     variant.clipped = variant.clipped || g.lists.w > 0;
     variant.lit = variant.lit || g.classify.w > 0.0f;
   }
+  std::vector<glm::ivec4> styleRanges(volumeInstances.size(), glm::ivec4(0));
+  std::vector<glm::vec4> styleOps;
+  for (size_t i = 0; i < volumeInstances.size() && volumeCount > 0; ++i) {
+    const auto& styling = volumeInstances[i]->styling;
+    auto ops = styling ? gl::raycastStyleOps(*styling) : std::nullopt;
+    if (!ops || ops->empty()) continue;
+    styleRanges[i] =
+        glm::ivec4(static_cast<int>(styleOps.size() / 3), static_cast<int>(ops->size() / 3), 0, 0);
+    styleOps.insert(styleOps.end(), ops->begin(), ops->end());
+    variant.styled = true;
+  }
   GLuint raycast = raycastProgram(variant, diagnostics);
   if (raycast == 0) return;
 
@@ -822,6 +842,12 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   GLuint storage[] = {lightBuffer, clipShapeBuffer, clipRegionBuffer,
                       indexBuffer, nodeBuffer,      volumeBuffer};
   for (GLuint i = 0; i < 6; ++i) gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, i, storage[i]);
+  if (variant.styled) {
+    upload(styleRangeBuffer, styleRanges);
+    upload(styleOpBuffer, styleOps);
+    gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, styleRangeBuffer);
+    gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, styleOpBuffer);
+  }
   gl.BindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, counterBuffer);
   gl.Viewport(0, 0, size.x, size.y);
 

@@ -213,6 +213,64 @@ struct VolumeData {
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
 )glsl";
 
+// X3D render styles (ISO/IEC 19775-1 §41.4) for the ray caster, as render/cpu/reference.cpp
+// evaluates them: operations from render/gl/gl_styles.cpp, three vec4 each.
+constexpr const char* volumeStyleSource = R"glsl(
+#if STYLED
+layout(std430, binding = 8) readonly buffer StyleRangeBuffer { ivec4 styleRanges[]; };  // first op, count
+layout(std430, binding = 9) readonly buffer StyleOpBuffer { vec4 styleOps[]; };
+
+vec3 towardLight(LightData light, vec3 p) {
+  if (int(light.position.w) == 0) return -light.direction.xyz;
+  vec3 d = light.position.xyz - p;
+  return dot(d, d) > 0.0 ? normalize(d) : -light.direction.xyz;
+}
+
+// pow with 0^0 = 1, as C++ has it.
+float powOf(float x, float e) { return x > 0.0 ? pow(x, e) : (e == 0.0 ? 1.0 : 0.0); }
+
+// Colour and opacity c (opacity reached over unitDistance) of a sample of volume v, with the
+// gradient in normalised value per voxel; styles needing a normal leave a flat sample alone.
+vec4 applyVolumeStyles(int v, vec4 c, vec3 gradient, vec3 world, vec3 toViewer) {
+  vec3 gw = mat3(volumes[v].gradientToWorld) * gradient;
+  bool hasNormal = dot(gw, gw) > 0.0;
+  vec3 n = hasNormal ? normalize(gw) : vec3(0.0);
+  if (dot(n, toViewer) < 0.0) n = -n;
+  float nv = hasNormal ? min(1.0, abs(dot(n, toViewer))) : 1.0;
+  ivec4 range = styleRanges[v];
+  for (int i = 0; i < range.y; ++i) {
+    int at = 3 * (range.x + i);
+    vec4 p = styleOps[at], a = styleOps[at + 1], b = styleOps[at + 2];
+    int kind = int(p.x);
+    if (kind == 1) {  // boundary: Og = Ov (kgc + kgs |grad f|^kge)
+      c.a = clamp(c.a * (p.y + p.z * powOf(length(gradient), p.w)), 0.0, 1.0);
+    } else if (kind == 2 && hasNormal) {  // silhouette: Os = Ov (ksc + kss (1 - |n.V|)^kse)
+      c.a = clamp(c.a * (p.y + p.z * powOf(1.0 - nv, p.w)), 0.0, 1.0);
+    } else if (kind == 3 && hasNormal && nv < p.y) {  // edge
+      c.rgb = c.rgb * nv + a.rgb * (1.0 - nv);
+    } else if (kind == 4 && hasNormal) {  // tone mapped (Gooch), over the volume's lights
+      vec3 tone = vec3(0.0);
+      for (int l = 0; l < volumes[v].lists.y; ++l) {
+        float f = 0.5 * (1.0 + dot(towardLight(lights[indexLists[volumes[v].lists.x + l]], world), n));
+        tone += f * b.rgb + (1.0 - f) * a.rgb;
+      }
+      c.rgb = clamp(tone, 0.0, 1.0);
+    } else if (kind == 5 && hasNormal) {  // cartoon: colorSteps bands from parallel to orthogonal
+      int steps = max(int(p.y), 1);
+      int band = min(steps - 1, int(acos(nv) / 1.57079633 * float(steps)));
+      c.rgb = mix(b.rgb, a.rgb, steps > 1 ? float(band) / float(steps - 1) : 0.0);
+    } else if (kind == 6) {  // shaded: transparency thins extinction; lit with its material
+      c.a = 1.0 - pow(max(1.0 - c.a, 1.0 / 1048576.0), clamp(p.w, 0.0, 1.0));
+      if (hasNormal)
+        c.rgb = vrmlLighting(world, n, toViewer, c.rgb, a.rgb, p.z, p.y, b.rgb,
+                             volumes[v].lists.x, volumes[v].lists.y);
+    }
+  }
+  return c;
+}
+#endif
+)glsl";
+
 constexpr const char* raycastSource = R"glsl(
 #define MAX_FRAGMENTS 32
 #define MAX_LIST_LENGTH 1024
@@ -352,6 +410,14 @@ float emptyDistance(float t) {
 
 float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
 
+// Central differences of the texel values one voxel either side, per axis (not halved).
+vec3 texelDifferences(int v, vec3 coord) {
+  vec3 h = 1.0 / volumes[v].dims.xyz;
+  return vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
+              texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
+              texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
+}
+
 // Emission-absorption over (a, b): equal steps no longer than stepLength, one sample at
 // each step's centre, whole empty bricks jumped.
 void integrate(float a, float b, vec3 dir) {
@@ -384,11 +450,7 @@ void integrate(float a, float b, vec3 dir) {
       vec3 color = c.rgb;
 #if LIT
       if (cls.w > 0.0 && s > 0.0) {
-        vec3 h = 1.0 / volumes[v].dims.xyz;
-        vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
-                      texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
-                      texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
-        vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
+        vec3 gw = mat3(volumes[v].gradientToWorld) * (texelDifferences(v, coord) * cls.x);
         if (dot(gw, gw) > 1e-12) {
           vec3 nrm = normalize(gw);
           if (dot(nrm, -dir) < 0.0) nrm = -nrm;
@@ -398,6 +460,16 @@ void integrate(float a, float b, vec3 dir) {
                                volumes[v].material.x, volumes[v].material.yzw,
                                volumes[v].lists.x, volumes[v].lists.y);
         }
+      }
+#endif
+#if STYLED
+      if (styleRanges[v].y > 0 && s > 0.0) {
+        vec3 world = cameraPosition + t * dir;
+        vec4 styled = applyVolumeStyles(v, vec4(color, 1.0 - exp(-c.a)),
+                                        0.5 * cls.x * texelDifferences(v, coord), world,
+                                        normalize(cameraPosition - world));
+        color = styled.rgb;
+        s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * cls.z;
       }
 #endif
       sigma += s;
@@ -505,10 +577,11 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
     return std::string("#define ") + name + " " + std::to_string(value) + "\n";
   };
   // The variant's switches go right after the #version line the prelude starts with.
-  std::string source = volumeShaderPrelude(variant.volumeCount) + raycastSource;
+  std::string source = volumeShaderPrelude(variant.volumeCount) + volumeStyleSource + raycastSource;
   source.insert(std::strlen(header), define("FRAGMENTS", variant.fragments ? 1 : 0) +
                                          define("CLIPPED", variant.clipped ? 1 : 0) +
-                                         define("LIT", variant.lit ? 1 : 0));
+                                         define("LIT", variant.lit ? 1 : 0) +
+                                         define("STYLED", variant.styled ? 1 : 0));
   return source;
 }
 

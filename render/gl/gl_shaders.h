@@ -28,10 +28,13 @@ struct RaycastVariant {
   bool fragments = false;
   bool clipped = false;
   bool lit = false;
+  /// Some volume has X3D render styles (gl_styles.h).
+  bool styled = false;
 
   /// A key that tells variants apart.
   int key() const {
-    return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0);
+    return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
+           (styled ? 2048 : 0);
   }
 };
 
