@@ -135,7 +135,7 @@ void styleNames(const std::vector<VolumeStyle>& styles, std::vector<std::string>
 void warnUnstyled(const RenderList& list, RenderMethod method, Diagnostics& diagnostics) {
   for (const VolumeInstance& volume : list.volumes) {
     if (!volume.styling) continue;
-    if (method == RenderMethod::raycast && gl::raycastStyleOps(*volume.styling)) continue;
+    if (method == RenderMethod::raycast && gl::raycastStyle(*volume.styling)) continue;
     std::vector<std::string> names;
     if (volume.styling->data == VolumeStyling::Data::segmented)
       names.emplace_back("SegmentedVolumeData");

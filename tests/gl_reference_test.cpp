@@ -307,5 +307,28 @@ TEST_F(GlVsReference, CartoonStyle) {
                   36.0);
 }
 
+TEST_F(GlVsReference, ProjectionStylesBehindATranslucentSphere) {
+  for (const char* type : {"MAX", "AVERAGE"}) {
+    SCOPED_TRACE(type);
+    expectAgreement(std::string(R"(#X3D V3.3 utf8
+PROFILE Full
+NavigationInfo { headlight FALSE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0.3 0.4 3.4 orientation -0.6 1 0 0.15 }
+DirectionalLight { direction -0.3 -0.5 -1 }
+VolumeData {
+  dimensions 2 2 2
+  voxels ImageTexture3D { url "blobs.nrrd" }
+  renderStyle ProjectionVolumeStyle { type ")") +
+                        type + R"(" }
+}
+Transform { translation 0.3 0.1 1.2 children Shape {
+  appearance Appearance { material Material { diffuseColor 0.2 0.8 0.3 transparency 0.5 } }
+  geometry Sphere { radius 0.3 } } }
+)",
+                    51.0);
+  }
+}
+
 }  // namespace
 }  // namespace volscene

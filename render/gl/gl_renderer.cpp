@@ -824,12 +824,14 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   std::vector<glm::vec4> styleOps;
   for (size_t i = 0; i < volumeInstances.size() && volumeCount > 0; ++i) {
     const auto& styling = volumeInstances[i]->styling;
-    auto ops = styling ? gl::raycastStyleOps(*styling) : std::nullopt;
-    if (!ops || ops->empty()) continue;
+    auto style = styling ? gl::raycastStyle(*styling) : std::nullopt;
+    if (!style || (style->ops.empty() && style->projection == 0)) continue;
     styleRanges[i] =
-        glm::ivec4(static_cast<int>(styleOps.size() / 3), static_cast<int>(ops->size() / 3), 0, 0);
-    styleOps.insert(styleOps.end(), ops->begin(), ops->end());
+        glm::ivec4(static_cast<int>(styleOps.size() / 3), static_cast<int>(style->ops.size() / 3),
+                   style->projection, glm::floatBitsToInt(style->intensityThreshold));
+    styleOps.insert(styleOps.end(), style->ops.begin(), style->ops.end());
     variant.styled = true;
+    variant.projected = variant.projected || style->projection > 0;
   }
   GLuint raycast = raycastProgram(variant, diagnostics);
   if (raycast == 0) return;

@@ -217,7 +217,9 @@ layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[];
 // evaluates them: operations from render/gl/gl_styles.cpp, three vec4 each.
 constexpr const char* volumeStyleSource = R"glsl(
 #if STYLED
-layout(std430, binding = 8) readonly buffer StyleRangeBuffer { ivec4 styleRanges[]; };  // first op, count
+// Per volume: first op, op count, projection (0 none, 1 MAX, 2 MIN, 3 AVERAGE), its
+// intensityThreshold's float bits.
+layout(std430, binding = 8) readonly buffer StyleRangeBuffer { ivec4 styleRanges[]; };
 layout(std430, binding = 9) readonly buffer StyleOpBuffer { vec4 styleOps[]; };
 
 vec3 towardLight(LightData light, vec3 p) {
@@ -410,6 +412,53 @@ float emptyDistance(float t) {
 
 float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
 
+#if PROJECTED
+// ProjectionVolumeStyle, as the reference: the MAX, MIN or AVERAGE of a volume's samples in
+// front of the opaque surface is an opaque grey fragment at the extreme sample (the entry
+// for AVERAGE); the nearest such fragment ends the ray. Projected volumes are not integrated.
+bool projectVolumes(vec3 dir, inout float tEnd, out vec3 color) {
+  bool found = false;
+  float nearest = tEnd;
+  color = vec3(0.0);
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    int type = styleRanges[v].z;
+    if (type == 0) continue;
+    float a = volumeEnter[v], b = volumeExit[v];
+    volumeEnter[v] = 1e30;
+    volumeExit[v] = -1e30;
+    if (!(b > a)) continue;
+    float threshold = intBitsToFloat(styleRanges[v].w);
+    int n = max(int(ceil((b - a) / stepLength - 1e-4)), 1);
+    float h = (b - a) / float(n);
+    float sign = type == 2 ? -1.0 : 1.0;
+    float best = -1e30, sum = 0.0, tBest = a;
+    int count = 0;
+    for (int k = 0; k <= n; ++k) {
+      float t = a + float(k) * h;
+#if CLIPPED
+      if (!clipKeeps(cameraPosition + t * dir, volumes[v].lists.z, volumes[v].lists.w)) continue;
+#endif
+      float value = texelValue(v, coordOrigin[v] + t * coordStep[v]) * classify[v].x + classify[v].y;
+      if (count++ == 0) tBest = t;
+      if (type == 3) {
+        sum += value;
+      } else if (sign * value > best) {
+        best = sign * value;
+        tBest = t;
+      } else if (threshold > 0.0 && sign * value < best && sign * best >= sign * threshold) {
+        break;  // past the first local extreme beyond the threshold
+      }
+    }
+    if (count == 0 || (found && tBest >= nearest)) continue;
+    nearest = tBest;
+    color = vec3(clamp(type == 3 ? sum / float(count) : sign * best, 0.0, 1.0));
+    found = true;
+  }
+  tEnd = nearest;
+  return found;
+}
+#endif
+
 // Central differences of the texel values one voxel either side, per axis (not halved).
 vec3 texelDifferences(int v, vec3 coord) {
   vec3 h = 1.0 / volumes[v].dims.xyz;
@@ -499,6 +548,12 @@ void main() {
   bool hit = surface >= 0.0;
   float tEnd = hit ? surface : farDistance / cosine;
   setupVolumes(dir, tNear, tEnd);
+#if PROJECTED
+  vec3 projectedColor;
+  bool projected = projectVolumes(dir, tEnd, projectedColor);
+  for (int v = 0; v < VOLUME_COUNT; ++v) volumeExit[v] = min(volumeExit[v], tEnd);
+  raysExit = min(raysExit, tEnd);
+#endif
 
 #if FRAGMENTS
   // Gather this pixel's fragments, keeping the nearest MAX_FRAGMENTS in order.
@@ -524,6 +579,9 @@ void main() {
     }
   }
 
+#if PROJECTED
+  while (count > 0 && fragT[count - 1] >= tEnd) --count;
+#endif
   // The segments between consecutive fragments, the last one ending at tEnd.
   float from = tNear;
   for (int i = 0; i <= count && transmittance >= EARLY_TERMINATION; ++i) {
@@ -539,6 +597,12 @@ void main() {
   integrate(tNear, tEnd, dir);
 #endif
   vec3 behind = hit ? texelFetch(opaqueColor, pixel, 0).rgb : background(dir);
+#if PROJECTED
+  if (projected) {
+    behind = projectedColor;
+    hit = true;
+  }
+#endif
   fragColor = vec4(radiance + transmittance * behind, hit ? 1.0 : 1.0 - transmittance);
 }
 )glsl";
@@ -581,7 +645,8 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
   source.insert(std::strlen(header), define("FRAGMENTS", variant.fragments ? 1 : 0) +
                                          define("CLIPPED", variant.clipped ? 1 : 0) +
                                          define("LIT", variant.lit ? 1 : 0) +
-                                         define("STYLED", variant.styled ? 1 : 0));
+                                         define("STYLED", variant.styled ? 1 : 0) +
+                                         define("PROJECTED", variant.projected ? 1 : 0));
   return source;
 }
 

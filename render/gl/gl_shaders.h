@@ -28,13 +28,14 @@ struct RaycastVariant {
   bool fragments = false;
   bool clipped = false;
   bool lit = false;
-  /// Some volume has X3D render styles (gl_styles.h).
+  /// Some volume has X3D render styles (gl_styles.h); `projected`: a ProjectionVolumeStyle.
   bool styled = false;
+  bool projected = false;
 
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
-           (styled ? 2048 : 0);
+           (styled ? 2048 : 0) | (projected ? 4096 : 0);
   }
 };
 

@@ -32,7 +32,7 @@ bool flatten(const VolumeStyle& style, int depth, bool& mapped, std::vector<glm:
       if (mapped || depth != 1 || !ops.empty()) return false;
       mapped = true;
       return true;
-    case K::projection:
+    case K::projection:  // only a VolumeData's own style, handled by raycastStyle
     case K::blended:
       return false;
     case K::boundaryEnhancement:
@@ -70,13 +70,19 @@ bool flatten(const VolumeStyle& style, int depth, bool& mapped, std::vector<glm:
 
 }  // namespace
 
-std::optional<std::vector<glm::vec4>> raycastStyleOps(const VolumeStyling& styling) {
+std::optional<RaycastStyle> raycastStyle(const VolumeStyling& styling) {
   if (styling.data != VolumeStyling::Data::volume) return std::nullopt;
-  std::vector<glm::vec4> ops;
+  RaycastStyle out;
+  if (styling.styles.size() == 1 && styling.styles[0].enabled &&
+      styling.styles[0].kind == VolumeStyle::Kind::projection) {
+    out.projection = 1 + static_cast<int>(styling.styles[0].type);
+    out.intensityThreshold = styling.styles[0].intensityThreshold;
+    return out;
+  }
   bool mapped = false;
   for (const VolumeStyle& style : styling.styles)
-    if (!flatten(style, 0, mapped, ops)) return std::nullopt;
-  return ops;
+    if (!flatten(style, 0, mapped, out.ops)) return std::nullopt;
+  return out;
 }
 
 }  // namespace volscene::gl
