@@ -1,5 +1,5 @@
-// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N]`: speed against
-// accuracy for every method, as tables and charts.
+// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N] [--sweeps]`: speed
+// against accuracy for every method, as tables and charts, and the stability sweeps.
 #include "render/bench.h"
 
 #include <charconv>
@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "render/sweep.h"
 #include "tools/commands.h"
 
 namespace volscene {
@@ -14,10 +15,13 @@ namespace volscene {
 int runBenchCommand(int argc, char** argv) {
   BenchOptions options;
   std::string out;
+  bool sweeps = false;
   for (int i = 0; i < argc; ++i) {
     std::string_view arg = argv[i];
     if (arg == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (arg == "--sweeps") {
+      sweeps = true;
     } else if (arg == "--quick") {
       // About a minute: one size down, three steps, two timed frames.
       options.width = options.height = 128;
@@ -48,20 +52,34 @@ int runBenchCommand(int argc, char** argv) {
       options.worlds.emplace_back(arg);
     }
   }
-  if (out.empty() || options.worlds.empty()) {
+  if (out.empty() || (options.worlds.empty() && !sweeps)) {
     std::fprintf(stderr,
-                 "usage: volscene bench WORLD... --out DIR [--quick] [--size WxH] [--frames N]\n");
+                 "usage: volscene bench [WORLD...] --out DIR [--quick] [--size WxH] [--frames N] "
+                 "[--sweeps]\n");
     return 2;
   }
-  auto rows = runBench(
-      options, [](const std::string& line) { std::fprintf(stderr, "bench: %s\n", line.c_str()); });
-  std::string error = writeBenchResults(rows, out);
-  if (!error.empty()) {
-    std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
-    return 1;
+  auto progress = [](const std::string& line) {
+    std::fprintf(stderr, "bench: %s\n", line.c_str());
+  };
+  if (!options.worlds.empty()) {
+    std::string error = writeBenchResults(runBench(options, progress), out);
+    if (!error.empty()) {
+      std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("wrote %s/results.csv, %s/results.md and one chart per world\n", out.c_str(),
+                out.c_str());
   }
-  std::printf("wrote %s/results.csv, %s/results.md and one chart per world\n", out.c_str(),
-              out.c_str());
+  if (sweeps) {
+    SweepOptions sweepOptions;
+    sweepOptions.threads = options.threads;
+    std::string error = writeSweepResults(runSweeps(sweepOptions, progress), out);
+    if (!error.empty()) {
+      std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("wrote %s/sweep-*.csv and one chart per sweep\n", out.c_str());
+  }
   return 0;
 }
 
