@@ -1,5 +1,6 @@
 #include "render/world.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include "render/cpu/reference.h"
@@ -29,6 +30,27 @@ std::shared_ptr<const TextureImage> loadTexture(const std::string& path, Diagnos
   for (int y = read.image.height - 1; y >= 0; --y)
     for (int x = 0; x < read.image.width; ++x) texture->texels.push_back(read.image.at(x, y));
   return texture;
+}
+
+// The GL methods work in float: far from the world's origin, world positions near the
+// camera keep few fraction bits (at 1e5, 1/128 unit) and the rays jitter. They get the frame
+// moved so that the camera is at the origin, computed in double; the image is the same.
+RenderList eyeCentred(RenderList list) {
+  glm::dvec3 eye(list.camera.position);
+  auto shift = [&](glm::mat4& affine) {
+    glm::dmat4 m(affine);
+    m[3] -= glm::dvec4(eye, 0.0);
+    affine = glm::mat4(m);
+  };
+  list.camera.position = glm::vec3(0.0f);
+  for (Light& light : list.lights) light.position = glm::vec3(glm::dvec3(light.position) - eye);
+  for (SurfaceBatch& batch : list.surfaces) shift(batch.modelMatrix);
+  for (VolumeInstance& volume : list.volumes) shift(volume.indexToWorld);
+  for (ClipRegion& region : list.clipRegions)
+    for (ClipShape& shape : region.shapes)
+      shape.worldToShape =
+          glm::mat4(glm::dmat4(shape.worldToShape) * glm::translate(glm::dmat4(1.0), eye));
+  return list;
 }
 
 }  // namespace
@@ -173,7 +195,7 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
                                                                : GlMethod::raycast;
   options.step = settings.step;
   options.preIntegrated = settings.preIntegrated;
-  GlImage frame = gl_->render(list, options, diagnostics_);
+  GlImage frame = gl_->render(eyeCentred(list), options, diagnostics_);
   result.image = RgbaImage(frame.width, frame.height);
   // The colour is already composited over the background; the image is opaque, as the
   // reference's is.
