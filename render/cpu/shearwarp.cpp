@@ -382,6 +382,11 @@ bool factorise(const Frame& frame, VolumeView& view) {
   if (framed) {
     lo = glm::max(lo, flo - 2.0);
     hi = glm::min(hi, fhi + 2.0);
+    // Where a voxel covers more than an image pixel (a viewer at or in the volume, a narrow
+    // field of view) the base plane takes the image's resolution: at one pixel per voxel, a
+    // base plane a voxel from the eye would hold the whole image in a pixel or two.
+    double perPixel = glm::length(fhi - flo) / std::hypot(frame.width, frame.height);
+    if (perPixel > 0.0 && perPixel < view.delta) view.delta = perPixel;
   }
   if (!(lo.x <= hi.x && lo.y <= hi.y) || !std::isfinite(lo.x + lo.y + hi.x + hi.y)) return false;
   for (;;) {
@@ -405,6 +410,7 @@ struct RowScratch {
   std::vector<float> transmittance;
   std::vector<float> pathScale;  ///< κ to optical depth per slice: path length / unitDistance
   std::vector<glm::dvec3> worldBase, worldStep;  ///< world point at slice kFirst, per unit k
+  std::vector<double> nearM;  ///< where the near plane crosses the line, in slice positions m
   std::vector<uint32_t> fragmentBegin, fragmentEnd;
   std::vector<SliceFragment> fragments;
   std::vector<BvhHit> hits;
@@ -423,6 +429,7 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
   s.pathScale.resize(W);
   s.worldBase.resize(W);
   s.worldStep.resize(W);
+  s.nearM.assign(W, -INFINITY);
   s.fragmentBegin.assign(W, 0);
   s.fragmentEnd.assign(W, 0);
   s.fragments.clear();
@@ -440,9 +447,12 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
     s.worldBase[X] = base;
     s.worldStep[X] = perK;
     s.pathScale[X] = static_cast<float>(glm::length(perK) / view.unitDistance);
-    if (!surfaces) continue;
     double z0 = glm::dot(base - frame.eye, frame.forward), dz = glm::dot(perK, frame.forward);
     if (!(dz * view.dir > 0.0)) continue;
+    // Perspective rays start at the near plane, as the reference's do; with the eye in or
+    // just outside the box the first slices lie before it.
+    if (!view.parallel) s.nearM[X] = (frame.nearDistance - z0) / (dz * view.dir);
+    if (!surfaces) continue;
     // The pixel ray whose surfaces this base-plane pixel composites: through the line's point
     // at the volume centre's depth (parallel), or the line itself (perspective).
     glm::dvec3 through = view.parallel ? base + perK * ((view.centreDepth - z0) / dz) : base;
@@ -566,7 +576,11 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
       }
       float depth = kept ? kappa * s.pathScale[X] : 0.0f;
       // Surfaces before or inside this slice's slab split it at their depth.
-      double start = m - 0.5;
+      double start = std::max(m - 0.5, s.nearM[X]);
+      if (start >= m + 0.5) {
+        ++x;
+        continue;
+      }
       for (uint32_t& f = s.fragmentBegin[X]; f < s.fragmentEnd[X] && s.fragments[f].m <= m + 0.5;
            ++f) {
         double at = std::max(s.fragments[f].m, start);
