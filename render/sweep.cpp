@@ -315,9 +315,15 @@ std::vector<SweepRow> runSweeps(const SweepOptions& options,
     if (!options.only.empty() &&
         std::find(options.only.begin(), options.only.end(), info.name) == options.only.end())
       continue;
+    // Points that differ only in the orbit share one world (and its GL context).
+    std::string text;
+    std::unique_ptr<World> world;
     for (double value : info.values) {
       SweepCase point = makeCase(info.name, value, options.volumeSide);
-      auto world = World::parse(point.text, (dir / (info.name + ".wrl")).string());
+      if (!world || point.text != text) {
+        text = point.text;
+        world = World::parse(text, (dir / (info.name + ".wrl")).string());
+      }
       RenderSettings settings;
       settings.width = settings.height = options.size;
       settings.threads = options.threads;
