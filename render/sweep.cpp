@@ -102,7 +102,8 @@ SweepCase makeCase(const std::string& sweep, double value, int side) {
   if (sweep == "polygon") {
     // Offset from the centre plane of slice side/2 along z, in voxel spacings.
     double z = -1.0 + (side / 2 + 0.5 + value) * h;
-    return {header({0, 0, 3.5}) + headShape + square(z), 20.0f};
+    // Looking along z, so that both slicers' planes are parallel to the square.
+    return {header({0, 0, 3.5}) + headShape + square(z), 0.0f};
   }
   if (sweep == "thin") return {header({0, 0, 3.5}) + thinShape(static_cast<int>(value)), 30.0f};
   if (sweep == "tf-bands")
@@ -112,16 +113,17 @@ SweepCase makeCase(const std::string& sweep, double value, int side) {
     double distance = 1.0 + 1.1 / std::tan(value * kPi / 360.0);
     return {header({0, 0, distance}, value) + headShape, 15.0f};
   }
+  if (sweep == "overlap") {
+    // The head and a two-band sphere, `value` apart along x.
+    auto at = [&](double x, const std::string& shape) {
+      return "Transform { translation " + num(x) + " 0 0 children [\n" + shape + "] }\n";
+    };
+    return {header({0, 0, 4.5}) + at(-value / 2, headShape) + at(value / 2, bandedShape(2)), 20.0f};
+  }
   // "far": the volume and the viewer both moved by value along every axis.
   return {header({value, value, value + 3.5}) + "Transform { translation " + num(value) + " " +
               num(value) + " " + num(value) + " children [\n" + headShape + "] }\n",
           15.0f};
-}
-
-const SweepInfo* findSweep(const std::string& name) {
-  for (const SweepInfo& info : sweepList())
-    if (info.name == name) return &info;
-  return nullptr;
 }
 
 std::string writeVolumes(const fs::path& dir, int side) {
@@ -272,36 +274,51 @@ const std::vector<SweepInfo>& sweepList() {
     for (int a = 0; a <= 90; a += 5) angles.push_back(a);
     return std::vector<SweepInfo>{
         {"angle", "view angle about the volume's y axis (degrees)",
-         "object-aligned stack and principal-axis switch", angles, 0.0},
+         "object-aligned stack and principal-axis switch", angles, "°"},
         {"inside",
          "camera distance from the volume's centre (box half-width 1)",
          "the camera entering the volume",
          {3, 2, 1.5, 1.25, 1, 0.9, 0.75, 0.5, 0.25, 0},
-         3.0},
+         " from the centre"},
         {"polygon",
          "translucent square's offset from a slice's centre plane (voxels)",
          "polygons on or near slice planes",
          {0, 0.001, 0.01, 0.05, 0.1, 0.25, 0.5},
-         0.5},
-        {"thin", "volume depth (voxels)", "very thin volumes", {1, 2, 3, 4, 8}, 8.0},
+         " voxel off"},
+        {"thin", "volume depth (voxels)", "very thin volumes", {1, 2, 3, 4, 8}, "-voxel slab"},
         {"tf-bands",
          "opaque bands in the transfer function",
          "high-frequency classification (undersampling)",
          {1, 2, 4, 8, 16, 32},
-         1.0},
+         "-band TF"},
         {"fov",
          "field of view (degrees)",
          "extreme fields of view",
          {5, 10, 20, 45, 90, 120, 150},
-         45.0},
+         "°"},
         {"far",
          "distance of volume and viewer from the origin (per axis)",
          "large world coordinates",
          {0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7},
-         0.0},
+         " from the origin"},
+        {"overlap",
+         "distance between the centres of two volumes (box width 2)",
+         "two volumes sharing space",
+         {2.5, 2, 1.5, 1, 0.5, 0},
+         " apart"},
     };
   }();
   return sweeps;
+}
+
+const SweepInfo* findSweep(std::string_view name) {
+  for (const SweepInfo& info : sweepList())
+    if (info.name == name) return &info;
+  return nullptr;
+}
+
+std::string sweepValue(const SweepInfo& info, double value) {
+  return label(value) + info.unit;
 }
 
 std::vector<SweepRow> runSweeps(const SweepOptions& options,
@@ -446,7 +463,7 @@ std::vector<SweepSummary> summariseSweeps(const std::vector<SweepRow>& rows) {
       s.sweep = r.sweep;
       s.method = r.method;
       s.worstPsnr = std::numeric_limits<double>::infinity();
-      s.baselinePsnr = std::numeric_limits<double>::quiet_NaN();
+      s.bestPsnr = -std::numeric_limits<double>::infinity();
       out.push_back(s);
       it = out.end() - 1;
     }
@@ -454,8 +471,10 @@ std::vector<SweepSummary> summariseSweeps(const std::vector<SweepRow>& rows) {
       ++it->failures;
       continue;
     }
-    const SweepInfo* info = findSweep(r.sweep);
-    if (info && r.parameter == info->baseline) it->baselinePsnr = r.psnr;
+    if (r.psnr > it->bestPsnr) {
+      it->bestPsnr = r.psnr;
+      it->bestParameter = r.parameter;
+    }
     if (r.psnr < it->worstPsnr) {
       it->worstPsnr = r.psnr;
       it->worstParameter = r.parameter;

@@ -15,7 +15,7 @@
 
 namespace volscene {
 
-/// One sweep: what it varies, its values and the value where no method is stressed.
+/// One sweep: what it varies and its values.
 struct SweepInfo {
   std::string name;
   /// The parameter with its unit, as the chart's axis names it.
@@ -23,12 +23,16 @@ struct SweepInfo {
   /// What the sweep stresses, in a few words.
   std::string stresses;
   std::vector<double> values;
-  /// The value the drops of SweepSummary are measured from.
-  double baseline = 0.0;
+  /// Printed after a value ("°", " voxels").
+  std::string unit;
 };
 
 /// Every sweep, in the order they run.
 const std::vector<SweepInfo>& sweepList();
+/// The sweep called `name`, or null.
+const SweepInfo* findSweep(std::string_view name);
+/// A value with the sweep's unit, as the tables print it ("45°").
+std::string sweepValue(const SweepInfo& info, double value);
 
 /// How `runSweeps` renders.
 struct SweepOptions {
@@ -76,18 +80,19 @@ std::string writeSweepResults(const std::vector<SweepRow>& rows, const std::stri
 /// reason when it cannot.
 std::vector<SweepRow> readSweepCsv(const std::string& path, std::string& error);
 
-/// Where one method does worst in one sweep.
+/// Where one method does best and worst in one sweep.
 struct SweepSummary {
   std::string sweep;
   RenderMethod method = RenderMethod::reference;
-  double baselinePsnr = 0.0;
+  double bestPsnr = 0.0;
+  double bestParameter = 0.0;
   double worstPsnr = 0.0;
   double worstParameter = 0.0;
   /// Rows that failed: an error, NaN pixels or an all-black frame.
   int failures = 0;
 };
 
-/// The worst point of each method in each sweep of `rows` (methods other than reference).
+/// The best and worst points of each method in each sweep of `rows` (methods other than reference).
 std::vector<SweepSummary> summariseSweeps(const std::vector<SweepRow>& rows);
 
 }  // namespace volscene

@@ -32,7 +32,8 @@ constexpr int kImageSize = 32;
 // size does not trip them while a real regression does (shear-warp with the camera at the
 // volume's face gave 12.8 dB, the GL methods far from the origin 29 dB at 1e4 and 8 dB at
 // 1e7). Measured minima at 32 px: raycast 40.0 (inside at 2), slices3d and slices2d 29.4
-// (inside at 2), shear-warp 18.9 (inside at 2).
+// (inside at 2), shear-warp 18.9 (inside at 2); shear-warp composites overlapping volumes
+// each whole, which costs it about 4 dB in the overlap sweep, above its floor.
 double floorFor(RenderMethod method, const SweepRow& row) {
   // More than one classification edge per voxel (the sphere's value falls 1/16 per voxel,
   // 4 edges per band): every method at step 1 undersamples, the reference at 1/8 does not.

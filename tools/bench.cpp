@@ -1,5 +1,6 @@
-// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N] [--sweeps]`: speed
-// against accuracy for every method, as tables and charts, and the stability sweeps.
+// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N] [--sweeps]
+// [--readme README.md]`: speed against accuracy for every method, as tables and charts, the
+// stability sweeps, and the method table made from both (DIR/methods.md, and in the README).
 #include "render/bench.h"
 
 #include <charconv>
@@ -7,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "render/method_table.h"
 #include "render/sweep.h"
 #include "tools/commands.h"
 
@@ -16,10 +18,13 @@ int runBenchCommand(int argc, char** argv) {
   BenchOptions options;
   std::string out;
   bool sweeps = false;
+  std::string readme;
   for (int i = 0; i < argc; ++i) {
     std::string_view arg = argv[i];
     if (arg == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (arg == "--readme" && i + 1 < argc) {
+      readme = argv[++i];
     } else if (arg == "--sweeps") {
       sweeps = true;
     } else if (arg == "--quick") {
@@ -52,10 +57,10 @@ int runBenchCommand(int argc, char** argv) {
       options.worlds.emplace_back(arg);
     }
   }
-  if (out.empty() || (options.worlds.empty() && !sweeps)) {
+  if (out.empty() || (options.worlds.empty() && !sweeps && readme.empty())) {
     std::fprintf(stderr,
                  "usage: volscene bench [WORLD...] --out DIR [--quick] [--size WxH] [--frames N] "
-                 "[--sweeps]\n");
+                 "[--sweeps] [--readme README.md]\n");
     return 2;
   }
   auto progress = [](const std::string& line) {
@@ -80,6 +85,13 @@ int runBenchCommand(int argc, char** argv) {
     }
     std::printf("wrote %s/sweep-*.csv and one chart per sweep\n", out.c_str());
   }
+  std::string error = writeMethodTable(out, readme);
+  if (!error.empty()) {
+    std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("wrote %s/methods.md%s%s\n", out.c_str(), readme.empty() ? "" : " and its table in ",
+              readme.c_str());
   return 0;
 }
 

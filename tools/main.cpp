@@ -17,8 +17,10 @@ constexpr Command commands[] = {
     {"render", volscene::runRender,
      "WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S] [--frames N "
      "[--orbit DEG]] [--depth OUT.exr] [--threads N]"},
-    {"bench", volscene::runBenchCommand, "WORLD... --out DIR [--quick] [--size WxH] [--frames N]"},
-    {"generate", volscene::runGenerate, "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]   write a procedural volume"},
+    {"bench", volscene::runBenchCommand,
+     "[WORLD...] --out DIR [--quick] [--size WxH] [--frames N] [--sweeps] [--readme README.md]"},
+    {"generate", volscene::runGenerate,
+     "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]   write a procedural volume"},
 };
 
 }  // namespace
