@@ -23,22 +23,30 @@ constexpr double kNotableDrop = 3.0;
 // About 1% RMSE: differences below it are hard to see side by side.
 constexpr double kVisible = 40.0;
 
-/// What each method is for, in the table's first column.
+/// What each method is for, in the table's first column, and why it fails where it does.
 struct MethodPurpose {
   RenderMethod method;
   const char* purpose;
+  const char* limits;
 };
 
 constexpr MethodPurpose purposes[] = {
     {RenderMethod::reference,
-     "the oracle (CPU): exact surface hits, samples every 1/8 voxel; tests and the bench"},
+     "the oracle (CPU): exact surface hits, samples every 1/8 voxel; tests and the bench", ""},
     {RenderMethod::raycast,
-     "the default (GL): interactive viewing with exact depth order of surfaces and samples"},
+     "the default (GL): interactive viewing with exact depth order of surfaces and samples",
+     "at step 1 it undersamples a transfer function with more than one edge per voxel"},
     {RenderMethod::slices3d,
-     "GL without ray casting: view-aligned 3D-texture slices, translucent polygons in the slabs"},
-    {RenderMethod::slices2d, "GL with 2D textures only: object-aligned stacks, same interleaving"},
+     "GL without ray casting: view-aligned 3D-texture slices, translucent polygons in the slabs",
+     "looking along a volume axis its planes are the voxel-centre planes, so every pixel "
+     "samples the same voxel values, as slices2d does"},
+    {RenderMethod::slices2d, "GL with 2D textures only: object-aligned stacks, same interleaving",
+     "samples on the voxel-centre planes of the stack nearest the view axis, seen most obliquely "
+     "at 45° where the stacks switch"},
     {RenderMethod::shearwarp,
-     "CPU without a GPU: Lacroute–Levoy shear-warp of run-length-encoded, pre-classified voxels"},
+     "CPU without a GPU: Lacroute–Levoy shear-warp of run-length-encoded, pre-classified voxels",
+     "classifies voxels before interpolating and takes one sample per slice; overlapping "
+     "volumes are composited each whole"},
 };
 
 /// One row of the bench's results.csv.
@@ -150,6 +158,8 @@ std::string methodTableMarkdown(const std::string& dir, const std::string& linkP
       fails = "the measure of the others";
     else if (fails.empty())
       fails = sweeps.empty() ? "—" : "nowhere in the sweeps";
+    else
+      fails += std::string("<br>why: ") + p.limits;
     md << fails << " |\n";
   }
 
