@@ -24,6 +24,10 @@ constexpr double kMaxOpacity = 1.0 - 1.0 / 1048576.0;
 // A base-plane pixel below this transmittance is opaque: nothing behind it can change the
 // final pixel by more than 1e-4.
 constexpr float kOpaqueTransmittance = 1e-4f;
+// Image pixels per base-plane pixel beyond which the base plane is made finer: up to it the
+// warp's bilinear magnification costs little accuracy (the bench worlds are below it and
+// unchanged), and a finer base plane much time.
+constexpr double kMaxMagnification = 4.0;
 // The base plane's longest side; beyond it (a viewer very close to a slice) pixels grow.
 constexpr int kMaxBaseSide = 4096;
 
@@ -382,11 +386,11 @@ bool factorise(const Frame& frame, VolumeView& view) {
   if (framed) {
     lo = glm::max(lo, flo - 2.0);
     hi = glm::min(hi, fhi + 2.0);
-    // Where a voxel covers more than an image pixel (a viewer at or in the volume, a narrow
-    // field of view) the base plane takes the image's resolution: at one pixel per voxel, a
+    // Where a voxel covers more than kMaxMagnification image pixels (a viewer at or in the
+    // volume, a narrow field of view) the base plane gets finer: at one pixel per voxel, a
     // base plane a voxel from the eye would hold the whole image in a pixel or two.
     double perPixel = glm::length(fhi - flo) / std::hypot(frame.width, frame.height);
-    if (perPixel > 0.0 && perPixel < view.delta) view.delta = perPixel;
+    if (perPixel > 0.0) view.delta = std::min(view.delta, kMaxMagnification * perPixel);
   }
   if (!(lo.x <= hi.x && lo.y <= hi.y) || !std::isfinite(lo.x + lo.y + hi.x + hi.y)) return false;
   for (;;) {
