@@ -98,7 +98,8 @@ SweepCase makeCase(const std::string& sweep, double value, int side) {
   // Voxel spacing of the cubic volumes, which span [-1, 1].
   double h = 2.0 / side;
   if (sweep == "angle") return {header({0, 0, 3.5}) + headShape, static_cast<float>(value)};
-  if (sweep == "inside") return {header({0.07, 0.05, value}) + headShape, 0.0f};
+  // Turned off the z axis, which slices3d and slices2d would sample alike.
+  if (sweep == "inside") return {header({0.07, 0.05, value}) + headShape, 10.0f};
   if (sweep == "polygon") {
     // Offset from the centre plane of slice side/2 along z, in voxel spacings.
     double z = -1.0 + (side / 2 + 0.5 + value) * h;

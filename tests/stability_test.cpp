@@ -29,11 +29,11 @@ constexpr int kImageSize = 32;
 
 // The floors, in dB against reference, each about 3 dB below the lowest PSNR measured over
 // the sweeps at 32 and 16 pixels (llvmpipe, Mesa 22.3), so that another rasteriser or image
-// size does not trip them while a real regression does (shear-warp with the camera at the
-// volume's face gave 12.8 dB, the GL methods far from the origin 29 dB at 1e4 and 8 dB at
-// 1e7). Measured minima at 32 px: raycast 40.0 (inside at 2), slices3d and slices2d 29.4
-// (inside at 2), shear-warp 18.9 (inside at 2); shear-warp composites overlapping volumes
-// each whole, which costs it about 4 dB in the overlap sweep, above its floor.
+// size does not trip them while a real regression does (the GL methods far from the origin
+// gave 29 dB at 1e4 and 8 dB at 1e7). Measured minima at 32 px: raycast 40.8 (inside at
+// 1.25), slices3d 33.0 (angle at 90°), slices2d 29.9 (inside at 2), shear-warp 18.3 (inside
+// at 2); shear-warp composites overlapping volumes each whole, which costs it about 4 dB in
+// the overlap sweep, above its floor.
 double floorFor(RenderMethod method, const SweepRow& row) {
   // More than one classification edge per voxel (the sphere's value falls 1/16 per voxel,
   // 4 edges per band): every method at step 1 undersamples, the reference at 1/8 does not.
@@ -46,6 +46,9 @@ double floorFor(RenderMethod method, const SweepRow& row) {
     case RenderMethod::slices2d:
       return undersampled ? 21.0 : 26.0;
     case RenderMethod::shearwarp:
+      // With the camera at the volume's face or inside it: 22.4 dB and more; its base plane
+      // at one pixel per voxel, a voxel from the eye, gave 15.5 dB at the face.
+      if (row.sweep == "inside" && row.parameter <= 1.0) return 19.0;
       // Pre-classified voxels and one sample per slice: about 22 dB on the head phantom.
       return 16.0;
     case RenderMethod::reference:
