@@ -15,11 +15,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Tiny under the sanitizers (GCC defines the first, clang has the second), where the
+// renderers run many times slower.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr int kImageSize = 32;
+constexpr int kImageSize = 16;
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-constexpr int kImageSize = 32;
+constexpr int kImageSize = 16;
 #else
 constexpr int kImageSize = 32;
 #endif
