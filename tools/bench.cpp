@@ -1,6 +1,7 @@
-// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N] [--no-scaling]`:
-// speed against accuracy for every method, and its cost as the scene grows, as tables and
-// charts.
+// `volscene bench [WORLD…] --out DIR [--quick] [--size WxH] [--frames N] [--no-scaling]
+// [--sweeps] [--readme README.md]`: speed against accuracy for every method, its cost as the
+// scene grows, the stability sweeps, and the method table made from them (DIR/methods.md,
+// and in the README), as tables and charts.
 #include "render/bench.h"
 
 #include <charconv>
@@ -9,6 +10,8 @@
 #include <string_view>
 
 #include "render/bench_scaling.h"
+#include "render/method_table.h"
+#include "render/sweep.h"
 #ifdef VOLSCENE_HAVE_VOLPACK
 #include "render/volpack/volpack_bench.h"
 #endif
@@ -21,10 +24,16 @@ int runBenchCommand(int argc, char** argv) {
   ScalingOptions scaling;
   bool runScalingCharts = true;
   std::string out;
+  bool sweeps = false;
+  std::string readme;
   for (int i = 0; i < argc; ++i) {
     std::string_view arg = argv[i];
     if (arg == "--out" && i + 1 < argc) {
       out = argv[++i];
+    } else if (arg == "--readme" && i + 1 < argc) {
+      readme = argv[++i];
+    } else if (arg == "--sweeps") {
+      sweeps = true;
     } else if (arg == "--quick") {
       // About a minute: one size down, three steps, two timed frames.
       options.width = options.height = 128;
@@ -61,10 +70,10 @@ int runBenchCommand(int argc, char** argv) {
       options.worlds.emplace_back(arg);
     }
   }
-  if (out.empty() || (options.worlds.empty() && !runScalingCharts)) {
+  if (out.empty() || (options.worlds.empty() && !runScalingCharts && !sweeps && readme.empty())) {
     std::fprintf(stderr,
                  "usage: volscene bench [WORLD...] --out DIR [--quick] [--size WxH] [--frames N] "
-                 "[--no-scaling]\n");
+                 "[--no-scaling] [--sweeps] [--readme README.md]\n");
     return 2;
   }
   auto progress = [](const std::string& line) {
@@ -102,6 +111,23 @@ int runBenchCommand(int argc, char** argv) {
     }
     std::printf("wrote %s/scaling-*.csv and their charts (.svg, .png)\n", out.c_str());
   }
+  if (sweeps) {
+    SweepOptions sweepOptions;
+    sweepOptions.threads = options.threads;
+    std::string error = writeSweepResults(runSweeps(sweepOptions, progress), out);
+    if (!error.empty()) {
+      std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+      return 1;
+    }
+    std::printf("wrote %s/sweep-*.csv and one chart per sweep\n", out.c_str());
+  }
+  std::string error = writeMethodTable(out, readme);
+  if (!error.empty()) {
+    std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("wrote %s/methods.md%s%s\n", out.c_str(), readme.empty() ? "" : " and its table in ",
+              readme.c_str());
   return 0;
 }
 

@@ -20,7 +20,9 @@ constexpr Command commands[] = {
     {"view", volscene::runView,
      "WORLD [--method M] [--step S] [--size WxH] [--viewpoint NAME|N] [--screenshot FILE "
      "[--after N]] [--replay FILE] [--record FILE]   interactive window"},
-    {"bench", volscene::runBenchCommand, "WORLD... --out DIR [--quick] [--size WxH] [--frames N]"},
+    {"bench", volscene::runBenchCommand,
+     "[WORLD...] --out DIR [--quick] [--size WxH] [--frames N] [--no-scaling] [--sweeps] "
+     "[--readme README.md]"},
     {"generate", volscene::runGenerate,
      "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]   write a procedural volume"},
 };
