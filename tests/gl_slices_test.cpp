@@ -12,6 +12,7 @@
 #include <string>
 
 #include "render/cpu/reference.h"
+#include "render/gl/gl_clip_mask.h"
 #include "render/gl/gl_renderer.h"
 #include "runtime/tessellate.h"
 #include "runtime/volume_generate.h"
@@ -271,6 +272,64 @@ TEST_F(GlSlices, ClipBoxCutsVolumeAndSurface) {
   q.clipRegions = {0};
   list.surfaces.push_back(q);
   expectBothMethods("clip box", list);
+}
+
+/// A closed octahedron with vertices at ±radius on each axis.
+std::shared_ptr<Mesh> octahedron(float radius) {
+  auto m = std::make_shared<Mesh>();
+  m->positions = {{radius, 0, 0},  {-radius, 0, 0}, {0, radius, 0},
+                  {0, -radius, 0}, {0, 0, radius},  {0, 0, -radius}};
+  m->indices = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+  return m;
+}
+
+TEST(GlClipMask, ParityVoxelisationOfAnOctahedron) {
+  // Cell centres on a 20³ grid over [-1, 1]³; inside where |x| + |y| + |z| < 0.9.
+  glm::ivec3 dims(20);
+  std::vector<uint8_t> mask =
+      gl::voxeliseMesh(*octahedron(0.9f), glm::vec3(-1.0f), glm::vec3(1.0f), dims);
+  ASSERT_EQ(mask.size(), 8000u);
+  int wrong = 0, inside = 0;
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 20; ++j)
+      for (int i = 0; i < 20; ++i) {
+        glm::vec3 p = (glm::vec3(i, j, k) + 0.5f) * 0.1f - 1.0f;
+        bool expected = std::abs(p.x) + std::abs(p.y) + std::abs(p.z) < 0.9f;
+        uint8_t v = mask[static_cast<size_t>((k * 20 + j) * 20 + i)];
+        wrong += (v == 255) != expected ? 1 : 0;
+        inside += v == 255 ? 1 : 0;
+      }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(inside, 500);
+}
+
+TEST_F(GlSlices, MeshClipCutsVolumeAndSurface) {
+  // Every method against the reference's exact ray-mesh test; the bounding box of the
+  // octahedron (what GL once used) gives 19.5 dB here.
+  RenderList list = withCamera(orbit(35.0f, -25.0f, 4.5f));
+  ClipRegion keep;
+  ClipShape solid;
+  solid.kind = ClipShape::Kind::mesh;
+  solid.mesh = octahedron(1.1f);
+  solid.worldToShape = glm::inverse(glm::rotate(
+      glm::translate(glm::mat4(1.0f), glm::vec3(0.1f, 0.0f, 0.1f)), 0.6f, glm::vec3(1, 1, 0)));
+  keep.shapes.push_back(solid);
+  list.clipRegions.push_back(keep);
+  VolumeInstance v = generated(1, GeneratedVolume::sheppLogan, 48);
+  v.clipRegions = {0};
+  list.volumes.push_back(v);
+  SurfaceBatch q = quad(2, 0.9f, glm::vec4(0.9f, 0.2f, 0.9f, 0.5f), glm::mat4(1.0f));
+  q.clipRegions = {0};
+  list.surfaces.push_back(q);
+  expectPsnr("mesh clip", list,
+             {{GlMethod::raycast, 0.5f, 40.0},
+              {GlMethod::slices3d, 0.5f, 40.0},
+              {GlMethod::slices2d, 0.5f, 36.0}});
+  // The mask is made once for the mesh and reused while it stays.
+  uint64_t uploads = renderer->stats().clipMaskUploads;
+  EXPECT_GE(uploads, 1u);
+  render(list, GlMethod::raycast, 0.5f);
+  EXPECT_EQ(renderer->stats().clipMaskUploads, uploads);
 }
 
 TEST_F(GlSlices, Slices2dAcrossTheStackSwitch) {

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "render/gl/gl_clip_mask.h"
 #include "render/gl/gl_functions.h"
 #include "render/gl/gl_shaders.h"
 #include "render/gl/gl_slices.h"
@@ -128,10 +129,12 @@ struct GlRenderer::Impl {
   std::unordered_map<const VoxelBuffer*, VoxelEntry> voxelTextures;
   std::unordered_map<uint64_t, ClassEntry> classes;
   gl::SliceRenderer slices;
+  gl::ClipMaskAtlas clipMasks;
 
   ~Impl() {
     if (!platform || !platform->makeCurrent() || gl.DeleteProgram == nullptr) return;
     slices.release(gl);
+    clipMasks.release(gl);
     for (auto& [key, e] : meshes) releaseMesh(e);
     for (auto& [key, e] : textures) gl.DeleteTextures(1, &e.texture);
     for (auto& [key, e] : voxelTextures) gl.DeleteTextures(1, &e.texture);
@@ -706,32 +709,47 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   }
   std::vector<ClipShapeGpu> shapes;
   std::vector<glm::ivec4> regions;
+  // Meshed shapes are masked at cells no larger than the frame's smallest voxel.
+  float voxelSize = 0.0f;
+  for (const VolumeInstance& v : list.volumes)
+    if (v.data && v.data->voxels) {
+      glm::mat3 axes(v.indexToWorld);
+      float s = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
+      voxelSize = voxelSize > 0.0f ? std::min(voxelSize, s) : s;
+    }
+  std::vector<gl::ClipMaskRequest> maskRequests;
+  std::vector<size_t> maskShapes;
   for (const ClipRegion& region : list.clipRegions) {
     regions.emplace_back(static_cast<int>(shapes.size()), static_cast<int>(region.shapes.size()),
                          region.mode == ClipRegion::Mode::inside ? 0 : 1, 0);
     for (const ClipShape& shape : region.shapes) {
-      ClipShapeGpu g{shape.worldToShape, glm::vec4(shape.size, static_cast<float>(shape.kind)),
-                     glm::vec4(shape.radius, shape.height, 0.0f, 0.0f), shape.plane};
       if (shape.kind == ClipShape::Kind::mesh) {
-        // Meshed clip solids are approximated by their bounding box.
-        diagnostics.warnOnce("gl-clip-mesh", {},
-                             "GL: a meshed clip shape is approximated by its bounding box");
-        glm::vec3 lo(0.0f), hi(0.0f);
-        if (shape.mesh && !shape.mesh->positions.empty()) {
-          lo = hi = shape.mesh->positions[0];
-          for (const glm::vec3& p : shape.mesh->positions) {
-            lo = glm::min(lo, p);
-            hi = glm::max(hi, p);
-          }
-        }
-        glm::mat4 centre(1.0f);
-        centre[3] = glm::vec4(-0.5f * (lo + hi), 1.0f);
-        g.worldToShape = centre * shape.worldToShape;
-        g.size = glm::vec4(hi - lo, 0.0f);
+        // A shape-frame cell c spans up to c times the largest axis scale in the world
+        // (shapeToWorld's column lengths, for a rotation-and-scale transform).
+        glm::mat3 toWorld = glm::inverse(glm::mat3(shape.worldToShape));
+        float scale =
+            std::max({glm::length(toWorld[0]), glm::length(toWorld[1]), glm::length(toWorld[2])});
+        maskRequests.push_back({shape.mesh, scale > 0.0f ? voxelSize / scale : 0.0f});
+        maskShapes.push_back(shapes.size());
       }
-      shapes.push_back(g);
+      shapes.push_back({shape.worldToShape, glm::vec4(shape.size, static_cast<float>(shape.kind)),
+                        glm::vec4(shape.radius, shape.height, 0.0f, 0.0f), shape.plane});
     }
   }
+  if (!maskRequests.empty()) {
+    std::vector<gl::ClipMaskPlacement> placed = clipMasks.prepare(gl, maskRequests, max3dTexture);
+    for (size_t m = 0; m < placed.size(); ++m) {
+      ClipShapeGpu& g = shapes[maskShapes[m]];
+      glm::mat4 centre(1.0f);
+      centre[3] = glm::vec4(-placed[m].centre, 1.0f);
+      g.worldToShape = centre * g.worldToShape;
+      g.plane = placed[m].atlas;
+      // A mesh without triangles holds nothing (but its centre): an empty box.
+      g.size = placed[m].valid ? glm::vec4(placed[m].size, g.size.w) : glm::vec4(0.0f);
+    }
+    stats.clipMaskUploads = clipMasks.uploads();
+  }
+  gl.BindTextureUnit(gl::clipMaskUnit, clipMasks.texture());
   std::vector<int> indices;
   auto makeLists = [&](const std::vector<uint32_t>& scopedLights,
                        const std::vector<uint32_t>& clips) {

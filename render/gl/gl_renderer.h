@@ -52,6 +52,8 @@ struct GlStats {
   uint64_t volumeUploads = 0;
   uint64_t transferUploads = 0;
   uint64_t occupancyUpdates = 0;
+  /// Uploads of the meshed clip shapes' mask atlas.
+  uint64_t clipMaskUploads = 0;
   /// Translucent fragments captured in the last frame, and the node pool's capacity.
   uint64_t fragments = 0;
   uint64_t fragmentCapacity = 0;

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "render/gl/gl_clip_mask.h"
+
 namespace volscene::gl {
 namespace {
 
@@ -16,9 +18,9 @@ struct LightData {
 };
 struct ClipShapeData {
   mat4 worldToShape;
-  vec4 size;    // xyz box size, w kind (0 box, 1 sphere, 2 cylinder, 3 cone, 5 half space)
+  vec4 size;    // xyz box size, w kind (0 box, 1 sphere, 2 cylinder, 3 cone, 4 mesh, 5 half space)
   vec4 params;  // x radius, y height
-  vec4 plane;
+  vec4 plane;   // half space; mesh: the mask's place in the atlas (gl_clip_mask.h)
 };
 layout(std430, binding = 0) readonly buffer LightBuffer { LightData lights[]; };
 layout(std430, binding = 1) readonly buffer ClipShapeBuffer { ClipShapeData clipShapes[]; };
@@ -34,6 +36,12 @@ bool insideShape(ClipShapeData s, vec3 world) {
   if (kind == 3) {
     float r = s.params.x * (0.5 - p.y / s.params.y);
     return abs(p.y) <= 0.5 * s.params.y && dot(p.xz, p.xz) <= r * r;
+  }
+  if (kind == 4) {
+    // A closed mesh: its inside/outside mask over the box of size.xyz centred in the frame.
+    vec3 u = p / s.size.xyz + 0.5;
+    if (any(lessThan(u, vec3(0.0))) || any(greaterThan(u, vec3(1.0)))) return false;
+    return textureLod(clipMaskAtlas, vec3(u.xy * s.plane.xy, s.plane.z + u.z * s.plane.w), 0.0).r >= 0.5;
   }
   return dot(s.plane.xyz, p) + s.plane.w >= 0.0;
 }
@@ -473,6 +481,12 @@ void main() {
 
 constexpr const char* header = "#version 450 core\n";
 
+/// The clip sources with the mask atlas's sampler declared on its unit.
+std::string clipSource() {
+  return "layout(binding = " + std::to_string(clipMaskUnit) +
+         ") uniform sampler3D clipMaskAtlas;\n" + commonSource;
+}
+
 }  // namespace
 
 std::string surfaceVertexShader() {
@@ -484,7 +498,7 @@ std::string surfaceFragmentShader(bool capture) {
 }
 
 std::string surfaceFragmentShaderWithMain(std::string_view mainSource) {
-  return std::string(header) + commonSource + surfaceFragmentSource + std::string(mainSource);
+  return std::string(header) + clipSource() + surfaceFragmentSource + std::string(mainSource);
 }
 
 std::string slabSurfaceVertexShader() {
@@ -493,7 +507,7 @@ std::string slabSurfaceVertexShader() {
 
 std::string volumeShaderPrelude(int volumeCount) {
   return std::string(header) + "#define VOLUME_COUNT " + std::to_string(volumeCount) + "\n" +
-         commonSource + volumeBufferSource;
+         clipSource() + volumeBufferSource;
 }
 
 std::string fullscreenVertexShader() {
