@@ -232,6 +232,61 @@ Transform { translation 0 0 -1.3 rotation 1 0 0 0.3 children Shape {
                   60.0);
 }
 
+TEST_F(GlVsReference, SortedMultiVolumeCompositesEachVolumeWhole) {
+  // Where the boxes overlap the nearer volume is composited in front of the other, which
+  // differs from interleaving by far more than the floor.
+  expectAgreement(world(unlitView, std::string("MultiVolume { composite \"sorted\" children [") +
+                                       blobsShape + R"(
+Transform { translation 0.5 0.3 -0.4 rotation 0 0 1 0.4 scale 0.8 0.8 0.8 children Shape {
+  appearance Appearance {
+    texture TransferFunction {
+      key [0 0.3 1] color [0 0 0, 0.1 0.9 0.4, 0.9 1 0.9] opacity [0 0.3 0.6] unitDistance 0.2
+    }
+  }
+  geometry Volume { url "head.nrrd" } } }
+] })"),
+                  53.0);
+}
+
+TEST_F(GlVsReference, PerspectiveFalseSamplesParallelRays) {
+  expectAgreement(world(R"(NavigationInfo { headlight FALSE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0.6 0.5 2.2 orientation -0.6 1 0 0.3 fieldOfView 1.2 })",
+                        R"(Shape {
+  appearance Appearance {
+    texture TransferFunction {
+      key [0 0.1 0.5 1] color [0 0 0, 0.2 0.4 1, 1 0.6 0.2, 1 1 0.9] opacity [0 0.1 0.5 0.9]
+      unitDistance 0.2
+    }
+  }
+  geometry Volume { url "blobs.nrrd" perspective FALSE }
+})"),
+                  55.0);
+}
+
+TEST_F(GlVsReference, SliceSortsWithATranslucentPlane) {
+  // A lit slice across y and a translucent plane through it: each covers the other on one
+  // side of their crossing.
+  expectAgreement(world(R"(NavigationInfo { headlight TRUE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0.3 1.6 3.0 orientation -1 0.3 0 0.5 })",
+                        R"(Shape {
+  appearance Appearance {
+    material Material { ambientIntensity 0.3 specularColor 0.4 0.4 0.4 }
+    texture TransferFunction {
+      key [0 0.1 0.5 1] color [0 0 0, 0.2 0.4 1, 1 0.6 0.2, 1 1 0.9] opacity [0 0.3 0.6 0.9]
+      unitDistance 0.05
+    }
+  }
+  geometry Volume { url "blobs.nrrd" slice 13 sliceAxis 1 }
+}
+Transform { rotation 1 0 0 1.2 children Shape {
+  appearance Appearance { material Material { emissiveColor 0.9 0.2 0.2 diffuseColor 0 0 0 transparency 0.5 } }
+  geometry IndexedFaceSet { solid FALSE coord Coordinate { point [-0.8 -0.8 0, 0.8 -0.8 0, 0.8 0.8 0, -0.8 0.8 0] }
+                            coordIndex [0 1 2 3 -1] } } })"),
+                  50.0);
+}
+
 TEST(GlVsReferenceOrbit, NoFrameIsBlackOrNaN) {
   fs::path dir = fs::temp_directory_path() / "volscene-glref-orbit";
   fs::create_directories(dir);

@@ -232,6 +232,29 @@ TEST_F(GlRendererTest, OverlappingVolumesAddExtinctionAndEmission) {
   EXPECT_NEAR(c.a, 1.0f - t, tolerance);
 }
 
+TEST_F(GlRendererTest, SortedGroupCompositesTheNearerVolumeWhole) {
+  // The boxes of the test above in one `sorted` MultiVolume: where they overlap, B (the
+  // nearer centre) is integrated first and A behind it.
+  glm::vec3 colorA(1.0f, 0.2f, 0.0f), colorB(0.0f, 0.4f, 1.0f);
+  float sa = sigmaOf(0.4f), sb = sigmaOf(0.7f);
+  RenderList list;
+  list.volumes.push_back(constantBox(1, glm::vec3(0), glm::vec3(1.0f), colorA, 0.4f));
+  list.volumes.push_back(constantBox(2, glm::vec3(0, 0, 1), glm::vec3(1.0f), colorB, 0.7f));
+  for (VolumeInstance& v : list.volumes) v.sortedGroup = 0;
+  glm::vec3 expected(0.0f);
+  float t = 1.0f;
+  auto segment = [&](float sigma, glm::vec3 c, float length) {
+    float tr = std::exp(-sigma * length);
+    expected += t * c * (1.0f - tr);
+    t *= tr;
+  };
+  segment(sb, colorB, 2.0f);
+  segment(sa, colorA, 2.0f);
+  glm::vec4 c = centre(list, 0.5f);
+  expectColor(c, expected);
+  EXPECT_NEAR(c.a, 1.0f - t, tolerance);
+}
+
 TEST_F(GlRendererTest, OpaqueQuadEndsTheIntegral) {
   glm::vec3 color(0.3f, 0.9f, 0.1f);
   RenderList list;

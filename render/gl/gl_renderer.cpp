@@ -41,6 +41,9 @@ struct VolumeGpu {
   glm::mat4 worldToIndex, gradientToWorld;
   glm::vec4 dims, classify, specular, material;
   glm::ivec4 lists;
+  glm::vec4 centre;
+  glm::ivec4 order;
+  glm::vec4 slab;
 };
 
 struct MeshEntry {
@@ -782,10 +785,14 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
                                 " volumes in one frame; the others are not drawn");
       break;
     }
-    if (!v.perspective || v.slice >= 0 || v.sortedGroup >= 0 || v.intermediate)
-      diagnostics.warnOnce("gl-volume-modes", {},
-                           "GL: perspective FALSE, slice, sorted MultiVolume and intermediate are "
-                           "not implemented; the volume is ray cast whole and interleaved");
+    if (v.intermediate)
+      diagnostics.warnOnce("gl-intermediate", {},
+                           "GL: the GL methods have no intermediate image; the final one is shown");
+    if (slicing && (!v.perspective || v.slice >= 0 || v.sortedGroup >= 0))
+      diagnostics.warnOnce(
+          "gl-volume-modes", {},
+          "GL: perspective FALSE, slice and sorted MultiVolume are implemented by "
+          "raycast only; the slicing methods draw the volume whole and interleaved");
     VoxelEntry* voxels = voxelsFor(*v.data, diagnostics);
     if (voxels == nullptr) continue;
     glm::vec2 range = v.valueRange;
@@ -817,6 +824,12 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
       g.material = glm::vec4(v.material->ambientIntensity, v.material->emissiveColor);
     }
     g.lists = makeLists(v.scopedLights, v.clipRegions);
+    glm::vec3 dims(v.data->dims);
+    g.centre = glm::vec4(glm::vec3(v.indexToWorld * glm::vec4(0.5f * dims - 0.5f, 1.0f)),
+                         v.perspective || v.slice >= 0 ? 1.0f : 0.0f);
+    int axis = std::clamp(v.sliceAxis, 0, 2);
+    g.order = glm::ivec4(v.slice >= 0 ? -1 : v.sortedGroup, 0, v.slice, axis);
+    g.slab = glm::vec4(glm::length(axes[axis]) / unit, 0.0f, 0.0f, 0.0f);
     volumeData.push_back(g);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
     volumeInstances.push_back(&v);
@@ -825,9 +838,21 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   gl::RaycastVariant variant;
   variant.volumeCount = volumeCount;
   variant.fragments = !translucent.empty() && !slicing;
-  for (const VolumeGpu& g : volumeData) {
+  for (VolumeGpu& g : volumeData) {
     variant.clipped = variant.clipped || g.lists.w > 0;
     variant.lit = variant.lit || g.classify.w > 0.0f;
+    variant.slices = !slicing && (variant.slices || g.order.z >= 0);
+    variant.sorted = !slicing && (variant.sorted || g.order.x >= 0);
+    variant.parallel = !slicing && (variant.parallel || g.centre.w == 0.0f);
+    if (g.order.x < 0) continue;
+    // Rank in a sorted group: nearest box centre first, ties by list order.
+    float distance = glm::distance(glm::vec3(g.centre), camera.position);
+    for (const VolumeGpu& other : volumeData) {
+      float d = glm::distance(glm::vec3(other.centre), camera.position);
+      if (&other != &g && other.order.x == g.order.x &&
+          (d < distance || (d == distance && &other < &g)))
+        ++g.order.y;
+    }
   }
   GLuint raycast = raycastProgram(variant, diagnostics);
   if (raycast == 0) return;

@@ -217,6 +217,9 @@ struct VolumeData {
   vec4 specular;   // rgb, w shininess
   vec4 material;   // x ambientIntensity, yzw emissiveColor
   ivec4 lists;     // light offset, count, clip offset, count
+  vec4 centre;     // xyz the box's centre (world), w 0 for parallel rays (perspective FALSE)
+  ivec4 order;     // x sorted group (-1 none), y rank in it (nearest 0), z slice (-1 whole), w its axis
+  vec4 slab;       // x a slice's thickness / unitDistance
 };
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
 )glsl";
@@ -285,8 +288,12 @@ vec3 radiance = vec3(0.0);
 float transmittance = 1.0;
 
 #if VOLUME_COUNT > 0
-// Per volume along this pixel's ray, t in world units from the eye: the index point
-// and texture coordinate at t = 0 and their change per unit t, and the box's [enter, exit].
+// Per volume along this pixel's ray, t in world units from the eye: the world line it is
+// sampled on (the pixel's ray, or for perspective FALSE the parallel ray through the same
+// point at the box centre's depth, with t keeping its eye depth), the index point and
+// texture coordinate at t = 0 and their change per unit t, and the box's [enter, exit].
+vec3 worldOrigin[VOLUME_COUNT];
+vec3 worldStep[VOLUME_COUNT];
 vec3 rayOrigin[VOLUME_COUNT];
 vec3 rayStep[VOLUME_COUNT];
 vec3 rayInverse[VOLUME_COUNT];
@@ -303,13 +310,24 @@ float raysExit = -1e30;
 void setupVolumes(vec3 dir, float tNear, float tFar) {
   for (int v = 0; v < VOLUME_COUNT; ++v) {
     vec3 dims = volumes[v].dims.xyz;
-    rayOrigin[v] = (volumes[v].worldToIndex * vec4(cameraPosition, 1.0)).xyz;
-    rayStep[v] = (volumes[v].worldToIndex * vec4(dir, 0.0)).xyz;
+    worldOrigin[v] = cameraPosition;
+    worldStep[v] = dir;
+    classify[v] = volumes[v].classify;
+#if PARALLEL
+    float cosine = dot(dir, cameraForward);
+    float centreDepth = dot(volumes[v].centre.xyz - cameraPosition, cameraForward);
+    if (volumes[v].centre.w == 0.0 && centreDepth > 0.0 && cosine > 0.0) {
+      worldOrigin[v] = cameraPosition + dir * (centreDepth / cosine) - centreDepth * cameraForward;
+      worldStep[v] = cosine * cameraForward;
+      classify[v].z *= cosine;  // path length per unit t
+    }
+#endif
+    rayOrigin[v] = (volumes[v].worldToIndex * vec4(worldOrigin[v], 1.0)).xyz;
+    rayStep[v] = (volumes[v].worldToIndex * vec4(worldStep[v], 0.0)).xyz;
     // An axis the ray runs parallel to is never crossed.
     rayInverse[v] = mix(1.0 / rayStep[v], vec3(1e30), equal(rayStep[v], vec3(0.0)));
     coordOrigin[v] = (rayOrigin[v] + 0.5) / dims;
     coordStep[v] = rayStep[v] / dims;
-    classify[v] = volumes[v].classify;
     lastBrick[v] = textureSize(occupancy[v], 0) - 1;
     vec3 t0 = (vec3(-0.5) - rayOrigin[v]) * rayInverse[v];
     vec3 t1 = (dims - 0.5 - rayOrigin[v]) * rayInverse[v];
@@ -317,6 +335,8 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
     // A ray parallel to a slab gets both bounds at -1e30 or both at +1e30 outside it.
     volumeEnter[v] = max(max(max(lo.x, lo.y), lo.z), tNear);
     volumeExit[v] = min(min(min(hi.x, hi.y), hi.z), tFar);
+    // A `slice k` volume is a fragment (sliceFragments), never integrated.
+    if (volumes[v].order.z >= 0) volumeExit[v] = -1e30;
     if (volumeExit[v] > volumeEnter[v]) {
       raysEnter = min(raysEnter, volumeEnter[v]);
       raysExit = max(raysExit, volumeExit[v]);
@@ -328,12 +348,12 @@ ivec3 brickAt(int v, vec3 index) {
   return clamp(ivec3(floor((index + 0.5) / volumes[v].dims.w)), ivec3(0), lastBrick[v]);
 }
 
-// Whether a sample at t may be non-empty in some volume: its brick, widened by the
+// Whether a sample at t may be non-empty in some volume of `include` (a bit per volume): its brick, widened by the
 // neighbours trilinear filtering reads, reaches a transfer entry with opacity.
-bool occupiedAt(float t) {
+bool occupiedAt(float t, uint include) {
   bool occupied = false;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
-    insideBox[v] = t >= volumeEnter[v] && t < volumeExit[v];
+    insideBox[v] = (include & (1u << v)) != 0u && t >= volumeEnter[v] && t < volumeExit[v];
     if (insideBox[v])
       occupied = occupied || texelFetch(occupancy[v], brickAt(v, rayOrigin[v] + t * rayStep[v]), 0).r > 0.0;
   }
@@ -342,9 +362,10 @@ bool occupiedAt(float t) {
 
 // From an empty sample at t, how far the ray runs before it may meet a non-empty one:
 // to the nearest exit from the current bricks or entry into a box.
-float emptyDistance(float t) {
+float emptyDistance(float t, uint include) {
   float skip = 1e30;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if ((include & (1u << v)) == 0u) continue;
     if (t < volumeEnter[v]) {
       skip = min(skip, volumeEnter[v] - t);
     } else if (insideBox[v]) {
@@ -360,9 +381,37 @@ float emptyDistance(float t) {
 
 float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
 
-// Emission-absorption over (a, b): equal steps no longer than stepLength, one sample at
-// each step's centre, whole empty bricks jumped.
-void integrate(float a, float b, vec3 dir) {
+// The classified sample of volume v at texture coordinate `coord` (world point `world`, seen
+// along `view`, towards the eye): rgb the colour, lit by the gradient where the volume has a
+// Material, a the extinction per unitDistance, -ln(1 - opacity).
+vec4 classifySample(int v, vec3 coord, vec3 world, vec3 view) {
+  vec4 cls = classify[v];
+  float value = clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
+  vec4 c = textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) +
+                                    0.5 / TRANSFER_SIZE, 0.0);
+#if LIT
+  if (cls.w > 0.0 && c.a > 0.0) {
+    vec3 h = 1.0 / volumes[v].dims.xyz;
+    vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
+                  texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
+                  texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
+    vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
+    if (dot(gw, gw) > 1e-12) {
+      vec3 nrm = normalize(gw);
+      if (dot(nrm, view) < 0.0) nrm = -nrm;
+      c.rgb = vrmlLighting(world, nrm, view, c.rgb, volumes[v].specular.rgb, volumes[v].specular.w,
+                           volumes[v].material.x, volumes[v].material.yzw, volumes[v].lists.x,
+                           volumes[v].lists.y);
+    }
+  }
+#endif
+  return c;
+}
+
+// Emission-absorption of the volumes in `include` (a bit per volume) over (a, b): equal
+// steps no longer than stepLength, one sample at each step's centre, whole empty bricks
+// jumped.
+void integrateVolumes(float a, float b, uint include) {
   a = max(a, raysEnter);
   b = min(b, raysExit);
   int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
@@ -372,44 +421,22 @@ void integrate(float a, float b, vec3 dir) {
     float t = a + (float(k) + 0.5) * delta;
     // One fetch per sample; the jump is worked out only where a brick is empty, so that
     // dense volumes pay little for the skipping.
-    if (!occupiedAt(t)) {
-      k = max(k + 1, int(min(ceil((t + emptyDistance(t) - a) / delta - 0.5), float(n))));
+    if (!occupiedAt(t, include)) {
+      k = max(k + 1, int(min(ceil((t + emptyDistance(t, include) - a) / delta - 0.5), float(n))));
       continue;
     }
     float sigma = 0.0;
     vec3 emission = vec3(0.0);
     for (int v = 0; v < VOLUME_COUNT; ++v) {
       if (!insideBox[v]) continue;
+      vec3 world = worldOrigin[v] + t * worldStep[v];
 #if CLIPPED
-      if (!clipKeeps(cameraPosition + t * dir, volumes[v].lists.z, volumes[v].lists.w)) continue;
+      if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
 #endif
-      vec3 coord = coordOrigin[v] + t * coordStep[v];
-      vec4 cls = classify[v];
-      float value = clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
-      vec4 c = textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) +
-                                        0.5 / TRANSFER_SIZE, 0.0);
-      float s = c.a * cls.z;
-      vec3 color = c.rgb;
-#if LIT
-      if (cls.w > 0.0 && s > 0.0) {
-        vec3 h = 1.0 / volumes[v].dims.xyz;
-        vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
-                      texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
-                      texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
-        vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
-        if (dot(gw, gw) > 1e-12) {
-          vec3 nrm = normalize(gw);
-          if (dot(nrm, -dir) < 0.0) nrm = -nrm;
-          vec3 world = cameraPosition + t * dir;
-          color = vrmlLighting(world, nrm, normalize(cameraPosition - world), color,
-                               volumes[v].specular.rgb, volumes[v].specular.w,
-                               volumes[v].material.x, volumes[v].material.yzw,
-                               volumes[v].lists.x, volumes[v].lists.y);
-        }
-      }
-#endif
+      vec4 c = classifySample(v, coordOrigin[v] + t * coordStep[v], world, -normalize(worldStep[v]));
+      float s = c.a * classify[v].z;
       sigma += s;
-      emission += s * color;
+      emission += s * c.rgb;
     }
     if (sigma > 0.0) {
       float stepTransmittance = exp(-sigma * delta);
@@ -419,9 +446,103 @@ void integrate(float a, float b, vec3 dir) {
     ++k;
   }
 }
+
+// The volumes over (a, b). Members of a `sorted` MultiVolume are composited whole, nearest
+// first: between the box faces that cut (a, b), the k-th nearest member present goes into
+// layer k, integrated behind layers 0 … k-1 (volumes of no group mix into layer 0).
+void integrate(float a, float b, vec3 dir) {
+#if SORTED
+  float cut[2 * VOLUME_COUNT + 2];
+  int cuts = 1;
+  cut[0] = a;
+  for (int v = 0; v < VOLUME_COUNT; ++v)
+    if (volumeExit[v] > volumeEnter[v]) {
+      if (volumeEnter[v] > a && volumeEnter[v] < b) cut[cuts++] = volumeEnter[v];
+      if (volumeExit[v] > a && volumeExit[v] < b) cut[cuts++] = volumeExit[v];
+    }
+  cut[cuts] = b;
+  // A fixed-bound exchange sort: a shifting insertion loop misordered here on llvmpipe
+  // (Mesa 22.3).
+  for (int p = 0; p < 2 * VOLUME_COUNT; ++p)
+    for (int q = 1; q + 1 < cuts; ++q)
+      if (cut[q] > cut[q + 1]) {
+        float swap = cut[q];
+        cut[q] = cut[q + 1];
+        cut[q + 1] = swap;
+      }
+  for (int i = 0; i < cuts && transmittance >= EARLY_TERMINATION; ++i) {
+    float lo = cut[i], hi = cut[i + 1], middle = 0.5 * (lo + hi);
+    if (!(hi > lo)) continue;
+    int layer[VOLUME_COUNT];
+    int layers = 1;
+    for (int v = 0; v < VOLUME_COUNT; ++v) {
+      layer[v] = 0;
+      int group = volumes[v].order.x;
+      if (group < 0) continue;
+      for (int w = 0; w < VOLUME_COUNT; ++w)
+        if (volumes[w].order.x == group && volumes[w].order.y < volumes[v].order.y &&
+            middle >= volumeEnter[w] && middle < volumeExit[w])
+          ++layer[v];
+      layers = max(layers, layer[v] + 1);
+    }
+    for (int l = 0; l < layers; ++l) {
+      uint include = 0u;
+      for (int v = 0; v < VOLUME_COUNT; ++v)
+        if (layer[v] == l) include |= 1u << v;
+      integrateVolumes(lo, hi, include);
+    }
+  }
+#else
+  integrateVolumes(a, b, 0xffffffffu);
+#endif
+}
 #else
 void setupVolumes(vec3 dir, float tNear, float tFar) {}
 void integrate(float a, float b, vec3 dir) {}
+#endif
+
+#if FRAGMENTS || SLICES
+// This pixel's fragments (captured surfaces and `slice k` rectangles), the nearest
+// MAX_FRAGMENTS in order.
+float fragT[MAX_FRAGMENTS];
+vec4 fragC[MAX_FRAGMENTS];
+int fragCount = 0;
+
+void addFragment(float t, vec4 c) {
+  if (fragCount < MAX_FRAGMENTS || t < fragT[MAX_FRAGMENTS - 1]) {
+    int i = min(fragCount, MAX_FRAGMENTS - 1);
+    for (; i > 0 && fragT[max(i - 1, 0)] > t; --i) {
+      fragT[i] = fragT[i - 1];
+      fragC[i] = fragC[i - 1];
+    }
+    fragT[i] = t;
+    fragC[i] = c;
+    fragCount = min(fragCount + 1, MAX_FRAGMENTS);
+  }
+}
+#endif
+
+#if SLICES
+// `slice k` (SPEC §2): the rectangle of voxel centres k along the slice axis, coloured and
+// made translucent by classification, its opacity reached over one voxel.
+void sliceFragments(vec3 dir, float tNear, float tEnd) {
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    int k = volumes[v].order.z, axis = volumes[v].order.w;
+    vec3 dims = volumes[v].dims.xyz;
+    if (k < 0 || float(k) >= dims[axis] || rayStep[v][axis] == 0.0) continue;
+    float t = (float(k) - rayOrigin[v][axis]) / rayStep[v][axis];
+    if (!(t > tNear && t < tEnd)) continue;
+    vec3 index = rayOrigin[v] + t * rayStep[v];
+    index[axis] = float(k);
+    if (any(lessThan(index, vec3(-0.5))) || any(greaterThan(index, dims - 0.5))) continue;
+    vec3 world = cameraPosition + t * dir;
+#if CLIPPED
+    if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
+#endif
+    vec4 c = classifySample(v, (index + 0.5) / dims, world, -dir);
+    addFragment(t, vec4(c.rgb, 1.0 - exp(-c.a * volumes[v].slab.x)));
+  }
+}
 #endif
 
 void main() {
@@ -436,36 +557,27 @@ void main() {
   float tEnd = hit ? surface : farDistance / cosine;
   setupVolumes(dir, tNear, tEnd);
 
+#if FRAGMENTS || SLICES
 #if FRAGMENTS
-  // Gather this pixel's fragments, keeping the nearest MAX_FRAGMENTS in order.
-  float fragT[MAX_FRAGMENTS];
-  vec4 fragC[MAX_FRAGMENTS];
-  int count = 0;
   uint node = imageLoad(headImage, pixel).r;
   // The list walk has a fixed bound: on llvmpipe (Mesa 22.3) an unbounded while loop over
   // the list makes the later sampling loops stop after one iteration.
   for (int j = 0; j < MAX_LIST_LENGTH && node != 0xffffffffu; ++j) {
     uvec4 f = nodes[node];
     node = f.w;
-    float t = uintBitsToFloat(f.z);
-    if (count < MAX_FRAGMENTS || t < fragT[MAX_FRAGMENTS - 1]) {
-      int i = min(count, MAX_FRAGMENTS - 1);
-      for (; i > 0 && fragT[max(i - 1, 0)] > t; --i) {
-        fragT[i] = fragT[i - 1];
-        fragC[i] = fragC[i - 1];
-      }
-      fragT[i] = t;
-      fragC[i] = vec4(unpackHalf2x16(f.x), unpackHalf2x16(f.y));
-      count = min(count + 1, MAX_FRAGMENTS);
-    }
+    addFragment(uintBitsToFloat(f.z), vec4(unpackHalf2x16(f.x), unpackHalf2x16(f.y)));
   }
+#endif
+#if SLICES
+  sliceFragments(dir, tNear, tEnd);
+#endif
 
   // The segments between consecutive fragments, the last one ending at tEnd.
   float from = tNear;
-  for (int i = 0; i <= count && transmittance >= EARLY_TERMINATION; ++i) {
-    float to = i < count ? max(from, fragT[i]) : tEnd;
+  for (int i = 0; i <= fragCount && transmittance >= EARLY_TERMINATION; ++i) {
+    float to = i < fragCount ? max(from, fragT[i]) : tEnd;
     integrate(from, to, dir);
-    if (i < count) {
+    if (i < fragCount) {
       radiance += transmittance * fragC[i].a * fragC[i].rgb;
       transmittance *= 1.0 - fragC[i].a;
     }
@@ -520,9 +632,11 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
   };
   // The variant's switches go right after the #version line the prelude starts with.
   std::string source = volumeShaderPrelude(variant.volumeCount) + raycastSource;
-  source.insert(std::strlen(header), define("FRAGMENTS", variant.fragments ? 1 : 0) +
-                                         define("CLIPPED", variant.clipped ? 1 : 0) +
-                                         define("LIT", variant.lit ? 1 : 0));
+  source.insert(
+      std::strlen(header),
+      define("FRAGMENTS", variant.fragments ? 1 : 0) + define("SLICES", variant.slices ? 1 : 0) +
+          define("SORTED", variant.sorted ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
+          define("CLIPPED", variant.clipped ? 1 : 0) + define("LIT", variant.lit ? 1 : 0));
   return source;
 }
 

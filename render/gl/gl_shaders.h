@@ -22,16 +22,21 @@ std::string volumeShaderPrelude(int volumeCount);
 /// Full-screen triangle.
 std::string fullscreenVertexShader();
 /// What a ray casting shader is specialised for: the frame's volume count, whether it has
-/// translucent fragments to sort, clipped volumes and lit (Material) volumes.
+/// translucent fragments to sort, clipped volumes, lit (Material) volumes, `slice k`
+/// volumes, `sorted` MultiVolume members and `perspective FALSE` volumes.
 struct RaycastVariant {
   int volumeCount = 0;
   bool fragments = false;
   bool clipped = false;
   bool lit = false;
+  bool slices = false;
+  bool sorted = false;
+  bool parallel = false;
 
   /// A key that tells variants apart.
   int key() const {
-    return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0);
+    return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
+           (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0);
   }
 };
 
