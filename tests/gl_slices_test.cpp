@@ -379,6 +379,35 @@ TEST_F(GlSlices, PreIntegrationResolvesAThinShellAtACoarseStep) {
               {GlMethod::slices3d, 1.0f, 35.0, true}});
 }
 
+TEST_F(GlSlices, RaycastPreIntegrationBeatsPostClassificationAtStepTwo) {
+  // The thin shell above: at step 2 post-classified samples step over it in places, while
+  // pre-integration sees every value between a step's ends.
+  RenderList list = withCamera(orbit(20.0f, -10.0f, 4.5f));
+  VolumeInstance v = generated(1, GeneratedVolume::sphereDistance, 48);
+  v.transfer.key = {0.0f, 0.44f, 0.45f, 0.5f, 0.51f, 1.0f};
+  v.transfer.color = {glm::vec3(0),
+                      glm::vec3(1, 0.5f, 0),
+                      glm::vec3(1, 0.8f, 0.2f),
+                      glm::vec3(1, 0.8f, 0.2f),
+                      glm::vec3(0.2f, 0.5f, 1),
+                      glm::vec3(0)};
+  v.transfer.opacity = {0.0f, 0.0f, 0.6f, 0.6f, 0.0f, 0.0f};
+  list.volumes.push_back(v);
+  list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  RgbaImage reference = renderReference(list, imageSize, imageSize);
+  double post = psnr(toImage(render(list, GlMethod::raycast, 2.0f)), reference);
+  double pre = psnr(toImage(render(list, GlMethod::raycast, 2.0f, true)), reference);
+  double fine = psnr(toImage(render(list, GlMethod::raycast, 0.5f, true)), reference);
+  std::printf(
+      "GlSlices thin shell raycast step 2: %.1f dB post-classified, %.1f dB pre-integrated;"
+      " step 0.5 pre-integrated %.1f dB\n",
+      post, pre, fine);
+  // Measured on llvmpipe (Mesa 22.3): 36, 51 and 57 dB.
+  EXPECT_GE(pre, post + 10.0);
+  EXPECT_GE(pre, 46.0);
+  EXPECT_GE(fine, 52.0);
+}
+
 TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {
   TransferFunction tf;
   tf.key = {0.0f, 0.5f, 1.0f};

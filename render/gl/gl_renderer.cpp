@@ -684,9 +684,6 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   // The slicing methods share the opaque pass and draw their volumes and translucent
   // surfaces over the background that a ray casting pass without either leaves.
   bool slicing = options.method != GlMethod::raycast;
-  if (options.preIntegrated && !slicing)
-    diagnostics.warnOnce("gl-preintegrated", {},
-                         "GL: raycast has no pre-integration; post-classification is used");
   float step = options.step;
   if (!(step > 0.0f) || !std::isfinite(step)) {
     diagnostics.warnOnce("gl-step", {}, "GL: the sample step must be positive; 1 is used");
@@ -838,6 +835,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   gl::RaycastVariant variant;
   variant.volumeCount = volumeCount;
   variant.fragments = !translucent.empty() && !slicing;
+  variant.preIntegrated = options.preIntegrated && volumeCount > 0;
   for (VolumeGpu& g : volumeData) {
     variant.clipped = variant.clipped || g.lists.w > 0;
     variant.lit = variant.lit || g.classify.w > 0.0f;
@@ -923,6 +921,13 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     for (int t = 0; t < 3; ++t)
       gl.BindTextureUnit(static_cast<GLuint>(2 + t * volumeCount + v),
                          volumeTextures[static_cast<size_t>(v)][static_cast<size_t>(t)]);
+  float stepLength = step * (volumeCount > 0 ? smallestSpacing : 1.0f);
+  if (variant.preIntegrated) {
+    for (int v = 0; v < volumeCount; ++v)
+      gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount + v),
+                         slices.tableFor(gl, *volumeInstances[static_cast<size_t>(v)], stepLength));
+    gl.ProgramUniform1f(raycast, loc(raycast, "tableThickness"), stepLength);
+  }
   gl.UseProgram(raycast);
   glm::mat4 inverseViewProjection = glm::inverse(viewProjection);
   gl.ProgramUniformMatrix4fv(raycast, loc(raycast, "inverseViewProjection"), 1, GL_FALSE,
@@ -931,8 +936,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   gl.ProgramUniform3fv(raycast, loc(raycast, "cameraForward"), 1, glm::value_ptr(forward));
   gl.ProgramUniform1f(raycast, loc(raycast, "nearDistance"), camera.nearDistance);
   gl.ProgramUniform1f(raycast, loc(raycast, "farDistance"), camera.farDistance);
-  gl.ProgramUniform1f(raycast, loc(raycast, "stepLength"),
-                      step * (volumeCount > 0 ? smallestSpacing : 1.0f));
+  gl.ProgramUniform1f(raycast, loc(raycast, "stepLength"), stepLength);
   gl.ProgramUniform2f(raycast, loc(raycast, "viewportSize"), static_cast<float>(size.x),
                       static_cast<float>(size.y));
   const Background& bg = list.background;

@@ -23,7 +23,7 @@ struct GlRenderOptions {
   GlMethod method = GlMethod::raycast;
   /// Sample step in units of the smallest voxel spacing of the frame's volumes.
   float step = 1.0f;
-  /// Pre-integrated classification, where the method has it (raycast does not).
+  /// Pre-integrated classification (Engel et al.) instead of post-classification.
   bool preIntegrated = false;
 };
 

@@ -224,10 +224,76 @@ struct VolumeData {
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
 )glsl";
 
+// Sampling, classification and gradient shading of the frame's volumes, shared by ray
+// casting and slicing (which specialise it with LIT and PRE_INTEGRATED): volume v's voxels,
+// transfer table, brick occupancy and pre-integration table on units 2 + (0 … 3)·VOLUME_COUNT + v.
+constexpr const char* volumeSamplingSource = R"glsl(
+#if VOLUME_COUNT > 0
+#ifndef LIT
+#define LIT 1
+#endif
+#define TRANSFER_SIZE 4096.0
+#define TABLE_SIZE 256.0
+layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
+// Per entry: classified colour and extinction per unitDistance, -ln(1 - opacity).
+layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
+// Per brick of dims.w voxels: non-zero where a sample may have opacity.
+layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
+#if PRE_INTEGRATED
+layout(binding = 2 + 3 * VOLUME_COUNT) uniform sampler2D preIntegration[VOLUME_COUNT];
+#endif
+
+float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
+
+// Volume v's normalised value at texture coordinate `coord`.
+float sampleValue(int v, vec3 coord) {
+  vec4 cls = volumes[v].classify;
+  return clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
+}
+
+// Volume v's transfer entry for a normalised value: rgb colour, a extinction per unitDistance.
+vec4 transferAt(int v, float value) {
+  return textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) + 0.5 / TRANSFER_SIZE, 0.0);
+}
+
+// `color` lit by the gradient at `coord` where the volume has a Material (SPEC §2), at the
+// world point `world` seen along `view` (towards the eye).
+vec3 shade(int v, vec3 coord, vec3 world, vec3 view, vec3 color) {
+#if LIT
+  vec4 cls = volumes[v].classify;
+  if (cls.w <= 0.0) return color;
+  vec3 h = 1.0 / volumes[v].dims.xyz;
+  vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
+                texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
+                texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
+  vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
+  if (dot(gw, gw) <= 1e-12) return color;
+  vec3 n = normalize(gw);
+  if (dot(n, view) < 0.0) n = -n;
+  return vrmlLighting(world, n, view, color, volumes[v].specular.rgb, volumes[v].specular.w,
+                      volumes[v].material.x, volumes[v].material.yzw, volumes[v].lists.x,
+                      volumes[v].lists.y);
+#else
+  return color;
+#endif
+}
+
+#if PRE_INTEGRATED
+// Engel et al.: colour (rgb) and extinction per world unit (a) of a slab along which the
+// value runs from `front` to `back`, from the table built for slabs `thickness` thick;
+// other path lengths scale its optical depth.
+vec4 preIntegratedSlab(int v, float front, float back, float thickness) {
+  vec4 e = textureLod(preIntegration[v], (vec2(front, back) * (TABLE_SIZE - 1.0) + 0.5) / TABLE_SIZE, 0.0);
+  float alpha = min(e.a, 0.999999);
+  return vec4(alpha > 0.0 ? e.rgb / alpha : vec3(0.0), -log(1.0 - alpha) / thickness);
+}
+#endif
+#endif
+)glsl";
+
 constexpr const char* raycastSource = R"glsl(
 #define MAX_FRAGMENTS 32
 #define MAX_LIST_LENGTH 1024
-#define TRANSFER_SIZE 4096.0
 // Below this transmittance what lies behind changes a pixel by at most a quarter of an
 // 8-bit step (stopping at 1/510 cost 0.5 dB against the reference on the blobs world).
 #define EARLY_TERMINATION 0.001
@@ -238,12 +304,6 @@ layout(std430, binding = 4) readonly buffer NodeBuffer { uvec4 nodes[]; };
 #endif
 layout(binding = 0) uniform sampler2D opaqueColor;
 layout(binding = 1) uniform sampler2D opaqueDistance;
-#if VOLUME_COUNT > 0
-layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
-// Per entry: classified colour and extinction per unitDistance, -ln(1 - opacity).
-layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
-layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
-#endif
 uniform mat4 inverseViewProjection;
 uniform vec3 cameraPosition;
 uniform vec3 cameraForward;
@@ -300,6 +360,12 @@ vec3 rayInverse[VOLUME_COUNT];
 vec3 coordOrigin[VOLUME_COUNT];
 vec3 coordStep[VOLUME_COUNT];
 vec4 classify[VOLUME_COUNT];
+float pathScale[VOLUME_COUNT];  // world path per unit t
+#if PRE_INTEGRATED
+uniform float tableThickness;  // the world slab the pre-integration tables are built for
+float carried[VOLUME_COUNT];   // the last step's back value, at carriedT
+float carriedT[VOLUME_COUNT];
+#endif
 ivec3 lastBrick[VOLUME_COUNT];
 float volumeEnter[VOLUME_COUNT];
 float volumeExit[VOLUME_COUNT];
@@ -313,13 +379,18 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
     worldOrigin[v] = cameraPosition;
     worldStep[v] = dir;
     classify[v] = volumes[v].classify;
+    pathScale[v] = 1.0;
+#if PRE_INTEGRATED
+    carriedT[v] = -1e30;
+#endif
 #if PARALLEL
     float cosine = dot(dir, cameraForward);
     float centreDepth = dot(volumes[v].centre.xyz - cameraPosition, cameraForward);
     if (volumes[v].centre.w == 0.0 && centreDepth > 0.0 && cosine > 0.0) {
       worldOrigin[v] = cameraPosition + dir * (centreDepth / cosine) - centreDepth * cameraForward;
       worldStep[v] = cosine * cameraForward;
-      classify[v].z *= cosine;  // path length per unit t
+      pathScale[v] = cosine;
+      classify[v].z *= cosine;
     }
 #endif
     rayOrigin[v] = (volumes[v].worldToIndex * vec4(worldOrigin[v], 1.0)).xyz;
@@ -379,32 +450,12 @@ float emptyDistance(float t, uint include) {
   return skip;
 }
 
-float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
-
 // The classified sample of volume v at texture coordinate `coord` (world point `world`, seen
-// along `view`, towards the eye): rgb the colour, lit by the gradient where the volume has a
-// Material, a the extinction per unitDistance, -ln(1 - opacity).
+// along `view`, towards the eye): rgb the colour, lit where the volume has a Material, a the
+// extinction per unitDistance.
 vec4 classifySample(int v, vec3 coord, vec3 world, vec3 view) {
-  vec4 cls = classify[v];
-  float value = clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
-  vec4 c = textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) +
-                                    0.5 / TRANSFER_SIZE, 0.0);
-#if LIT
-  if (cls.w > 0.0 && c.a > 0.0) {
-    vec3 h = 1.0 / volumes[v].dims.xyz;
-    vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
-                  texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
-                  texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
-    vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
-    if (dot(gw, gw) > 1e-12) {
-      vec3 nrm = normalize(gw);
-      if (dot(nrm, view) < 0.0) nrm = -nrm;
-      c.rgb = vrmlLighting(world, nrm, view, c.rgb, volumes[v].specular.rgb, volumes[v].specular.w,
-                           volumes[v].material.x, volumes[v].material.yzw, volumes[v].lists.x,
-                           volumes[v].lists.y);
-    }
-  }
-#endif
+  vec4 c = transferAt(v, sampleValue(v, coord));
+  if (c.a > 0.0) c.rgb = shade(v, coord, world, view, c.rgb);
   return c;
 }
 
@@ -433,8 +484,22 @@ void integrateVolumes(float a, float b, uint include) {
 #if CLIPPED
       if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
 #endif
-      vec4 c = classifySample(v, coordOrigin[v] + t * coordStep[v], world, -normalize(worldStep[v]));
+      vec3 view = -normalize(worldStep[v]);
+#if PRE_INTEGRATED
+      // The values at the step's ends; a step's back is the next one's front.
+      float tFront = t - 0.5 * delta, tBack = t + 0.5 * delta;
+      float front = abs(carriedT[v] - tFront) <= 1e-5 * delta
+                        ? carried[v]
+                        : sampleValue(v, coordOrigin[v] + tFront * coordStep[v]);
+      carried[v] = sampleValue(v, coordOrigin[v] + tBack * coordStep[v]);
+      carriedT[v] = tBack;
+      vec4 c = preIntegratedSlab(v, front, carried[v], tableThickness);
+      float s = c.a * pathScale[v];
+      if (s > 0.0) c.rgb = shade(v, coordOrigin[v] + t * coordStep[v], world, view, c.rgb);
+#else
+      vec4 c = classifySample(v, coordOrigin[v] + t * coordStep[v], world, view);
       float s = c.a * classify[v].z;
+#endif
       sigma += s;
       emission += s * c.rgb;
     }
@@ -622,6 +687,10 @@ std::string volumeShaderPrelude(int volumeCount) {
          clipSource() + volumeBufferSource;
 }
 
+std::string volumeSamplingShader() {
+  return volumeSamplingSource;
+}
+
 std::string fullscreenVertexShader() {
   return std::string(header) + fullscreenVertexSource;
 }
@@ -631,11 +700,13 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
     return std::string("#define ") + name + " " + std::to_string(value) + "\n";
   };
   // The variant's switches go right after the #version line the prelude starts with.
-  std::string source = volumeShaderPrelude(variant.volumeCount) + raycastSource;
+  std::string source =
+      volumeShaderPrelude(variant.volumeCount) + volumeSamplingSource + raycastSource;
   source.insert(
       std::strlen(header),
       define("FRAGMENTS", variant.fragments ? 1 : 0) + define("SLICES", variant.slices ? 1 : 0) +
           define("SORTED", variant.sorted ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
+          define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
           define("CLIPPED", variant.clipped ? 1 : 0) + define("LIT", variant.lit ? 1 : 0));
   return source;
 }

@@ -19,11 +19,14 @@ std::string surfaceFragmentShaderWithMain(std::string_view mainSource);
 std::string slabSurfaceVertexShader();
 /// Version, VOLUME_COUNT, lights, clip regions and the volume buffer, for volume passes.
 std::string volumeShaderPrelude(int volumeCount);
+/// Sampling, classification (transfer and pre-integration tables) and gradient shading of
+/// the volumes, after volumeShaderPrelude and the LIT and PRE_INTEGRATED switches.
+std::string volumeSamplingShader();
 /// Full-screen triangle.
 std::string fullscreenVertexShader();
 /// What a ray casting shader is specialised for: the frame's volume count, whether it has
 /// translucent fragments to sort, clipped volumes, lit (Material) volumes, `slice k`
-/// volumes, `sorted` MultiVolume members and `perspective FALSE` volumes.
+/// volumes, `sorted` MultiVolume members, `perspective FALSE` volumes and pre-integration.
 struct RaycastVariant {
   int volumeCount = 0;
   bool fragments = false;
@@ -32,11 +35,13 @@ struct RaycastVariant {
   bool slices = false;
   bool sorted = false;
   bool parallel = false;
+  bool preIntegrated = false;
 
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
-           (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0);
+           (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0) |
+           (preIntegrated ? 16384 : 0);
   }
 };
 

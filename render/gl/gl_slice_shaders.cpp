@@ -18,11 +18,7 @@ void main() {
 )glsl";
 
 constexpr const char* sliceSource = R"glsl(
-#define TRANSFER_SIZE 4096.0
 layout(binding = 1) uniform sampler2D opaqueDistance;
-layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
-layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
-layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
 uniform mat4 inverseViewProjection;
 uniform vec3 cameraPosition;
 uniform vec3 cameraForward;
@@ -33,62 +29,30 @@ uniform vec2 viewportSize;
 flat in vec4 sliceParams;
 layout(location = 0) out vec4 fragColor;
 
-float texelValue(int v, vec3 coord) { return texture(voxels[v], coord).r; }
-
 // False where the brick around `index` (widened by its neighbours) has no opacity.
 bool occupied(int v, vec3 index) {
   return texelFetch(occupancy[v], ivec3(floor((index + 0.5) / volumes[v].dims.w)), 0).r > 0.0;
 }
 
-// Volume v's normalised value at continuous voxel index `index`.
-float sampleValue(int v, vec3 index) {
-  vec4 cls = volumes[v].classify;
-  return clamp(texelValue(v, (index + 0.5) / volumes[v].dims.xyz) * cls.x + cls.y, 0.0, 1.0);
-}
-
-// `color` lit by the gradient where the volume has a Material (SPEC §2).
-vec3 shade(int v, vec3 index, vec3 world, vec3 dir, vec3 color) {
-  vec4 cls = volumes[v].classify;
-  if (cls.w <= 0.0) return color;
-  vec3 dims = volumes[v].dims.xyz;
-  vec3 coord = (index + 0.5) / dims;
-  vec3 h = 1.0 / dims;
-  vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
-                texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
-                texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
-  vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
-  if (dot(gw, gw) <= 1e-12) return color;
-  vec3 n = normalize(gw);
-  if (dot(n, -dir) < 0.0) n = -n;
-  return vrmlLighting(world, n, -dir, color, volumes[v].specular.rgb, volumes[v].specular.w,
-                      volumes[v].material.x, vec3(0.0), volumes[v].lists.x, volumes[v].lists.y);
-}
+vec3 coordOf(int v, vec3 index) { return (index + 0.5) / volumes[v].dims.xyz; }
 
 #if PRE_INTEGRATED
-#define TABLE_SIZE 256.0
-layout(binding = 2 + 3 * VOLUME_COUNT) uniform sampler2D preIntegration[VOLUME_COUNT];
 uniform float slabThickness;
 
-// Engel et al.: the slab's colour and opacity for the values at its front and back, from
-// the table built for slabThickness; other path lengths scale its optical depth.
+// The slab's colour and extinction from the values at its front and back.
 float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 color) {
-  vec2 values = vec2(sampleValue(v, front), sampleValue(v, back));
-  vec4 e = texture(preIntegration[v], (values * (TABLE_SIZE - 1.0) + 0.5) / TABLE_SIZE);
-  float alpha = min(e.a, 0.999999);
-  color = alpha > 0.0 ? e.rgb / alpha : vec3(0.0);
-  float sigma = -log(1.0 - alpha) / slabThickness;
-  if (sigma > 0.0) color = shade(v, 0.5 * (front + back), world, dir, color);
-  return sigma;
+  vec4 e = preIntegratedSlab(v, sampleValue(v, coordOf(v, front)), sampleValue(v, coordOf(v, back)),
+                             slabThickness);
+  color = e.a > 0.0 ? shade(v, coordOf(v, 0.5 * (front + back)), world, -dir, e.rgb) : e.rgb;
+  return e.a;
 }
 #else
 // SPEC §5: extinction and colour of the sample in the middle of the segment.
 float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 color) {
-  vec3 index = 0.5 * (front + back);
-  float value = sampleValue(v, index);
-  vec4 c = texture(transfer[v], (value * (TRANSFER_SIZE - 1.0) + 0.5) / TRANSFER_SIZE);
-  // The table holds extinction per unitDistance (see classFor in gl_renderer.cpp).
+  vec3 coord = coordOf(v, 0.5 * (front + back));
+  vec4 c = transferAt(v, sampleValue(v, coord));
   float sigma = c.a * volumes[v].classify.z;
-  color = sigma > 0.0 ? shade(v, index, world, dir, c.rgb) : c.rgb;
+  color = sigma > 0.0 ? shade(v, coord, world, -dir, c.rgb) : c.rgb;
   return sigma;
 }
 #endif
@@ -177,7 +141,7 @@ std::string sliceVertexShader() {
 
 std::string sliceFragmentShader(int volumeCount, bool preIntegrated) {
   return volumeShaderPrelude(volumeCount) + "#define PRE_INTEGRATED " +
-         (preIntegrated ? "1" : "0") + "\n" + sliceSource;
+         (preIntegrated ? "1" : "0") + "\n" + volumeSamplingShader() + sliceSource;
 }
 
 std::string slabSurfaceFragmentShader() {

@@ -80,6 +80,9 @@ class SliceRenderer {
   void draw(Functions& gl, const SliceFrame& frame, Diagnostics& diagnostics);
   /// Deletes the GL objects (the context must be current).
   void release(Functions& gl);
+  /// `volume`'s pre-integration table for slabs `thickness` world units thick, rebuilt when
+  /// its classification or the thickness changes.
+  GLuint tableFor(Functions& gl, const VolumeInstance& volume, float thickness);
 
  private:
   /// One volume's pre-integration table and what it was built for.
@@ -92,7 +95,6 @@ class SliceRenderer {
 
   GLuint sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated);
   GLuint surfaceProgram(const SliceFrame& frame);
-  GLuint tableFor(Functions& gl, const VolumeInstance& volume, float thickness);
 
   std::map<std::pair<int, bool>, GLuint> slicePrograms_;
   std::unordered_map<uint64_t, Table> tables_;
