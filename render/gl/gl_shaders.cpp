@@ -367,6 +367,8 @@ float carried[VOLUME_COUNT];   // the last step's back value, at carriedT
 float carriedT[VOLUME_COUNT];
 #endif
 ivec3 lastBrick[VOLUME_COUNT];
+ivec3 currentBrick[VOLUME_COUNT];  // the brick brickOccupied was fetched for
+bool brickOccupied[VOLUME_COUNT];
 float volumeEnter[VOLUME_COUNT];
 float volumeExit[VOLUME_COUNT];
 bool insideBox[VOLUME_COUNT];
@@ -400,6 +402,7 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
     coordOrigin[v] = (rayOrigin[v] + 0.5) / dims;
     coordStep[v] = rayStep[v] / dims;
     lastBrick[v] = textureSize(occupancy[v], 0) - 1;
+    currentBrick[v] = ivec3(-1);
     vec3 t0 = (vec3(-0.5) - rayOrigin[v]) * rayInverse[v];
     vec3 t1 = (dims - 0.5 - rayOrigin[v]) * rayInverse[v];
     vec3 lo = min(t0, t1), hi = max(t0, t1);
@@ -419,14 +422,21 @@ ivec3 brickAt(int v, vec3 index) {
   return clamp(ivec3(floor((index + 0.5) / volumes[v].dims.w)), ivec3(0), lastBrick[v]);
 }
 
-// Whether a sample at t may be non-empty in some volume of `include` (a bit per volume): its brick, widened by the
-// neighbours trilinear filtering reads, reaches a transfer entry with opacity.
+// Whether a sample at t may be non-empty in some volume of `include` (a bit per volume): its
+// brick, widened by the neighbours trilinear filtering reads, reaches a transfer entry with
+// opacity. The brick's occupancy is fetched only when the ray enters a new brick.
 bool occupiedAt(float t, uint include) {
   bool occupied = false;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
     insideBox[v] = (include & (1u << v)) != 0u && t >= volumeEnter[v] && t < volumeExit[v];
-    if (insideBox[v])
-      occupied = occupied || texelFetch(occupancy[v], brickAt(v, rayOrigin[v] + t * rayStep[v]), 0).r > 0.0;
+    if (insideBox[v]) {
+      ivec3 brick = brickAt(v, rayOrigin[v] + t * rayStep[v]);
+      if (brick != currentBrick[v]) {
+        currentBrick[v] = brick;
+        brickOccupied[v] = texelFetch(occupancy[v], brick, 0).r > 0.0;
+      }
+      occupied = occupied || brickOccupied[v];
+    }
   }
   return occupied;
 }
