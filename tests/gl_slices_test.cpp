@@ -408,6 +408,43 @@ TEST_F(GlSlices, RaycastPreIntegrationBeatsPostClassificationAtStepTwo) {
   EXPECT_GE(fine, 52.0);
 }
 
+TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
+  // A lit 64³ volume under a budget of 3/4 of its bytes is paged (16³ voxels a page, 24
+  // slots of 20³ texels); only the pages where the classification has opacity are uploaded,
+  // and the image is the one the whole texture gives.
+  RenderList list = withCamera(orbit(30.0f, -20.0f, 4.0f));
+  // A ball of radius 0.2 (6.4 voxels) about the centre: the 8 pages around it.
+  VolumeInstance v = generated(1, GeneratedVolume::sphereDistance, 64);
+  v.transfer.key = {0.0f, 0.8f, 0.9f, 1.0f};
+  v.transfer.opacity = {0.0f, 0.0f, 0.3f, 0.6f};
+  v.material = SurfaceMaterial{};
+  list.volumes.push_back(v);
+  list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  GlImage whole = render(list, GlMethod::raycast, 0.5f);
+  uint64_t wholeBytes = renderer->stats().volumeBytes;
+  EXPECT_EQ(wholeBytes, 64u * 64u * 64u);
+  // The ball is drawn: the centre is far from the sky colour.
+  glm::vec4 middle = whole.at(imageSize / 2, imageSize / 2);
+  EXPECT_GT(glm::length(glm::vec3(middle) - glm::vec3(0.1f, 0.1f, 0.15f)), 0.2f);
+
+  Diagnostics pagedDiagnostics;
+  auto paged = GlRenderer::createHeadless(imageSize, imageSize, pagedDiagnostics);
+  ASSERT_NE(paged, nullptr);
+  GlRenderOptions options;
+  options.step = 0.5f;
+  options.textureBudget = 64u * 64u * 64u * 3 / 4;
+  GlImage image = paged->render(list, options, pagedDiagnostics);
+  EXPECT_FALSE(pagedDiagnostics.hasErrors()) << pagedDiagnostics.str();
+  EXPECT_EQ(pagedDiagnostics.str(), "");
+  uint64_t pagedBytes = paged->stats().volumeBytes;
+  double db = psnr(toImage(image), toImage(whole));
+  std::printf("GlSlices paged volume: %llu bytes uploaded against %llu whole, %.1f dB\n",
+              static_cast<unsigned long long>(pagedBytes),
+              static_cast<unsigned long long>(wholeBytes), db);
+  EXPECT_EQ(pagedBytes, 8u * 20u * 20u * 20u);
+  EXPECT_GE(db, 60.0);
+}
+
 TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {
   TransferFunction tf;
   tf.key = {0.0f, 0.5f, 1.0f};

@@ -23,6 +23,9 @@ namespace {
 constexpr int maxVolumes = 8;
 constexpr int transferSize = 4096;
 constexpr int brickSize = 8;
+// Voxels a paged volume's pages carry beyond their own on each side: trilinear samples and
+// the central differences of the gradient around them stay inside the page.
+constexpr int pageApron = 2;
 // Cache entries unused for this many frames are released.
 constexpr uint64_t cacheLifetime = 120;
 constexpr uint32_t noNode = 0xffffffffu;
@@ -44,6 +47,7 @@ struct VolumeGpu {
   glm::vec4 centre;
   glm::ivec4 order;
   glm::vec4 slab;
+  glm::vec4 paging;
 };
 
 struct MeshEntry {
@@ -65,8 +69,22 @@ struct VoxelEntry {
   GLuint texture = 0;
   /// stored value = texel * texelScale + texelOffset.
   double texelScale = 1.0, texelOffset = 0.0;
+  glm::ivec3 dims{0};
   glm::ivec3 bricks{0};
   std::vector<glm::vec2> brickRange;  // min, max stored value, neighbours included
+  uint64_t budget = 0;                // the texture budget it was made under
+  // Paged (over the 3D texture limit or the budget): `texture` is an atlas of slots of
+  // (pageSize + 2·pageApron)³ texels; a page is uploaded when a classification first finds
+  // it non-empty, from the converted texels kept here. pageTable holds each page's atlas
+  // origin (w = 1 when resident).
+  int pageSize = 0;
+  glm::ivec3 pages{0}, slots{0};
+  int usedSlots = 0;
+  GLenum format = GL_RED, type = GL_UNSIGNED_BYTE;
+  size_t texelBytes = 1;
+  std::vector<std::byte> texels;
+  std::vector<glm::ivec4> pageOrigin;
+  GLuint pageTable = 0;
   uint64_t lastFrame = 0;
 };
 /// One VolumeInstance's classification: transfer table and brick occupancy.
@@ -140,7 +158,7 @@ struct GlRenderer::Impl {
     clipMasks.release(gl);
     for (auto& [key, e] : meshes) releaseMesh(e);
     for (auto& [key, e] : textures) gl.DeleteTextures(1, &e.texture);
-    for (auto& [key, e] : voxelTextures) gl.DeleteTextures(1, &e.texture);
+    for (auto& [key, e] : voxelTextures) releaseVoxels(e);
     for (auto& [key, e] : classes) releaseClass(e);
     for (auto& [key, p] : raycastPrograms) gl.DeleteProgram(p);
     gl.DeleteProgram(surfaceProgram);
@@ -155,6 +173,86 @@ struct GlRenderer::Impl {
   void releaseMesh(MeshEntry& e) {
     gl.DeleteVertexArrays(1, &e.vao);
     gl.DeleteBuffers(static_cast<GLsizei>(e.buffers.size()), e.buffers.data());
+  }
+  void releaseVoxels(VoxelEntry& e) {
+    gl.DeleteTextures(1, &e.texture);
+    gl.DeleteTextures(1, &e.pageTable);
+  }
+  /// Makes the pages of a paged volume that hold an occupied brick resident; bricks of the
+  /// pages that find no free slot are marked empty (a warning says so).
+  void residePages(VoxelEntry& e, std::vector<uint8_t>& occupied, Diagnostics& diagnostics) {
+    int side = e.pageSize + 2 * pageApron;
+    int per = e.pageSize / brickSize;
+    auto pageOf = [&](glm::ivec3 b) { return b / per; };
+    auto pageIndex = [&](glm::ivec3 p) {
+      return (static_cast<size_t>(p.z) * static_cast<size_t>(e.pages.y) +
+              static_cast<size_t>(p.y)) *
+                 static_cast<size_t>(e.pages.x) +
+             static_cast<size_t>(p.x);
+    };
+    std::vector<uint8_t> wanted(e.pageOrigin.size(), 0);
+    for (int z = 0; z < e.bricks.z; ++z)
+      for (int y = 0; y < e.bricks.y; ++y)
+        for (int x = 0; x < e.bricks.x; ++x) {
+          size_t b =
+              (static_cast<size_t>(z) * static_cast<size_t>(e.bricks.y) + static_cast<size_t>(y)) *
+                  static_cast<size_t>(e.bricks.x) +
+              static_cast<size_t>(x);
+          if (occupied[b] != 0) wanted[pageIndex(pageOf({x, y, z}))] = 1;
+        }
+    bool changed = false, full = false;
+    std::vector<std::byte> block(static_cast<size_t>(side) * static_cast<size_t>(side) *
+                                 static_cast<size_t>(side) * e.texelBytes);
+    for (int z = 0; z < e.pages.z; ++z)
+      for (int y = 0; y < e.pages.y; ++y)
+        for (int x = 0; x < e.pages.x; ++x) {
+          glm::ivec4& origin = e.pageOrigin[pageIndex({x, y, z})];
+          if (!wanted[pageIndex({x, y, z})] || origin.w != 0) continue;
+          if (e.usedSlots >= e.slots.x * e.slots.y * e.slots.z) {
+            full = true;
+            continue;
+          }
+          int slot = e.usedSlots++;
+          origin = glm::ivec4(slot % e.slots.x, (slot / e.slots.x) % e.slots.y,
+                              slot / (e.slots.x * e.slots.y), 0) *
+                       side +
+                   glm::ivec4(0, 0, 0, 1);
+          // The page's voxels with an apron on each side, clamped to the volume's edge as
+          // the whole texture would sample them.
+          glm::ivec3 first = glm::ivec3(x, y, z) * e.pageSize - pageApron;
+          std::byte* out = block.data();
+          for (int k = 0; k < side; ++k)
+            for (int j = 0; j < side; ++j)
+              for (int i = 0; i < side; ++i) {
+                glm::ivec3 v = glm::clamp(first + glm::ivec3(i, j, k), glm::ivec3(0), e.dims - 1);
+                size_t at = (static_cast<size_t>(v.z) * static_cast<size_t>(e.dims.y) +
+                             static_cast<size_t>(v.y)) *
+                                static_cast<size_t>(e.dims.x) +
+                            static_cast<size_t>(v.x);
+                std::memcpy(out, e.texels.data() + at * e.texelBytes, e.texelBytes);
+                out += e.texelBytes;
+              }
+          gl.TextureSubImage3D(e.texture, 0, origin.x, origin.y, origin.z, side, side, side,
+                               e.format, e.type, block.data());
+          stats.volumeBytes += block.size();
+          changed = true;
+        }
+    if (changed)
+      gl.TextureSubImage3D(e.pageTable, 0, 0, 0, 0, e.pages.x, e.pages.y, e.pages.z,
+                           GL_RGBA_INTEGER, GL_INT, e.pageOrigin.data());
+    if (full) {
+      diagnostics.warnOnce("gl-texture-budget", {},
+                           "GL: the texture budget holds too few pages of a volume; the others "
+                           "are not drawn");
+      for (int z = 0; z < e.bricks.z; ++z)
+        for (int y = 0; y < e.bricks.y; ++y)
+          for (int x = 0; x < e.bricks.x; ++x)
+            if (e.pageOrigin[pageIndex(pageOf({x, y, z}))].w == 0)
+              occupied[(static_cast<size_t>(z) * static_cast<size_t>(e.bricks.y) +
+                        static_cast<size_t>(y)) *
+                           static_cast<size_t>(e.bricks.x) +
+                       static_cast<size_t>(x)] = 0;
+    }
   }
   void releaseClass(ClassEntry& e) {
     gl.DeleteTextures(1, &e.transferTexture);
@@ -371,24 +469,21 @@ struct GlRenderer::Impl {
     return textures.emplace(image.get(), e).first->second.texture;
   }
 
-  VoxelEntry* voxelsFor(const VolumeData& data, Diagnostics& diagnostics) {
+  VoxelEntry* voxelsFor(const VolumeData& data, uint64_t budget, Diagnostics& diagnostics) {
     const VoxelBuffer* key = data.voxels.get();
     auto it = voxelTextures.find(key);
-    if (it != voxelTextures.end() && it->second.voxels.lock() == data.voxels) {
+    if (it != voxelTextures.end() && it->second.voxels.lock() == data.voxels &&
+        it->second.budget == budget) {
       it->second.lastFrame = frame;
       return &it->second;
     }
     if (it != voxelTextures.end()) {
-      gl.DeleteTextures(1, &it->second.texture);
+      releaseVoxels(it->second);
       voxelTextures.erase(it);
     }
     glm::ivec3 d = data.dims;
-    if (glm::any(glm::lessThan(d, glm::ivec3(1))) ||
-        glm::any(glm::greaterThan(d, glm::ivec3(max3dTexture)))) {
-      diagnostics.error({}, "GL: volume " + data.path + " of " + std::to_string(d.x) + "x" +
-                                std::to_string(d.y) + "x" + std::to_string(d.z) +
-                                " voxels exceeds the 3D texture limit " +
-                                std::to_string(max3dTexture));
+    if (glm::any(glm::lessThan(d, glm::ivec3(1)))) {
+      diagnostics.error({}, "GL: volume " + data.path + " has no voxels");
       return nullptr;
     }
     size_t count = data.voxelCount();
@@ -401,7 +496,52 @@ struct GlRenderer::Impl {
     VoxelEntry e;
     e.voxels = data.voxels;
     e.lastFrame = frame;
+    e.dims = d;
+    e.budget = budget;
     e.bricks = (d + brickSize - 1) / brickSize;
+    e.texelBytes = data.type == VoxelType::uint8 || data.type == VoxelType::int8     ? 1
+                   : data.type == VoxelType::uint16 || data.type == VoxelType::int16 ? 2
+                                                                                     : 4;
+    uint64_t bytes = static_cast<uint64_t>(count) * e.texelBytes;
+    bool paged =
+        glm::any(glm::greaterThan(d, glm::ivec3(max3dTexture))) || (budget > 0 && bytes > budget);
+    if (paged) {
+      // The largest page whose slot leaves room for 8 in the budget and fits the limit.
+      uint64_t room = budget > 0 ? budget / 8 : bytes;
+      e.pageSize = brickSize;
+      for (int p = 128; p > brickSize; p /= 2) {
+        uint64_t side = static_cast<uint64_t>(p + 2 * pageApron);
+        if (side * side * side * e.texelBytes <= room && static_cast<int>(side) <= max3dTexture) {
+          e.pageSize = p;
+          break;
+        }
+      }
+      e.pages = (d + e.pageSize - 1) / e.pageSize;
+      int side = e.pageSize + 2 * pageApron;
+      uint64_t slotBytes = static_cast<uint64_t>(side) * static_cast<uint64_t>(side) *
+                           static_cast<uint64_t>(side) * e.texelBytes;
+      uint64_t pageCount = static_cast<uint64_t>(e.pages.x) * static_cast<uint64_t>(e.pages.y) *
+                           static_cast<uint64_t>(e.pages.z);
+      uint64_t capacity =
+          std::clamp<uint64_t>(budget > 0 ? budget / slotBytes : pageCount, 1, pageCount);
+      int across = std::max(max3dTexture / side, 1);
+      e.slots.x = static_cast<int>(std::min<uint64_t>(capacity, static_cast<uint64_t>(across)));
+      e.slots.y = static_cast<int>(std::min<uint64_t>(
+          (capacity + static_cast<uint64_t>(e.slots.x) - 1) / static_cast<uint64_t>(e.slots.x),
+          static_cast<uint64_t>(across)));
+      e.slots.z = static_cast<int>(
+          std::min<uint64_t>((capacity + static_cast<uint64_t>(e.slots.x * e.slots.y) - 1) /
+                                 static_cast<uint64_t>(e.slots.x * e.slots.y),
+                             static_cast<uint64_t>(across)));
+      e.pageOrigin.assign(static_cast<size_t>(pageCount), glm::ivec4(0));
+      gl.CreateTextures(GL_TEXTURE_3D, 1, &e.pageTable);
+      gl.TextureStorage3D(e.pageTable, 1, GL_RGBA32I, e.pages.x, e.pages.y, e.pages.z);
+      // An integer texture is complete only with nearest filtering.
+      gl.TextureParameteri(e.pageTable, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      gl.TextureParameteri(e.pageTable, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      gl.TextureSubImage3D(e.pageTable, 0, 0, 0, 0, e.pages.x, e.pages.y, e.pages.z,
+                           GL_RGBA_INTEGER, GL_INT, e.pageOrigin.data());
+    }
     std::vector<glm::vec2> own(
         static_cast<size_t>(e.bricks.x) * static_cast<size_t>(e.bricks.y) *
             static_cast<size_t>(e.bricks.z),
@@ -411,8 +551,19 @@ struct GlRenderer::Impl {
     // Native 8- and 16-bit textures; signed ones shifted to unsigned (exact), the wide
     // types as 32-bit float.
     auto store = [&](GLenum internal, GLenum format, GLenum type, const void* pixels) {
+      e.format = format;
+      e.type = type;
+      if (paged) {
+        int side = e.pageSize + 2 * pageApron;
+        gl.TextureStorage3D(e.texture, 1, internal, e.slots.x * side, e.slots.y * side,
+                            e.slots.z * side);
+        const std::byte* p = static_cast<const std::byte*>(pixels);
+        e.texels.assign(p, p + bytes);
+        return;
+      }
       gl.TextureStorage3D(e.texture, 1, internal, d.x, d.y, d.z);
       gl.TextureSubImage3D(e.texture, 0, 0, 0, 0, d.x, d.y, d.z, format, type, pixels);
+      stats.volumeBytes += bytes;
     };
     switch (data.type) {
       case VoxelType::uint8:
@@ -489,8 +640,8 @@ struct GlRenderer::Impl {
     return &voxelTextures.emplace(key, std::move(e)).first->second;
   }
 
-  ClassEntry& classFor(const VolumeInstance& volume, const VoxelEntry& voxels,
-                       glm::vec2 normalise) {
+  ClassEntry& classFor(const VolumeInstance& volume, VoxelEntry& voxels, glm::vec2 normalise,
+                       Diagnostics& diagnostics) {
     ClassEntry& e = classes[volume.id];
     e.lastFrame = frame;
     bool transferChanged = e.transferTexture == 0 || e.transfer != volume.transfer;
@@ -537,6 +688,7 @@ struct GlRenderer::Impl {
         occupied[b] =
             nonZero[static_cast<size_t>(hi) + 1] - nonZero[static_cast<size_t>(lo)] > 0 ? 255 : 0;
       }
+      if (voxels.pageSize > 0) residePages(voxels, occupied, diagnostics);
       if (e.occupancyTexture == 0 || rangeChanged) {
         gl.DeleteTextures(1, &e.occupancyTexture);
         gl.CreateTextures(GL_TEXTURE_3D, 1, &e.occupancyTexture);
@@ -574,7 +726,7 @@ struct GlRenderer::Impl {
       }
     for (auto it = voxelTextures.begin(); it != voxelTextures.end();)
       if (stale(it->second.lastFrame, it->second.voxels.expired())) {
-        gl.DeleteTextures(1, &it->second.texture);
+        releaseVoxels(it->second);
         it = voxelTextures.erase(it);
       } else {
         ++it;
@@ -774,6 +926,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   std::vector<VolumeGpu> volumeData;
   std::vector<std::array<GLuint, 3>> volumeTextures;
   std::vector<const VolumeInstance*> volumeInstances;
+  std::vector<GLuint> pageTables;
   float smallestSpacing = std::numeric_limits<float>::max();
   for (const VolumeInstance& v : list.volumes) {
     if (!v.data || !v.data->voxels) continue;
@@ -790,7 +943,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
           "gl-volume-modes", {},
           "GL: perspective FALSE, slice and sorted MultiVolume are implemented by "
           "raycast only; the slicing methods draw the volume whole and interleaved");
-    VoxelEntry* voxels = voxelsFor(*v.data, diagnostics);
+    VoxelEntry* voxels = voxelsFor(*v.data, options.textureBudget, diagnostics);
     if (voxels == nullptr) continue;
     glm::vec2 range = v.valueRange;
     if (!(range.y > range.x)) range = glm::vec2(v.data->valueRange);
@@ -804,7 +957,8 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     glm::vec2 texelToValue(normalise.x * texelScale,
                            normalise.x * static_cast<float>(voxels->texelOffset) + normalise.y);
     // Brick ranges are in texel × texelScale units.
-    ClassEntry& cls = classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y));
+    ClassEntry& cls =
+        classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y), diagnostics);
     glm::mat3 axes(v.indexToWorld);
     float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
     smallestSpacing = std::min(smallestSpacing, spacing);
@@ -827,7 +981,16 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     int axis = std::clamp(v.sliceAxis, 0, 2);
     g.order = glm::ivec4(v.slice >= 0 ? -1 : v.sortedGroup, 0, v.slice, axis);
     g.slab = glm::vec4(glm::length(axes[axis]) / unit, 0.0f, 0.0f, 0.0f);
+    g.paging =
+        glm::vec4(static_cast<float>(voxels->pageSize), static_cast<float>(pageApron), 0.0f, 0.0f);
+    if (voxels->pageSize > 0 && slicing) {
+      diagnostics.error({}, "GL: volume " + v.data->path +
+                                " is paged (over the texture limit or budget); the slicing "
+                                "methods need it whole, raycast draws it");
+      continue;
+    }
     volumeData.push_back(g);
+    pageTables.push_back(voxels->pageTable);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
     volumeInstances.push_back(&v);
   }
@@ -842,6 +1005,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     variant.slices = !slicing && (variant.slices || g.order.z >= 0);
     variant.sorted = !slicing && (variant.sorted || g.order.x >= 0);
     variant.parallel = !slicing && (variant.parallel || g.centre.w == 0.0f);
+    variant.paged = variant.paged || g.paging.x > 0.0f;
     if (g.order.x < 0) continue;
     // Rank in a sorted group: nearest box centre first, ties by list order.
     float distance = glm::distance(glm::vec3(g.centre), camera.position);
@@ -922,6 +1086,10 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
       gl.BindTextureUnit(static_cast<GLuint>(2 + t * volumeCount + v),
                          volumeTextures[static_cast<size_t>(v)][static_cast<size_t>(t)]);
   float stepLength = step * (volumeCount > 0 ? smallestSpacing : 1.0f);
+  if (variant.paged)
+    for (int v = 0; v < volumeCount; ++v)
+      gl.BindTextureUnit(static_cast<GLuint>(2 + 4 * volumeCount + v),
+                         pageTables[static_cast<size_t>(v)]);
   if (variant.preIntegrated) {
     for (int v = 0; v < volumeCount; ++v)
       gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount + v),

@@ -25,6 +25,10 @@ struct GlRenderOptions {
   float step = 1.0f;
   /// Pre-integrated classification (Engel et al.) instead of post-classification.
   bool preIntegrated = false;
+  /// Bytes of voxel texture one volume may take (0: no limit but GL_MAX_3D_TEXTURE_SIZE);
+  /// a volume over it is paged and only its pages that are non-empty under the current
+  /// classification are uploaded (raycast only).
+  uint64_t textureBudget = 0;
 };
 
 /// A rendered frame: linear RGBA floats, rows from the top, composited over the
@@ -50,6 +54,8 @@ struct GlStats {
   uint64_t meshUploads = 0;
   uint64_t textureUploads = 0;
   uint64_t volumeUploads = 0;
+  /// Bytes of voxels uploaded, in whole volumes or pages.
+  uint64_t volumeBytes = 0;
   uint64_t transferUploads = 0;
   uint64_t occupancyUpdates = 0;
   /// Uploads of the meshed clip shapes' mask atlas.

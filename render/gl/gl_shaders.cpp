@@ -220,6 +220,7 @@ struct VolumeData {
   vec4 centre;     // xyz the box's centre (world), w 0 for parallel rays (perspective FALSE)
   ivec4 order;     // x sorted group (-1 none), y rank in it (nearest 0), z slice (-1 whole), w its axis
   vec4 slab;       // x a slice's thickness / unitDistance
+  vec4 paging;     // x voxels per page (0: one whole texture), y the pages' apron
 };
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
 )glsl";
@@ -242,8 +243,28 @@ layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT]
 #if PRE_INTEGRATED
 layout(binding = 2 + 3 * VOLUME_COUNT) uniform sampler2D preIntegration[VOLUME_COUNT];
 #endif
+#if PAGED
+// Per page of a paged volume: its slot's origin in the voxel atlas, w 1 when resident.
+layout(binding = 2 + 4 * VOLUME_COUNT) uniform isampler3D pageTable[VOLUME_COUNT];
+#endif
 
-float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
+// Where volume v's texture coordinate `coord` lies in its voxel texture: the same place for
+// a whole texture; in the atlas slot of the page around it for a paged one.
+vec3 voxelCoord(int v, vec3 coord) {
+#if PAGED
+  float size = volumes[v].paging.x;
+  if (size > 0.0) {
+    vec3 index = coord * volumes[v].dims.xyz - 0.5;
+    ivec3 page = clamp(ivec3(floor((index + 0.5) / size)), ivec3(0), textureSize(pageTable[v], 0) - 1);
+    vec3 origin = vec3(texelFetch(pageTable[v], page, 0).xyz);
+    vec3 local = index - (vec3(page) * size - volumes[v].paging.y);
+    return (origin + local + 0.5) / vec3(textureSize(voxels[v], 0));
+  }
+#endif
+  return coord;
+}
+
+float texelValue(int v, vec3 coord) { return textureLod(voxels[v], voxelCoord(v, coord), 0.0).r; }
 
 // Volume v's normalised value at texture coordinate `coord`.
 float sampleValue(int v, vec3 coord) {
@@ -262,10 +283,12 @@ vec3 shade(int v, vec3 coord, vec3 world, vec3 view, vec3 color) {
 #if LIT
   vec4 cls = volumes[v].classify;
   if (cls.w <= 0.0) return color;
-  vec3 h = 1.0 / volumes[v].dims.xyz;
-  vec3 g = vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
-                texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
-                texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
+  // Central differences one voxel apart, within the sample's page when paged.
+  vec3 c = voxelCoord(v, coord);
+  vec3 h = 1.0 / vec3(textureSize(voxels[v], 0));
+  vec3 g = vec3(textureLod(voxels[v], c + vec3(h.x, 0, 0), 0.0).r - textureLod(voxels[v], c - vec3(h.x, 0, 0), 0.0).r,
+                textureLod(voxels[v], c + vec3(0, h.y, 0), 0.0).r - textureLod(voxels[v], c - vec3(0, h.y, 0), 0.0).r,
+                textureLod(voxels[v], c + vec3(0, 0, h.z), 0.0).r - textureLod(voxels[v], c - vec3(0, 0, h.z), 0.0).r);
   vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
   if (dot(gw, gw) <= 1e-12) return color;
   vec3 n = normalize(gw);
@@ -717,7 +740,8 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
       define("FRAGMENTS", variant.fragments ? 1 : 0) + define("SLICES", variant.slices ? 1 : 0) +
           define("SORTED", variant.sorted ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
           define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
-          define("CLIPPED", variant.clipped ? 1 : 0) + define("LIT", variant.lit ? 1 : 0));
+          define("PAGED", variant.paged ? 1 : 0) + define("CLIPPED", variant.clipped ? 1 : 0) +
+          define("LIT", variant.lit ? 1 : 0));
   return source;
 }
 

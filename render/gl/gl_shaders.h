@@ -26,7 +26,8 @@ std::string volumeSamplingShader();
 std::string fullscreenVertexShader();
 /// What a ray casting shader is specialised for: the frame's volume count, whether it has
 /// translucent fragments to sort, clipped volumes, lit (Material) volumes, `slice k`
-/// volumes, `sorted` MultiVolume members, `perspective FALSE` volumes and pre-integration.
+/// volumes, `sorted` MultiVolume members, `perspective FALSE` volumes, pre-integration and
+/// paged volumes.
 struct RaycastVariant {
   int volumeCount = 0;
   bool fragments = false;
@@ -36,12 +37,13 @@ struct RaycastVariant {
   bool sorted = false;
   bool parallel = false;
   bool preIntegrated = false;
+  bool paged = false;
 
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
            (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0) |
-           (preIntegrated ? 16384 : 0);
+           (preIntegrated ? 16384 : 0) | (paged ? 32768 : 0);
   }
 };
 
