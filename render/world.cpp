@@ -211,11 +211,14 @@ void styleNames(const std::vector<VolumeStyle>& styles, std::vector<std::string>
 }
 
 // The methods other than `reference` classify a volume by its transfer function (and
-// Material) alone; they say so once per style they leave out.
-void warnUnstyled(const RenderList& list, RenderMethod method, Diagnostics& diagnostics) {
+// Material) alone; they say so once per style they leave out. Raycast draws the styles it
+// has on post-classified samples only, not pre-integrated ones.
+void warnUnstyled(const RenderList& list, RenderMethod method, bool preIntegrated,
+                  Diagnostics& diagnostics) {
   for (const VolumeInstance& volume : list.volumes) {
     if (!volume.styling) continue;
-    if (method == RenderMethod::raycast && gl::raycastStyle(*volume.styling)) continue;
+    if (method == RenderMethod::raycast && !preIntegrated && gl::raycastStyle(*volume.styling))
+      continue;
     std::vector<std::string> names;
     if (volume.styling->data == VolumeStyling::Data::segmented)
       names.emplace_back("SegmentedVolumeData");
@@ -225,9 +228,10 @@ void warnUnstyled(const RenderList& list, RenderMethod method, Diagnostics& diag
     std::string methodName(renderMethodName(method));
     for (const std::string& name : names)
       diagnostics.warnOnce(methodName + "-" + name, {},
-                           methodName + ": " + name +
-                               " is drawn by the reference method only; here the volume is "
-                               "classified by its transfer function");
+                           methodName + (preIntegrated ? " with pre-integration" : "") +
+                               " does not draw " + name +
+                               " (the reference does); the volume is classified by its "
+                               "transfer function");
   }
 }
 
@@ -249,7 +253,7 @@ RenderResult World::render(const RenderSettings& settings) {
     // Picks at a pixel see the frame as drawn.
     lastList_.camera = list.camera;
   }
-  if (settings.method != RenderMethod::reference) warnUnstyled(list, settings.method, diagnostics_);
+  if (settings.method != RenderMethod::reference) warnUnstyled(list, settings.method, settings.preIntegrated, diagnostics_);
   switch (settings.method) {
     case RenderMethod::reference: {
       ReferenceOptions options;

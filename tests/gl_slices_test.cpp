@@ -12,6 +12,7 @@
 #include <string>
 
 #include "render/cpu/reference.h"
+#include "render/gl/gl_clip_mask.h"
 #include "render/gl/gl_renderer.h"
 #include "runtime/tessellate.h"
 #include "runtime/volume_generate.h"
@@ -273,6 +274,64 @@ TEST_F(GlSlices, ClipBoxCutsVolumeAndSurface) {
   expectBothMethods("clip box", list);
 }
 
+/// A closed octahedron with vertices at ±radius on each axis.
+std::shared_ptr<Mesh> octahedron(float radius) {
+  auto m = std::make_shared<Mesh>();
+  m->positions = {{radius, 0, 0},  {-radius, 0, 0}, {0, radius, 0},
+                  {0, -radius, 0}, {0, 0, radius},  {0, 0, -radius}};
+  m->indices = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+  return m;
+}
+
+TEST(GlClipMask, ParityVoxelisationOfAnOctahedron) {
+  // Cell centres on a 20³ grid over [-1, 1]³; inside where |x| + |y| + |z| < 0.9.
+  glm::ivec3 dims(20);
+  std::vector<uint8_t> mask =
+      gl::voxeliseMesh(*octahedron(0.9f), glm::vec3(-1.0f), glm::vec3(1.0f), dims);
+  ASSERT_EQ(mask.size(), 8000u);
+  int wrong = 0, inside = 0;
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 20; ++j)
+      for (int i = 0; i < 20; ++i) {
+        glm::vec3 p = (glm::vec3(i, j, k) + 0.5f) * 0.1f - 1.0f;
+        bool expected = std::abs(p.x) + std::abs(p.y) + std::abs(p.z) < 0.9f;
+        uint8_t v = mask[static_cast<size_t>((k * 20 + j) * 20 + i)];
+        wrong += (v == 255) != expected ? 1 : 0;
+        inside += v == 255 ? 1 : 0;
+      }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_GT(inside, 500);
+}
+
+TEST_F(GlSlices, MeshClipCutsVolumeAndSurface) {
+  // Every method against the reference's exact ray-mesh test; the bounding box of the
+  // octahedron (what GL once used) gives 19.5 dB here.
+  RenderList list = withCamera(orbit(35.0f, -25.0f, 4.5f));
+  ClipRegion keep;
+  ClipShape solid;
+  solid.kind = ClipShape::Kind::mesh;
+  solid.mesh = octahedron(1.1f);
+  solid.worldToShape = glm::inverse(glm::rotate(
+      glm::translate(glm::mat4(1.0f), glm::vec3(0.1f, 0.0f, 0.1f)), 0.6f, glm::vec3(1, 1, 0)));
+  keep.shapes.push_back(solid);
+  list.clipRegions.push_back(keep);
+  VolumeInstance v = generated(1, GeneratedVolume::sheppLogan, 48);
+  v.clipRegions = {0};
+  list.volumes.push_back(v);
+  SurfaceBatch q = quad(2, 0.9f, glm::vec4(0.9f, 0.2f, 0.9f, 0.5f), glm::mat4(1.0f));
+  q.clipRegions = {0};
+  list.surfaces.push_back(q);
+  expectPsnr("mesh clip", list,
+             {{GlMethod::raycast, 0.5f, 40.0},
+              {GlMethod::slices3d, 0.5f, 40.0},
+              {GlMethod::slices2d, 0.5f, 36.0}});
+  // The mask is made once for the mesh and reused while it stays.
+  uint64_t uploads = renderer->stats().clipMaskUploads;
+  EXPECT_GE(uploads, 1u);
+  render(list, GlMethod::raycast, 0.5f);
+  EXPECT_EQ(renderer->stats().clipMaskUploads, uploads);
+}
+
 TEST_F(GlSlices, Slices2dAcrossTheStackSwitch) {
   // About the volume's y axis: the stack is z up to 45°, x beyond; the worst angle is near
   // the switch, where the path through a slice is longest (Δ = spacing / cos θ).
@@ -318,6 +377,72 @@ TEST_F(GlSlices, PreIntegrationResolvesAThinShellAtACoarseStep) {
              {{GlMethod::slices3d, 4.0f, 20.0},
               {GlMethod::slices3d, 4.0f, 30.0, true},
               {GlMethod::slices3d, 1.0f, 35.0, true}});
+}
+
+TEST_F(GlSlices, RaycastPreIntegrationBeatsPostClassificationAtStepTwo) {
+  // The thin shell above: at step 2 post-classified samples step over it in places, while
+  // pre-integration sees every value between a step's ends.
+  RenderList list = withCamera(orbit(20.0f, -10.0f, 4.5f));
+  VolumeInstance v = generated(1, GeneratedVolume::sphereDistance, 48);
+  v.transfer.key = {0.0f, 0.44f, 0.45f, 0.5f, 0.51f, 1.0f};
+  v.transfer.color = {glm::vec3(0),
+                      glm::vec3(1, 0.5f, 0),
+                      glm::vec3(1, 0.8f, 0.2f),
+                      glm::vec3(1, 0.8f, 0.2f),
+                      glm::vec3(0.2f, 0.5f, 1),
+                      glm::vec3(0)};
+  v.transfer.opacity = {0.0f, 0.0f, 0.6f, 0.6f, 0.0f, 0.0f};
+  list.volumes.push_back(v);
+  list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  RgbaImage reference = renderReference(list, imageSize, imageSize);
+  double post = psnr(toImage(render(list, GlMethod::raycast, 2.0f)), reference);
+  double pre = psnr(toImage(render(list, GlMethod::raycast, 2.0f, true)), reference);
+  double fine = psnr(toImage(render(list, GlMethod::raycast, 0.5f, true)), reference);
+  std::printf(
+      "GlSlices thin shell raycast step 2: %.1f dB post-classified, %.1f dB pre-integrated;"
+      " step 0.5 pre-integrated %.1f dB\n",
+      post, pre, fine);
+  // Measured on llvmpipe (Mesa 22.3): 36, 51 and 57 dB.
+  EXPECT_GE(pre, post + 10.0);
+  EXPECT_GE(pre, 46.0);
+  EXPECT_GE(fine, 52.0);
+}
+
+TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
+  // A lit 64³ volume under a budget of 3/4 of its bytes is paged (16³ voxels a page, 24
+  // slots of 20³ texels); only the pages where the classification has opacity are uploaded,
+  // and the image is the one the whole texture gives.
+  RenderList list = withCamera(orbit(30.0f, -20.0f, 4.0f));
+  // A ball of radius 0.2 (6.4 voxels) about the centre: the 8 pages around it.
+  VolumeInstance v = generated(1, GeneratedVolume::sphereDistance, 64);
+  v.transfer.key = {0.0f, 0.8f, 0.9f, 1.0f};
+  v.transfer.opacity = {0.0f, 0.0f, 0.3f, 0.6f};
+  v.material = SurfaceMaterial{};
+  list.volumes.push_back(v);
+  list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  GlImage whole = render(list, GlMethod::raycast, 0.5f);
+  uint64_t wholeBytes = renderer->stats().volumeBytes;
+  EXPECT_EQ(wholeBytes, 64u * 64u * 64u);
+  // The ball is drawn: the centre is far from the sky colour.
+  glm::vec4 middle = whole.at(imageSize / 2, imageSize / 2);
+  EXPECT_GT(glm::length(glm::vec3(middle) - glm::vec3(0.1f, 0.1f, 0.15f)), 0.2f);
+
+  Diagnostics pagedDiagnostics;
+  auto paged = GlRenderer::createHeadless(imageSize, imageSize, pagedDiagnostics);
+  ASSERT_NE(paged, nullptr);
+  GlRenderOptions options;
+  options.step = 0.5f;
+  options.textureBudget = 64u * 64u * 64u * 3 / 4;
+  GlImage image = paged->render(list, options, pagedDiagnostics);
+  EXPECT_FALSE(pagedDiagnostics.hasErrors()) << pagedDiagnostics.str();
+  EXPECT_EQ(pagedDiagnostics.str(), "");
+  uint64_t pagedBytes = paged->stats().volumeBytes;
+  double db = psnr(toImage(image), toImage(whole));
+  std::printf("GlSlices paged volume: %llu bytes uploaded against %llu whole, %.1f dB\n",
+              static_cast<unsigned long long>(pagedBytes),
+              static_cast<unsigned long long>(wholeBytes), db);
+  EXPECT_EQ(pagedBytes, 8u * 20u * 20u * 20u);
+  EXPECT_GE(db, 60.0);
 }
 
 TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {

@@ -23,8 +23,12 @@ struct GlRenderOptions {
   GlMethod method = GlMethod::raycast;
   /// Sample step in units of the smallest voxel spacing of the frame's volumes.
   float step = 1.0f;
-  /// Pre-integrated classification, where the method has it (raycast does not).
+  /// Pre-integrated classification (Engel et al.) instead of post-classification.
   bool preIntegrated = false;
+  /// Bytes of voxel texture one volume may take (0: no limit but GL_MAX_3D_TEXTURE_SIZE);
+  /// a volume over it is paged and only its pages that are non-empty under the current
+  /// classification are uploaded (raycast only).
+  uint64_t textureBudget = 0;
 };
 
 /// A rendered frame: linear RGBA floats, rows from the top, composited over the
@@ -50,8 +54,12 @@ struct GlStats {
   uint64_t meshUploads = 0;
   uint64_t textureUploads = 0;
   uint64_t volumeUploads = 0;
+  /// Bytes of voxels uploaded, in whole volumes or pages.
+  uint64_t volumeBytes = 0;
   uint64_t transferUploads = 0;
   uint64_t occupancyUpdates = 0;
+  /// Uploads of the meshed clip shapes' mask atlas.
+  uint64_t clipMaskUploads = 0;
   /// Translucent fragments captured in the last frame, and the node pool's capacity.
   uint64_t fragments = 0;
   uint64_t fragmentCapacity = 0;

@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "render/gl/gl_clip_mask.h"
+
 namespace volscene::gl {
 namespace {
 
@@ -16,9 +18,9 @@ struct LightData {
 };
 struct ClipShapeData {
   mat4 worldToShape;
-  vec4 size;    // xyz box size, w kind (0 box, 1 sphere, 2 cylinder, 3 cone, 5 half space)
+  vec4 size;    // xyz box size, w kind (0 box, 1 sphere, 2 cylinder, 3 cone, 4 mesh, 5 half space)
   vec4 params;  // x radius, y height
-  vec4 plane;
+  vec4 plane;   // half space; mesh: the mask's place in the atlas (gl_clip_mask.h)
 };
 layout(std430, binding = 0) readonly buffer LightBuffer { LightData lights[]; };
 layout(std430, binding = 1) readonly buffer ClipShapeBuffer { ClipShapeData clipShapes[]; };
@@ -34,6 +36,12 @@ bool insideShape(ClipShapeData s, vec3 world) {
   if (kind == 3) {
     float r = s.params.x * (0.5 - p.y / s.params.y);
     return abs(p.y) <= 0.5 * s.params.y && dot(p.xz, p.xz) <= r * r;
+  }
+  if (kind == 4) {
+    // A closed mesh: its inside/outside mask over the box of size.xyz centred in the frame.
+    vec3 u = p / s.size.xyz + 0.5;
+    if (any(lessThan(u, vec3(0.0))) || any(greaterThan(u, vec3(1.0)))) return false;
+    return textureLod(clipMaskAtlas, vec3(u.xy * s.plane.xy, s.plane.z + u.z * s.plane.w), 0.0).r >= 0.5;
   }
   return dot(s.plane.xyz, p) + s.plane.w >= 0.0;
 }
@@ -209,6 +217,10 @@ struct VolumeData {
   vec4 specular;   // rgb, w shininess
   vec4 material;   // x ambientIntensity, yzw emissiveColor
   ivec4 lists;     // light offset, count, clip offset, count
+  vec4 centre;     // xyz the box's centre (world), w 0 for parallel rays (perspective FALSE)
+  ivec4 order;     // x sorted group (-1 none), y rank in it (nearest 0), z slice (-1 whole), w its axis
+  vec4 slab;       // x a slice's thickness / unitDistance
+  vec4 paging;     // x voxels per page (0: one whole texture), y the pages' apron
 };
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
 )glsl";
@@ -273,10 +285,98 @@ vec4 applyVolumeStyles(int v, vec4 c, vec3 gradient, vec3 world, vec3 toViewer) 
 #endif
 )glsl";
 
+// Sampling, classification and gradient shading of the frame's volumes, shared by ray
+// casting and slicing (which specialise it with LIT and PRE_INTEGRATED): volume v's voxels,
+// transfer table, brick occupancy and pre-integration table on units 2 + (0 … 3)·VOLUME_COUNT + v.
+constexpr const char* volumeSamplingSource = R"glsl(
+#if VOLUME_COUNT > 0
+#ifndef LIT
+#define LIT 1
+#endif
+#define TRANSFER_SIZE 4096.0
+#define TABLE_SIZE 256.0
+layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
+// Per entry: classified colour and extinction per unitDistance, -ln(1 - opacity).
+layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
+// Per brick of dims.w voxels: non-zero where a sample may have opacity.
+layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
+#if PRE_INTEGRATED
+layout(binding = 2 + 3 * VOLUME_COUNT) uniform sampler2D preIntegration[VOLUME_COUNT];
+#endif
+#if PAGED
+// Per page of a paged volume: its slot's origin in the voxel atlas, w 1 when resident.
+layout(binding = 2 + 4 * VOLUME_COUNT) uniform isampler3D pageTable[VOLUME_COUNT];
+#endif
+
+// Where volume v's texture coordinate `coord` lies in its voxel texture: the same place for
+// a whole texture; in the atlas slot of the page around it for a paged one.
+vec3 voxelCoord(int v, vec3 coord) {
+#if PAGED
+  float size = volumes[v].paging.x;
+  if (size > 0.0) {
+    vec3 index = coord * volumes[v].dims.xyz - 0.5;
+    ivec3 page = clamp(ivec3(floor((index + 0.5) / size)), ivec3(0), textureSize(pageTable[v], 0) - 1);
+    vec3 origin = vec3(texelFetch(pageTable[v], page, 0).xyz);
+    vec3 local = index - (vec3(page) * size - volumes[v].paging.y);
+    return (origin + local + 0.5) / vec3(textureSize(voxels[v], 0));
+  }
+#endif
+  return coord;
+}
+
+float texelValue(int v, vec3 coord) { return textureLod(voxels[v], voxelCoord(v, coord), 0.0).r; }
+
+// Volume v's normalised value at texture coordinate `coord`.
+float sampleValue(int v, vec3 coord) {
+  vec4 cls = volumes[v].classify;
+  return clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
+}
+
+// Volume v's transfer entry for a normalised value: rgb colour, a extinction per unitDistance.
+vec4 transferAt(int v, float value) {
+  return textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) + 0.5 / TRANSFER_SIZE, 0.0);
+}
+
+// `color` lit by the gradient at `coord` where the volume has a Material (SPEC §2), at the
+// world point `world` seen along `view` (towards the eye).
+vec3 shade(int v, vec3 coord, vec3 world, vec3 view, vec3 color) {
+#if LIT
+  vec4 cls = volumes[v].classify;
+  if (cls.w <= 0.0) return color;
+  // Central differences one voxel apart, within the sample's page when paged.
+  vec3 c = voxelCoord(v, coord);
+  vec3 h = 1.0 / vec3(textureSize(voxels[v], 0));
+  vec3 g = vec3(textureLod(voxels[v], c + vec3(h.x, 0, 0), 0.0).r - textureLod(voxels[v], c - vec3(h.x, 0, 0), 0.0).r,
+                textureLod(voxels[v], c + vec3(0, h.y, 0), 0.0).r - textureLod(voxels[v], c - vec3(0, h.y, 0), 0.0).r,
+                textureLod(voxels[v], c + vec3(0, 0, h.z), 0.0).r - textureLod(voxels[v], c - vec3(0, 0, h.z), 0.0).r);
+  vec3 gw = mat3(volumes[v].gradientToWorld) * (g * cls.x);
+  if (dot(gw, gw) <= 1e-12) return color;
+  vec3 n = normalize(gw);
+  if (dot(n, view) < 0.0) n = -n;
+  return vrmlLighting(world, n, view, color, volumes[v].specular.rgb, volumes[v].specular.w,
+                      volumes[v].material.x, volumes[v].material.yzw, volumes[v].lists.x,
+                      volumes[v].lists.y);
+#else
+  return color;
+#endif
+}
+
+#if PRE_INTEGRATED
+// Engel et al.: colour (rgb) and extinction per world unit (a) of a slab along which the
+// value runs from `front` to `back`, from the table built for slabs `thickness` thick;
+// other path lengths scale its optical depth.
+vec4 preIntegratedSlab(int v, float front, float back, float thickness) {
+  vec4 e = textureLod(preIntegration[v], (vec2(front, back) * (TABLE_SIZE - 1.0) + 0.5) / TABLE_SIZE, 0.0);
+  float alpha = min(e.a, 0.999999);
+  return vec4(alpha > 0.0 ? e.rgb / alpha : vec3(0.0), -log(1.0 - alpha) / thickness);
+}
+#endif
+#endif
+)glsl";
+
 constexpr const char* raycastSource = R"glsl(
 #define MAX_FRAGMENTS 32
 #define MAX_LIST_LENGTH 1024
-#define TRANSFER_SIZE 4096.0
 // Below this transmittance what lies behind changes a pixel by at most a quarter of an
 // 8-bit step (stopping at 1/510 cost 0.5 dB against the reference on the blobs world).
 #define EARLY_TERMINATION 0.001
@@ -287,12 +387,6 @@ layout(std430, binding = 4) readonly buffer NodeBuffer { uvec4 nodes[]; };
 #endif
 layout(binding = 0) uniform sampler2D opaqueColor;
 layout(binding = 1) uniform sampler2D opaqueDistance;
-#if VOLUME_COUNT > 0
-layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
-// Per entry: classified colour and extinction per unitDistance, -ln(1 - opacity).
-layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
-layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
-#endif
 uniform mat4 inverseViewProjection;
 uniform vec3 cameraPosition;
 uniform vec3 cameraForward;
@@ -337,15 +431,27 @@ vec3 radiance = vec3(0.0);
 float transmittance = 1.0;
 
 #if VOLUME_COUNT > 0
-// Per volume along this pixel's ray, t in world units from the eye: the index point
-// and texture coordinate at t = 0 and their change per unit t, and the box's [enter, exit].
+// Per volume along this pixel's ray, t in world units from the eye: the world line it is
+// sampled on (the pixel's ray, or for perspective FALSE the parallel ray through the same
+// point at the box centre's depth, with t keeping its eye depth), the index point and
+// texture coordinate at t = 0 and their change per unit t, and the box's [enter, exit].
+vec3 worldOrigin[VOLUME_COUNT];
+vec3 worldStep[VOLUME_COUNT];
 vec3 rayOrigin[VOLUME_COUNT];
 vec3 rayStep[VOLUME_COUNT];
 vec3 rayInverse[VOLUME_COUNT];
 vec3 coordOrigin[VOLUME_COUNT];
 vec3 coordStep[VOLUME_COUNT];
 vec4 classify[VOLUME_COUNT];
+float pathScale[VOLUME_COUNT];  // world path per unit t
+#if PRE_INTEGRATED
+uniform float tableThickness;  // the world slab the pre-integration tables are built for
+float carried[VOLUME_COUNT];   // the last step's back value, at carriedT
+float carriedT[VOLUME_COUNT];
+#endif
 ivec3 lastBrick[VOLUME_COUNT];
+ivec3 currentBrick[VOLUME_COUNT];  // the brick brickOccupied was fetched for
+bool brickOccupied[VOLUME_COUNT];
 float volumeEnter[VOLUME_COUNT];
 float volumeExit[VOLUME_COUNT];
 bool insideBox[VOLUME_COUNT];
@@ -355,20 +461,39 @@ float raysExit = -1e30;
 void setupVolumes(vec3 dir, float tNear, float tFar) {
   for (int v = 0; v < VOLUME_COUNT; ++v) {
     vec3 dims = volumes[v].dims.xyz;
-    rayOrigin[v] = (volumes[v].worldToIndex * vec4(cameraPosition, 1.0)).xyz;
-    rayStep[v] = (volumes[v].worldToIndex * vec4(dir, 0.0)).xyz;
+    worldOrigin[v] = cameraPosition;
+    worldStep[v] = dir;
+    classify[v] = volumes[v].classify;
+    pathScale[v] = 1.0;
+#if PRE_INTEGRATED
+    carriedT[v] = -1e30;
+#endif
+#if PARALLEL
+    float cosine = dot(dir, cameraForward);
+    float centreDepth = dot(volumes[v].centre.xyz - cameraPosition, cameraForward);
+    if (volumes[v].centre.w == 0.0 && centreDepth > 0.0 && cosine > 0.0) {
+      worldOrigin[v] = cameraPosition + dir * (centreDepth / cosine) - centreDepth * cameraForward;
+      worldStep[v] = cosine * cameraForward;
+      pathScale[v] = cosine;
+      classify[v].z *= cosine;
+    }
+#endif
+    rayOrigin[v] = (volumes[v].worldToIndex * vec4(worldOrigin[v], 1.0)).xyz;
+    rayStep[v] = (volumes[v].worldToIndex * vec4(worldStep[v], 0.0)).xyz;
     // An axis the ray runs parallel to is never crossed.
     rayInverse[v] = mix(1.0 / rayStep[v], vec3(1e30), equal(rayStep[v], vec3(0.0)));
     coordOrigin[v] = (rayOrigin[v] + 0.5) / dims;
     coordStep[v] = rayStep[v] / dims;
-    classify[v] = volumes[v].classify;
     lastBrick[v] = textureSize(occupancy[v], 0) - 1;
+    currentBrick[v] = ivec3(-1);
     vec3 t0 = (vec3(-0.5) - rayOrigin[v]) * rayInverse[v];
     vec3 t1 = (dims - 0.5 - rayOrigin[v]) * rayInverse[v];
     vec3 lo = min(t0, t1), hi = max(t0, t1);
     // A ray parallel to a slab gets both bounds at -1e30 or both at +1e30 outside it.
     volumeEnter[v] = max(max(max(lo.x, lo.y), lo.z), tNear);
     volumeExit[v] = min(min(min(hi.x, hi.y), hi.z), tFar);
+    // A `slice k` volume is a fragment (sliceFragments), never integrated.
+    if (volumes[v].order.z >= 0) volumeExit[v] = -1e30;
     if (volumeExit[v] > volumeEnter[v]) {
       raysEnter = min(raysEnter, volumeEnter[v]);
       raysExit = max(raysExit, volumeExit[v]);
@@ -380,23 +505,31 @@ ivec3 brickAt(int v, vec3 index) {
   return clamp(ivec3(floor((index + 0.5) / volumes[v].dims.w)), ivec3(0), lastBrick[v]);
 }
 
-// Whether a sample at t may be non-empty in some volume: its brick, widened by the
-// neighbours trilinear filtering reads, reaches a transfer entry with opacity.
-bool occupiedAt(float t) {
+// Whether a sample at t may be non-empty in some volume of `include` (a bit per volume): its
+// brick, widened by the neighbours trilinear filtering reads, reaches a transfer entry with
+// opacity. The brick's occupancy is fetched only when the ray enters a new brick.
+bool occupiedAt(float t, uint include) {
   bool occupied = false;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
-    insideBox[v] = t >= volumeEnter[v] && t < volumeExit[v];
-    if (insideBox[v])
-      occupied = occupied || texelFetch(occupancy[v], brickAt(v, rayOrigin[v] + t * rayStep[v]), 0).r > 0.0;
+    insideBox[v] = (include & (1u << v)) != 0u && t >= volumeEnter[v] && t < volumeExit[v];
+    if (insideBox[v]) {
+      ivec3 brick = brickAt(v, rayOrigin[v] + t * rayStep[v]);
+      if (brick != currentBrick[v]) {
+        currentBrick[v] = brick;
+        brickOccupied[v] = texelFetch(occupancy[v], brick, 0).r > 0.0;
+      }
+      occupied = occupied || brickOccupied[v];
+    }
   }
   return occupied;
 }
 
 // From an empty sample at t, how far the ray runs before it may meet a non-empty one:
 // to the nearest exit from the current bricks or entry into a box.
-float emptyDistance(float t) {
+float emptyDistance(float t, uint include) {
   float skip = 1e30;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if ((include & (1u << v)) == 0u) continue;
     if (t < volumeEnter[v]) {
       skip = min(skip, volumeEnter[v] - t);
     } else if (insideBox[v]) {
@@ -410,7 +543,14 @@ float emptyDistance(float t) {
   return skip;
 }
 
-float texelValue(int v, vec3 coord) { return textureLod(voxels[v], coord, 0.0).r; }
+// The classified sample of volume v at texture coordinate `coord` (world point `world`, seen
+// along `view`, towards the eye): rgb the colour, lit where the volume has a Material, a the
+// extinction per unitDistance.
+vec4 classifySample(int v, vec3 coord, vec3 world, vec3 view) {
+  vec4 c = transferAt(v, sampleValue(v, coord));
+  if (c.a > 0.0) c.rgb = shade(v, coord, world, view, c.rgb);
+  return c;
+}
 
 #if PROJECTED
 // ProjectionVolumeStyle, as the reference: the MAX, MIN or AVERAGE of a volume's samples in
@@ -436,7 +576,7 @@ bool projectVolumes(vec3 dir, inout float tEnd, out vec3 color) {
     for (int k = 0; k <= n; ++k) {
       float t = a + float(k) * h;
 #if CLIPPED
-      if (!clipKeeps(cameraPosition + t * dir, volumes[v].lists.z, volumes[v].lists.w)) continue;
+      if (!clipKeeps(worldOrigin[v] + t * worldStep[v], volumes[v].lists.z, volumes[v].lists.w)) continue;
 #endif
       float value = texelValue(v, coordOrigin[v] + t * coordStep[v]) * classify[v].x + classify[v].y;
       if (count++ == 0) tBest = t;
@@ -467,9 +607,10 @@ vec3 texelDifferences(int v, vec3 coord) {
               texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
 }
 
-// Emission-absorption over (a, b): equal steps no longer than stepLength, one sample at
-// each step's centre, whole empty bricks jumped.
-void integrate(float a, float b, vec3 dir) {
+// Emission-absorption of the volumes in `include` (a bit per volume) over (a, b): equal
+// steps no longer than stepLength, one sample at each step's centre, whole empty bricks
+// jumped.
+void integrateVolumes(float a, float b, uint include) {
   a = max(a, raysEnter);
   b = min(b, raysExit);
   int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
@@ -479,50 +620,47 @@ void integrate(float a, float b, vec3 dir) {
     float t = a + (float(k) + 0.5) * delta;
     // One fetch per sample; the jump is worked out only where a brick is empty, so that
     // dense volumes pay little for the skipping.
-    if (!occupiedAt(t)) {
-      k = max(k + 1, int(min(ceil((t + emptyDistance(t) - a) / delta - 0.5), float(n))));
+    if (!occupiedAt(t, include)) {
+      k = max(k + 1, int(min(ceil((t + emptyDistance(t, include) - a) / delta - 0.5), float(n))));
       continue;
     }
     float sigma = 0.0;
     vec3 emission = vec3(0.0);
     for (int v = 0; v < VOLUME_COUNT; ++v) {
       if (!insideBox[v]) continue;
+      vec3 world = worldOrigin[v] + t * worldStep[v];
 #if CLIPPED
-      if (!clipKeeps(cameraPosition + t * dir, volumes[v].lists.z, volumes[v].lists.w)) continue;
+      if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
 #endif
-      vec3 coord = coordOrigin[v] + t * coordStep[v];
-      vec4 cls = classify[v];
-      float value = clamp(texelValue(v, coord) * cls.x + cls.y, 0.0, 1.0);
-      vec4 c = textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) +
-                                        0.5 / TRANSFER_SIZE, 0.0);
-      float s = c.a * cls.z;
-      vec3 color = c.rgb;
-#if LIT
-      if (cls.w > 0.0 && s > 0.0) {
-        vec3 gw = mat3(volumes[v].gradientToWorld) * (texelDifferences(v, coord) * cls.x);
-        if (dot(gw, gw) > 1e-12) {
-          vec3 nrm = normalize(gw);
-          if (dot(nrm, -dir) < 0.0) nrm = -nrm;
-          vec3 world = cameraPosition + t * dir;
-          color = vrmlLighting(world, nrm, normalize(cameraPosition - world), color,
-                               volumes[v].specular.rgb, volumes[v].specular.w,
-                               volumes[v].material.x, volumes[v].material.yzw,
-                               volumes[v].lists.x, volumes[v].lists.y);
-        }
-      }
+      vec3 view = -normalize(worldStep[v]);
+#if PRE_INTEGRATED
+      // The values at the step's ends; a step's back is the next one's front.
+      float tFront = t - 0.5 * delta, tBack = t + 0.5 * delta;
+      float front = abs(carriedT[v] - tFront) <= 1e-5 * delta
+                        ? carried[v]
+                        : sampleValue(v, coordOrigin[v] + tFront * coordStep[v]);
+      carried[v] = sampleValue(v, coordOrigin[v] + tBack * coordStep[v]);
+      carriedT[v] = tBack;
+      vec4 c = preIntegratedSlab(v, front, carried[v], tableThickness);
+      float s = c.a * pathScale[v];
+      if (s > 0.0) c.rgb = shade(v, coordOrigin[v] + t * coordStep[v], world, view, c.rgb);
+#else
+      vec4 c = classifySample(v, coordOrigin[v] + t * coordStep[v], world, view);
+      float s = c.a * classify[v].z;
 #endif
-#if STYLED
+#if STYLED && !PRE_INTEGRATED
+      // Styles act on the post-classified sample: c.a is its extinction per unitDistance.
       if (styleRanges[v].y > 0 && s > 0.0) {
-        vec3 world = cameraPosition + t * dir;
-        vec4 styled = applyVolumeStyles(v, vec4(color, 1.0 - exp(-c.a)),
-                                        0.5 * cls.x * texelDifferences(v, coord), world,
-                                        normalize(cameraPosition - world));
-        color = styled.rgb;
-        s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * cls.z;
+        vec3 coord = coordOrigin[v] + t * coordStep[v];
+        vec4 styled = applyVolumeStyles(v, vec4(c.rgb, 1.0 - exp(-c.a)),
+                                        0.5 * classify[v].x * texelDifferences(v, coord), world,
+                                        view);
+        c.rgb = styled.rgb;
+        s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * classify[v].z;
       }
 #endif
       sigma += s;
-      emission += s * color;
+      emission += s * c.rgb;
     }
     if (sigma > 0.0) {
       float stepTransmittance = exp(-sigma * delta);
@@ -532,9 +670,103 @@ void integrate(float a, float b, vec3 dir) {
     ++k;
   }
 }
+
+// The volumes over (a, b). Members of a `sorted` MultiVolume are composited whole, nearest
+// first: between the box faces that cut (a, b), the k-th nearest member present goes into
+// layer k, integrated behind layers 0 … k-1 (volumes of no group mix into layer 0).
+void integrate(float a, float b, vec3 dir) {
+#if SORTED
+  float cut[2 * VOLUME_COUNT + 2];
+  int cuts = 1;
+  cut[0] = a;
+  for (int v = 0; v < VOLUME_COUNT; ++v)
+    if (volumeExit[v] > volumeEnter[v]) {
+      if (volumeEnter[v] > a && volumeEnter[v] < b) cut[cuts++] = volumeEnter[v];
+      if (volumeExit[v] > a && volumeExit[v] < b) cut[cuts++] = volumeExit[v];
+    }
+  cut[cuts] = b;
+  // A fixed-bound exchange sort: a shifting insertion loop misordered here on llvmpipe
+  // (Mesa 22.3).
+  for (int p = 0; p < 2 * VOLUME_COUNT; ++p)
+    for (int q = 1; q + 1 < cuts; ++q)
+      if (cut[q] > cut[q + 1]) {
+        float swap = cut[q];
+        cut[q] = cut[q + 1];
+        cut[q + 1] = swap;
+      }
+  for (int i = 0; i < cuts && transmittance >= EARLY_TERMINATION; ++i) {
+    float lo = cut[i], hi = cut[i + 1], middle = 0.5 * (lo + hi);
+    if (!(hi > lo)) continue;
+    int layer[VOLUME_COUNT];
+    int layers = 1;
+    for (int v = 0; v < VOLUME_COUNT; ++v) {
+      layer[v] = 0;
+      int group = volumes[v].order.x;
+      if (group < 0) continue;
+      for (int w = 0; w < VOLUME_COUNT; ++w)
+        if (volumes[w].order.x == group && volumes[w].order.y < volumes[v].order.y &&
+            middle >= volumeEnter[w] && middle < volumeExit[w])
+          ++layer[v];
+      layers = max(layers, layer[v] + 1);
+    }
+    for (int l = 0; l < layers; ++l) {
+      uint include = 0u;
+      for (int v = 0; v < VOLUME_COUNT; ++v)
+        if (layer[v] == l) include |= 1u << v;
+      integrateVolumes(lo, hi, include);
+    }
+  }
+#else
+  integrateVolumes(a, b, 0xffffffffu);
+#endif
+}
 #else
 void setupVolumes(vec3 dir, float tNear, float tFar) {}
 void integrate(float a, float b, vec3 dir) {}
+#endif
+
+#if FRAGMENTS || SLICES
+// This pixel's fragments (captured surfaces and `slice k` rectangles), the nearest
+// MAX_FRAGMENTS in order.
+float fragT[MAX_FRAGMENTS];
+vec4 fragC[MAX_FRAGMENTS];
+int fragCount = 0;
+
+void addFragment(float t, vec4 c) {
+  if (fragCount < MAX_FRAGMENTS || t < fragT[MAX_FRAGMENTS - 1]) {
+    int i = min(fragCount, MAX_FRAGMENTS - 1);
+    for (; i > 0 && fragT[max(i - 1, 0)] > t; --i) {
+      fragT[i] = fragT[i - 1];
+      fragC[i] = fragC[i - 1];
+    }
+    fragT[i] = t;
+    fragC[i] = c;
+    fragCount = min(fragCount + 1, MAX_FRAGMENTS);
+  }
+}
+#endif
+
+#if SLICES
+// `slice k` (SPEC §2): the rectangle of voxel centres k along the slice axis, coloured and
+// made translucent by classification, its opacity reached over one voxel.
+void sliceFragments(vec3 dir, float tNear, float tEnd) {
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    int k = volumes[v].order.z, axis = volumes[v].order.w;
+    vec3 dims = volumes[v].dims.xyz;
+    if (k < 0 || float(k) >= dims[axis] || rayStep[v][axis] == 0.0) continue;
+    float t = (float(k) - rayOrigin[v][axis]) / rayStep[v][axis];
+    if (!(t > tNear && t < tEnd)) continue;
+    vec3 index = rayOrigin[v] + t * rayStep[v];
+    index[axis] = float(k);
+    if (any(lessThan(index, vec3(-0.5))) || any(greaterThan(index, dims - 0.5))) continue;
+    vec3 world = cameraPosition + t * dir;
+#if CLIPPED
+    if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
+#endif
+    vec4 c = classifySample(v, (index + 0.5) / dims, world, -dir);
+    addFragment(t, vec4(c.rgb, 1.0 - exp(-c.a * volumes[v].slab.x)));
+  }
+}
 #endif
 
 void main() {
@@ -555,39 +787,30 @@ void main() {
   raysExit = min(raysExit, tEnd);
 #endif
 
+#if FRAGMENTS || SLICES
 #if FRAGMENTS
-  // Gather this pixel's fragments, keeping the nearest MAX_FRAGMENTS in order.
-  float fragT[MAX_FRAGMENTS];
-  vec4 fragC[MAX_FRAGMENTS];
-  int count = 0;
   uint node = imageLoad(headImage, pixel).r;
   // The list walk has a fixed bound: on llvmpipe (Mesa 22.3) an unbounded while loop over
   // the list makes the later sampling loops stop after one iteration.
   for (int j = 0; j < MAX_LIST_LENGTH && node != 0xffffffffu; ++j) {
     uvec4 f = nodes[node];
     node = f.w;
-    float t = uintBitsToFloat(f.z);
-    if (count < MAX_FRAGMENTS || t < fragT[MAX_FRAGMENTS - 1]) {
-      int i = min(count, MAX_FRAGMENTS - 1);
-      for (; i > 0 && fragT[max(i - 1, 0)] > t; --i) {
-        fragT[i] = fragT[i - 1];
-        fragC[i] = fragC[i - 1];
-      }
-      fragT[i] = t;
-      fragC[i] = vec4(unpackHalf2x16(f.x), unpackHalf2x16(f.y));
-      count = min(count + 1, MAX_FRAGMENTS);
-    }
+    addFragment(uintBitsToFloat(f.z), vec4(unpackHalf2x16(f.x), unpackHalf2x16(f.y)));
   }
+#endif
+#if SLICES
+  sliceFragments(dir, tNear, tEnd);
+#endif
 
 #if PROJECTED
-  while (count > 0 && fragT[count - 1] >= tEnd) --count;
+  while (fragCount > 0 && fragT[fragCount - 1] >= tEnd) --fragCount;
 #endif
   // The segments between consecutive fragments, the last one ending at tEnd.
   float from = tNear;
-  for (int i = 0; i <= count && transmittance >= EARLY_TERMINATION; ++i) {
-    float to = i < count ? max(from, fragT[i]) : tEnd;
+  for (int i = 0; i <= fragCount && transmittance >= EARLY_TERMINATION; ++i) {
+    float to = i < fragCount ? max(from, fragT[i]) : tEnd;
     integrate(from, to, dir);
-    if (i < count) {
+    if (i < fragCount) {
       radiance += transmittance * fragC[i].a * fragC[i].rgb;
       transmittance *= 1.0 - fragC[i].a;
     }
@@ -609,6 +832,12 @@ void main() {
 
 constexpr const char* header = "#version 450 core\n";
 
+/// The clip sources with the mask atlas's sampler declared on its unit.
+std::string clipSource() {
+  return "layout(binding = " + std::to_string(clipMaskUnit) +
+         ") uniform sampler3D clipMaskAtlas;\n" + commonSource;
+}
+
 }  // namespace
 
 std::string surfaceVertexShader() {
@@ -620,7 +849,7 @@ std::string surfaceFragmentShader(bool capture) {
 }
 
 std::string surfaceFragmentShaderWithMain(std::string_view mainSource) {
-  return std::string(header) + commonSource + surfaceFragmentSource + std::string(mainSource);
+  return std::string(header) + clipSource() + surfaceFragmentSource + std::string(mainSource);
 }
 
 std::string slabSurfaceVertexShader() {
@@ -629,7 +858,11 @@ std::string slabSurfaceVertexShader() {
 
 std::string volumeShaderPrelude(int volumeCount) {
   return std::string(header) + "#define VOLUME_COUNT " + std::to_string(volumeCount) + "\n" +
-         commonSource + volumeBufferSource;
+         clipSource() + volumeBufferSource;
+}
+
+std::string volumeSamplingShader() {
+  return volumeSamplingSource;
 }
 
 std::string fullscreenVertexShader() {
@@ -641,12 +874,16 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
     return std::string("#define ") + name + " " + std::to_string(value) + "\n";
   };
   // The variant's switches go right after the #version line the prelude starts with.
-  std::string source = volumeShaderPrelude(variant.volumeCount) + volumeStyleSource + raycastSource;
-  source.insert(std::strlen(header), define("FRAGMENTS", variant.fragments ? 1 : 0) +
-                                         define("CLIPPED", variant.clipped ? 1 : 0) +
-                                         define("LIT", variant.lit ? 1 : 0) +
-                                         define("STYLED", variant.styled ? 1 : 0) +
-                                         define("PROJECTED", variant.projected ? 1 : 0));
+  std::string source = volumeShaderPrelude(variant.volumeCount) + volumeSamplingSource +
+                       volumeStyleSource + raycastSource;
+  source.insert(
+      std::strlen(header),
+      define("FRAGMENTS", variant.fragments ? 1 : 0) + define("SLICES", variant.slices ? 1 : 0) +
+          define("SORTED", variant.sorted ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
+          define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
+          define("PAGED", variant.paged ? 1 : 0) + define("CLIPPED", variant.clipped ? 1 : 0) +
+          define("LIT", variant.lit ? 1 : 0) + define("STYLED", variant.styled ? 1 : 0) +
+          define("PROJECTED", variant.projected ? 1 : 0));
   return source;
 }
 

@@ -19,15 +19,25 @@ std::string surfaceFragmentShaderWithMain(std::string_view mainSource);
 std::string slabSurfaceVertexShader();
 /// Version, VOLUME_COUNT, lights, clip regions and the volume buffer, for volume passes.
 std::string volumeShaderPrelude(int volumeCount);
+/// Sampling, classification (transfer and pre-integration tables) and gradient shading of
+/// the volumes, after volumeShaderPrelude and the LIT and PRE_INTEGRATED switches.
+std::string volumeSamplingShader();
 /// Full-screen triangle.
 std::string fullscreenVertexShader();
 /// What a ray casting shader is specialised for: the frame's volume count, whether it has
-/// translucent fragments to sort, clipped volumes and lit (Material) volumes.
+/// translucent fragments to sort, clipped volumes, lit (Material) volumes, `slice k`
+/// volumes, `sorted` MultiVolume members, `perspective FALSE` volumes, pre-integration,
+/// paged volumes and X3D render styles.
 struct RaycastVariant {
   int volumeCount = 0;
   bool fragments = false;
   bool clipped = false;
   bool lit = false;
+  bool slices = false;
+  bool sorted = false;
+  bool parallel = false;
+  bool preIntegrated = false;
+  bool paged = false;
   /// Some volume has X3D render styles (gl_styles.h); `projected`: a ProjectionVolumeStyle.
   bool styled = false;
   bool projected = false;
@@ -35,7 +45,9 @@ struct RaycastVariant {
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
-           (styled ? 2048 : 0) | (projected ? 4096 : 0);
+           (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0) |
+           (preIntegrated ? 16384 : 0) | (paged ? 32768 : 0) | (styled ? 65536 : 0) |
+           (projected ? 131072 : 0);
   }
 };
 
