@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "render/bench.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
 
@@ -157,22 +158,6 @@ void inspect(const RgbaImage& image, SweepRow& row) {
   row.black = black;
 }
 
-const char* methodColour(RenderMethod method) {
-  switch (method) {
-    case RenderMethod::reference:
-      return "#000000";
-    case RenderMethod::raycast:
-      return "#1f77b4";
-    case RenderMethod::slices3d:
-      return "#2ca02c";
-    case RenderMethod::slices2d:
-      return "#d62728";
-    case RenderMethod::shearwarp:
-      return "#9467bd";
-  }
-  return "#7f7f7f";
-}
-
 bool failed(const SweepRow& row) {
   return !row.error.empty() || row.nonFinite > 0 || row.black || std::isnan(row.psnr);
 }
@@ -230,7 +215,7 @@ std::string chartSvg(const SweepInfo& info, const std::vector<const SweepRow*>& 
   for (auto& [method, points] : curves) {
     std::sort(points.begin(), points.end(),
               [](auto* a, auto* b) { return a->parameter < b->parameter; });
-    const char* colour = methodColour(method);
+    const char* colour = benchCurveColour(method);
     svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"";
     for (const SweepRow* p : points)
       if (!failed(*p)) svg << px(p->parameter) << "," << py(p->psnr) << " ";
