@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "render/sweep.h"
 
@@ -58,21 +59,40 @@ struct BenchFigure {
   double psnr = 0.0;
 };
 
+// Columns are found by their header names, so the table reads what the bench writes today
+// (pre-integrated rows included) and older files without that column.
 std::vector<BenchFigure> readBenchCsv(const std::string& path) {
   std::vector<BenchFigure> out;
   std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // the header
-  while (std::getline(in, line)) {
+  auto split = [](const std::string& line) {
     std::vector<std::string> cells;
     std::stringstream fields(line);
-    for (std::string cell; cells.size() < 7 && std::getline(fields, cell, ',');)
-      cells.push_back(cell);
-    auto method = cells.size() == 7 ? renderMethodFromName(cells[1]) : std::nullopt;
-    if (!method || cells[6] != "\"\"") continue;  // failed configurations have no figures
-    out.push_back({cells[0], *method, std::strtod(cells[2].c_str(), nullptr),
-                   std::strtod(cells[4].c_str(), nullptr),
-                   cells[5] == "inf" ? INFINITY : std::strtod(cells[5].c_str(), nullptr)});
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  std::string line;
+  if (!std::getline(in, line)) return out;
+  const std::vector<std::string> header = split(line);
+  auto column = [&](std::string_view name) {
+    auto at = std::find(header.begin(), header.end(), name);
+    return at == header.end() ? -1 : static_cast<int>(at - header.begin());
+  };
+  const int world = column("world"), method = column("method"), step = column("step"),
+            median = column("median_ms"), psnr = column("psnr_db"), error = column("error"),
+            preIntegrated = column("preintegrated");
+  if (std::min({world, method, step, median, psnr, error}) < 0) return out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells = split(line);
+    // The error is the last column and may itself hold commas.
+    if (cells.size() < header.size()) continue;
+    auto cell = [&](int i) { return cells[static_cast<size_t>(i)]; };
+    auto name = renderMethodFromName(cell(method));
+    // Failed configurations have no figures; the table shows post-classification.
+    if (!name || cell(error) != "\"\"" || (preIntegrated >= 0 && cell(preIntegrated) != "0"))
+      continue;
+    out.push_back({cell(world), *name, std::strtod(cell(step).c_str(), nullptr),
+                   std::strtod(cell(median).c_str(), nullptr),
+                   cell(psnr) == "inf" ? INFINITY : std::strtod(cell(psnr).c_str(), nullptr)});
   }
   return out;
 }

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "render/bench.h"
 #include "render/sweep.h"
 
 namespace volscene {
@@ -91,6 +92,31 @@ TEST_F(MethodTable, NamesTheWorstPointAgainstTheBestAndSplicesBetweenTheMarkers)
   // From the README, the charts are in the table's folder.
   EXPECT_NE(text.find("[angle](bench/sweep-angle.svg)"), std::string::npos) << text;
   EXPECT_NE(read(bench / "methods.md").find("[angle](sweep-angle.svg)"), std::string::npos);
+}
+
+TEST_F(MethodTable, ShowsTheBenchFiguresAtStepOneWithoutPreIntegration) {
+  ASSERT_EQ(writeSweepResults(rows_, dir_.string()), "");
+  auto row = [](RenderMethod method, float step, bool preIntegrated, double ms, double psnr) {
+    BenchRow r;
+    r.world = "blobs";
+    r.method = method;
+    r.step = step;
+    r.preIntegrated = preIntegrated;
+    r.firstMs = ms;
+    r.medianMs = ms;
+    r.psnr = psnr;
+    return r;
+  };
+  std::vector<BenchRow> bench{row(RenderMethod::reference, 1.0f, false, 400.0, INFINITY),
+                              row(RenderMethod::slices3d, 2.0f, false, 90.0, 40.0),
+                              row(RenderMethod::slices3d, 1.0f, false, 180.0, 47.5),
+                              row(RenderMethod::slices3d, 1.0f, true, 190.0, 49.0)};
+  ASSERT_EQ(writeBenchResults(bench, dir_.string()), "");
+  ASSERT_EQ(writeMethodTable(dir_.string(), ""), "");
+  std::string table = read(dir_ / "methods.md");
+  EXPECT_NE(table.find("blobs: 180.0 ms, 47.5 dB"), std::string::npos) << table;
+  EXPECT_NE(table.find("blobs: 400.0 ms"), std::string::npos) << table;
+  EXPECT_EQ(table.find("190.0 ms"), std::string::npos) << table;
 }
 
 TEST_F(MethodTable, AReadmeWithoutMarkersIsAnError) {
