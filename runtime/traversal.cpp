@@ -278,6 +278,10 @@ class Traverser {
       for (const ViewpointInfo& v : bindables.viewpoints)
         if (v.node == options_.boundViewpoint) bound = &v;
     if (bound) list_.camera = bound->camera;
+    if (options_.userCamera) {
+      list_.camera.position = options_.userCamera->position;
+      list_.camera.orientation = options_.userCamera->orientation;
+    }
     headlight_ = true;
     const Node* nav = options_.boundNavigationInfo;
     if (!nav && !bindables.navigationInfos.empty()) nav = bindables.navigationInfos[0];

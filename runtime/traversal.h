@@ -77,6 +77,10 @@ struct TraversalOptions {
   const Node* boundFog = nullptr;
   /// When set, receives what the event runtime needs from this frame.
   TraversalObservations* observations = nullptr;
+  /// Where a viewer's user has navigated to: this position and orientation replace the
+  /// bound Viewpoint's, so LOD distances, Billboards, generated texture coordinates and the
+  /// environmental sensors follow the user. Null: the Viewpoint's.
+  const Camera* userCamera = nullptr;
 };
 
 /// A Viewpoint found in the world, with its world transform.

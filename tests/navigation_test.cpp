@@ -237,6 +237,29 @@ TEST(Picking, ARayFindsTheNearestSurfaceAndItsShape) {
   EXPECT_FALSE(world->pick(glm::vec3(0.0f), glm::vec3(0.0f)));
 }
 
+TEST(Navigation, TheUsersCameraDrivesLodAndProximity) {
+  // From the Viewpoint (z = 10) the LOD shows its empty far level and the sensor's box
+  // (|z| < 1) is far away; where the user has walked to (z = 0.5) both change.
+  auto world = World::parse(
+      "#VRML V2.0 utf8\n"
+      "Viewpoint { position 0 0 10 }\n"
+      "LOD { range [ 5 ] level [ Shape { geometry Box {} } Group {} ] }\n"
+      "DEF Near ProximitySensor { size 2 2 2 }\n",
+      "user.wrl");
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  EXPECT_TRUE(world->renderList({}).surfaces.empty());
+  Camera user;
+  user.position = {0.0f, 0.0f, 0.5f};
+  TraversalOptions options;
+  options.userCamera = &user;
+  RenderList list = world->renderList(options);
+  EXPECT_EQ(list.surfaces.size(), 1u);
+  expectVec(list.camera.position, user.position);
+  FieldRead active = world->readField("Near", "isActive");
+  ASSERT_EQ(active.error, "");
+  EXPECT_TRUE(std::get<bool>(active.value));
+}
+
 TEST(Navigation, CycleIndexWrapsBothWays) {
   EXPECT_EQ(cycleIndex(0, 3, 1), 1);
   EXPECT_EQ(cycleIndex(2, 3, 1), 0);

@@ -381,6 +381,7 @@ void Viewer::Impl::drawScene() {
   if (!changed) return;
   TraversalOptions traversal;
   traversal.interacting = moving;
+  traversal.userCamera = &camera;
   double start = realSeconds();
   sceneList = world.renderList(traversal, scene.width, scene.height);
   navigator.apply(sceneList);
