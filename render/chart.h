@@ -38,6 +38,8 @@ struct Chart {
   bool logY = false;
   /// Tick values along x; empty: chosen from the data (decades on a log axis).
   std::vector<double> xTicks;
+  /// The text under each of xTicks, in the same order (a category axis); empty: the values.
+  std::vector<std::string> xTickLabels;
   std::vector<ChartSeries> series;
 };
 

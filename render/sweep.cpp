@@ -9,9 +9,9 @@
 #include <limits>
 #include <map>
 #include <random>
-#include <sstream>
 
 #include "render/bench.h"
+#include "render/chart.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
 
@@ -163,78 +163,45 @@ bool failed(const SweepRow& row) {
 }
 
 // PSNR against the parameter, the parameter's values evenly spaced (they are not evenly
-// spread in most sweeps); failed points are crosses on the bottom line.
-std::string chartSvg(const SweepInfo& info, const std::vector<const SweepRow*>& rows) {
-  constexpr double w = 640, h = 400, left = 60, right = 110, top = 40, bottom = 55;
+// spread in most sweeps); a failed point is marked "failed" below the lowest curve.
+Chart sweepChart(const SweepInfo& info, const std::vector<const SweepRow*>& rows) {
   constexpr double cap = 80.0;  // identical images (+inf) and near-identical ones
   std::vector<double> values;
   for (const SweepRow* r : rows)
     if (std::find(values.begin(), values.end(), r->parameter) == values.end())
       values.push_back(r->parameter);
   std::sort(values.begin(), values.end());
-  double lo = cap, hi = 0.0;
+  double lowest = cap;
   for (const SweepRow* r : rows)
-    if (r->method != RenderMethod::reference && !failed(*r)) {
-      lo = std::min(lo, std::min(r->psnr, cap));
-      hi = std::max(hi, std::min(r->psnr, cap));
-    }
-  if (hi < lo) lo = 0.0, hi = cap;
-  double y0 = std::floor(lo / 10) * 10 - 5, y1 = std::ceil(hi / 10) * 10 + 5;
-  auto px = [&](double v) {
-    auto at = std::find(values.begin(), values.end(), v) - values.begin();
-    return left + (values.size() > 1
-                       ? static_cast<double>(at) / static_cast<double>(values.size() - 1)
-                       : 0.5) *
-                      (w - left - right);
-  };
-  auto py = [&](double db) {
-    return top + (y1 - std::clamp(db, y0, y1)) / (y1 - y0) * (h - top - bottom);
-  };
-  std::ostringstream svg;
-  svg << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
-      << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
-         "fill=\"white\"/>\n<text x=\""
-      << (w - right + left) / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">sweep "
-      << info.name << ": " << info.stresses << "</text>\n";
-  for (double v : values)
-    svg << "<line x1=\"" << px(v) << "\" y1=\"" << top << "\" x2=\"" << px(v) << "\" y2=\""
-        << h - bottom << "\" stroke=\"#eee\"/><text x=\"" << px(v) << "\" y=\"" << h - bottom + 16
-        << "\" text-anchor=\"middle\" font-size=\"10\">" << label(v) << "</text>\n";
-  for (double db = y0; db <= y1; db += 5)
-    svg << "<line x1=\"" << left << "\" y1=\"" << py(db) << "\" x2=\"" << w - right << "\" y2=\""
-        << py(db) << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << py(db) + 4
-        << "\" text-anchor=\"end\">" << db << "</text>\n";
-  svg << "<text x=\"" << (w - right + left) / 2 << "\" y=\"" << h - 14
-      << "\" text-anchor=\"middle\">" << info.parameter << "</text>\n<text x=\"16\" y=\"" << h / 2
-      << "\" transform=\"rotate(-90 16 " << h / 2
-      << ")\" text-anchor=\"middle\">PSNR against reference (dB)</text>\n";
+    if (r->method != RenderMethod::reference && !failed(*r)) lowest = std::min(lowest, r->psnr);
+  Chart chart;
+  chart.title = "sweep " + info.name + ": " + info.stresses;
+  chart.xLabel = info.parameter;
+  chart.yLabel = "PSNR against reference (dB)";
+  for (size_t i = 0; i < values.size(); ++i) {
+    chart.xTicks.push_back(static_cast<double>(i));
+    chart.xTickLabels.push_back(label(values[i]));
+  }
   std::map<RenderMethod, std::vector<const SweepRow*>> curves;
   for (const SweepRow* r : rows)
     if (r->method != RenderMethod::reference) curves[r->method].push_back(r);
-  int legend = 0;
   for (auto& [method, points] : curves) {
     std::sort(points.begin(), points.end(),
               [](auto* a, auto* b) { return a->parameter < b->parameter; });
-    const char* colour = benchCurveColour(method);
-    svg << "<polyline fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"2\" points=\"";
-    for (const SweepRow* p : points)
-      if (!failed(*p)) svg << px(p->parameter) << "," << py(p->psnr) << " ";
-    svg << "\"/>\n";
+    ChartSeries series;
+    series.name = std::string(renderMethodName(method));
+    series.colour = benchCurveColour(method);
     for (const SweepRow* p : points) {
-      if (failed(*p)) {
-        double x = px(p->parameter), y = h - bottom;
-        svg << "<path d=\"M" << x - 4 << " " << y - 4 << "l8 8m0 -8l-8 8\" stroke=\"" << colour
-            << "\" stroke-width=\"2\"/>\n";
-      } else {
-        svg << "<circle cx=\"" << px(p->parameter) << "\" cy=\"" << py(p->psnr)
-            << "\" r=\"3\" fill=\"" << colour << "\"/>\n";
-      }
+      double x = static_cast<double>(
+          std::find(values.begin(), values.end(), p->parameter) - values.begin());
+      if (failed(*p))
+        series.points.push_back({x, lowest - 5.0, "failed"});
+      else
+        series.points.push_back({x, std::min(p->psnr, cap), ""});
     }
-    svg << "<text x=\"" << w - right + 10 << "\" y=\"" << top + 16 + 16 * legend++ << "\" fill=\""
-        << colour << "\">" << renderMethodName(method) << "</text>\n";
+    chart.series.push_back(std::move(series));
   }
-  svg << "</svg>\n";
-  return svg.str();
+  return chart;
 }
 
 std::string csvNumber(double v) {
@@ -384,8 +351,8 @@ std::string writeSweepResults(const std::vector<SweepRow>& rows, const std::stri
     const SweepInfo* info = findSweep(name);
     if (!info) return name + ": not a sweep";
     std::string base = dir + "/sweep-" + name;
-    std::ofstream csv(base + ".csv"), svg(base + ".svg");
-    if (!csv || !svg) return base + ": cannot write the results";
+    std::ofstream csv(base + ".csv");
+    if (!csv) return base + ".csv: cannot be written";
     csv << "sweep,parameter,method,psnr_db,non_finite,black,ms,error\n";
     for (const SweepRow* r : sweepRows) {
       std::string error = r->error.substr(0, r->error.find('\n'));
@@ -394,7 +361,9 @@ std::string writeSweepResults(const std::vector<SweepRow>& rows, const std::stri
           << csvNumber(r->psnr) << ',' << r->nonFinite << ',' << (r->black ? 1 : 0) << ','
           << csvNumber(r->ms) << ",\"" << error << "\"\n";
     }
-    svg << chartSvg(*info, sweepRows);
+    csv.close();
+    std::string error = writeChart(sweepChart(*info, sweepRows), base);
+    if (!error.empty()) return error;
   }
   return {};
 }

@@ -72,8 +72,9 @@ struct SweepRow {
 std::vector<SweepRow> runSweeps(const SweepOptions& options,
                                 const std::function<void(const std::string&)>& progress);
 
-/// Writes DIR/sweep-<name>.csv and DIR/sweep-<name>.svg (PSNR against the parameter, one
-/// curve per method) for each sweep in `rows`. Returns an error message, empty on success.
+/// Writes DIR/sweep-<name>.csv and its chart, DIR/sweep-<name>.svg and .png (PSNR against
+/// the parameter, one curve per method), for each sweep in `rows`. Returns an error
+/// message, empty on success.
 std::string writeSweepResults(const std::vector<SweepRow>& rows, const std::string& dir);
 
 /// Reads back one DIR/sweep-<name>.csv as writeSweepResults wrote it; empty rows and the

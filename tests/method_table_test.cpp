@@ -59,6 +59,11 @@ class MethodTable : public ::testing::Test {
 TEST_F(MethodTable, SweepCsvReadsBackAsWritten) {
   ASSERT_EQ(writeSweepResults(rows_, dir_.string()), "");
   EXPECT_TRUE(fs::exists(dir_ / "sweep-angle.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "sweep-angle.png"));
+  // The chart's axis names the parameter values, evenly spaced, and marks the failed point.
+  std::string svg = read(dir_ / "sweep-angle.svg");
+  for (const char* tick : {">0</text>", ">45</text>", ">90</text>", ">failed</text>"})
+    EXPECT_NE(svg.find(tick), std::string::npos) << tick << "\n" << svg;
   std::string error;
   std::vector<SweepRow> back = readSweepCsv((dir_ / "sweep-angle.csv").string(), error);
   ASSERT_EQ(error, "");

@@ -119,7 +119,7 @@ int runBenchCommand(int argc, char** argv) {
       std::fprintf(stderr, "volscene bench: %s\n", error.c_str());
       return 1;
     }
-    std::printf("wrote %s/sweep-*.csv and one chart per sweep\n", out.c_str());
+    std::printf("wrote %s/sweep-*.csv and one chart per sweep (.svg, .png)\n", out.c_str());
   }
   std::string error = writeMethodTable(out, readme);
   if (!error.empty()) {
