@@ -53,7 +53,7 @@ BenchRow measure(World& world, const std::string& name, const RenderSettings& se
 // The methods with a pre-integrated classification (RenderSettings::preIntegrated); the
 // others warn and fall back to post-classification.
 bool hasPreIntegration(RenderMethod method) {
-  return method == RenderMethod::slices3d;
+  return method == RenderMethod::raycast || method == RenderMethod::slices3d;
 }
 
 }  // namespace

@@ -253,7 +253,8 @@ RenderResult World::render(const RenderSettings& settings) {
     // Picks at a pixel see the frame as drawn.
     lastList_.camera = list.camera;
   }
-  if (settings.method != RenderMethod::reference) warnUnstyled(list, settings.method, settings.preIntegrated, diagnostics_);
+  if (settings.method != RenderMethod::reference)
+    warnUnstyled(list, settings.method, settings.preIntegrated, diagnostics_);
   switch (settings.method) {
     case RenderMethod::reference: {
       ReferenceOptions options;
