@@ -157,8 +157,8 @@ Labels chartLabels(const Chart& chart, const ChartLayout& l) {
   using Align = OIIO::ImageBufAlgo::TextAlignX;
   Labels out;
   out.labels.push_back({{l.width / 2, 22}, chart.title, 15, Align::Center});
-  const bool named = chart.xTickLabels.size() == chart.xTicks.size() &&
-                     l.xTicks.size() == chart.xTicks.size();
+  const bool named =
+      chart.xTickLabels.size() == chart.xTicks.size() && l.xTicks.size() == chart.xTicks.size();
   for (size_t i = 0; i < l.xTicks.size(); ++i)
     out.labels.push_back(
         {{l.toPixel(l.xTicks[i], l.logY ? std::pow(10.0, l.y0) : l.y0).x, l.height - l.bottom + 16},

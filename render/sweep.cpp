@@ -192,8 +192,8 @@ Chart sweepChart(const SweepInfo& info, const std::vector<const SweepRow*>& rows
     series.name = std::string(renderMethodName(method));
     series.colour = benchCurveColour(method);
     for (const SweepRow* p : points) {
-      double x = static_cast<double>(
-          std::find(values.begin(), values.end(), p->parameter) - values.begin());
+      double x = static_cast<double>(std::find(values.begin(), values.end(), p->parameter) -
+                                     values.begin());
       if (failed(*p))
         series.points.push_back({x, lowest - 5.0, "failed"});
       else

@@ -154,8 +154,8 @@ std::string fmt(const char* format, double a, double b) {
 }
 
 // The drag-clip world: drag the ball's PlaneSensor, orbit, select a node, edit a colour,
-// click the casting to select it, take a screenshot and close; then compare against what the runtime and an off-screen
-// render say that state is.
+// click the casting to select it, take a screenshot and close; then compare against what the
+// runtime and an off-screen render say that state is.
 TEST(Viewer, ReplaysADragAnOrbitAndAnEditAndMatchesTheOffscreenRender) {
   [[maybe_unused]] GlxLeakCheckOff glxLeaks;
   std::unique_ptr<Xvfb> server;
@@ -187,9 +187,9 @@ TEST(Viewer, ReplaysADragAnOrbitAndAnEditAndMatchesTheOffscreenRender) {
                      "0.8 release left\n"
                      "0.9 select Cutter\n"
                      "1.0 set BallColour diffuseColor 0.1 0.8 0.2\n"
-      "1.1 move 190 200\n"
-      "1.15 press left\n"
-      "1.2 release left\n"
+                     "1.1 move 190 200\n"
+                     "1.15 press left\n"
+                     "1.2 release left\n"
                      "1.6 screenshot " +
                      shot + "\n1.7 close\n";
   InputScript script = parseInputScript(text);
