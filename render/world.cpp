@@ -138,20 +138,22 @@ std::optional<PickResult> World::describe(const std::optional<PickHit>& hit) con
   return result;
 }
 
-std::optional<PickHit> World::pickHit(glm::vec3 origin, glm::vec3 direction) {
+std::optional<PickHit> World::pickHit(glm::vec3 origin, glm::vec3 direction,
+                                      const PickOptions& options) {
   const RayPicker& rays = picker();
   const float length = glm::length(direction);
   if (!(length > 0.0f) || !std::isfinite(length)) return std::nullopt;
   return rays.pick({glm::dvec3(origin), glm::dvec3(direction / length)}, 0.0,
-                   std::numeric_limits<double>::infinity(), pickOptions_);
+                   std::numeric_limits<double>::infinity(), options);
 }
 
 void World::pointer(const PointerInput& input) {
-  events_->pointer(input, pickHit(input.origin, input.direction), lastSeen_);
+  events_->pointer(input, pickHit(input.origin, input.direction, pickOptions_), lastSeen_);
 }
 
-std::optional<PickResult> World::pick(glm::vec3 origin, glm::vec3 direction) {
-  return describe(pickHit(origin, direction));
+std::optional<PickResult> World::pick(glm::vec3 origin, glm::vec3 direction,
+                                      const std::optional<PickOptions>& options) {
+  return describe(pickHit(origin, direction, options.value_or(pickOptions_)));
 }
 
 std::optional<PickResult> World::pick(int x, int y, int width, int height) {

@@ -95,8 +95,9 @@ class World {
   /// frame built hits first (between the near and far planes); none when it hits nothing.
   std::optional<PickResult> pick(int x, int y, int width, int height);
   /// What a world-space ray (from `origin` along `direction`) hits first in the last frame
-  /// built; none when it hits nothing.
-  std::optional<PickResult> pick(glm::vec3 origin, glm::vec3 direction);
+  /// built, with `options` in place of pickOptions() when given; none when it hits nothing.
+  std::optional<PickResult> pick(glm::vec3 origin, glm::vec3 direction,
+                                 const std::optional<PickOptions>& options = std::nullopt);
   /// How picks treat volumes (the opacity threshold), for pick() and pointer().
   PickOptions& pickOptions() { return pickOptions_; }
   EventRuntime& events() { return *events_; }
@@ -125,7 +126,7 @@ class World {
   /// The last frame, built when there is none yet, with its picker.
   const RayPicker& picker();
   std::optional<PickResult> describe(const std::optional<PickHit>& hit) const;
-  std::optional<PickHit> pickHit(glm::vec3 origin, glm::vec3 direction);
+  std::optional<PickHit> pickHit(glm::vec3 origin, glm::vec3 direction, const PickOptions& options);
   static std::unique_ptr<World> assemble(ParseResult parsed);
 
   std::unique_ptr<Scene> scene_;

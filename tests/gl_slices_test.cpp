@@ -358,9 +358,10 @@ TEST_F(GlSlices, SurfacesAloneAreSortedBackToFront) {
   EXPECT_NEAR(c.a, 0.75f, 1.5f / 255.0f);
 }
 
-TEST_F(GlSlices, PreIntegrationResolvesAThinShellAtACoarseStep) {
-  // A thin opaque shell (values 0.45..0.5 of the distance field) that samples a slab apart
-  // step over; pre-integration sees every value between a slab's front and back.
+// A thin opaque shell (values 0.45..0.5 of the distance field) behind a translucent quad:
+// samples a slab or step apart step over it in places; pre-integration sees every value
+// between a slab's front and back.
+RenderList thinShellWorld() {
   RenderList list = withCamera(orbit(20.0f, -10.0f, 4.5f));
   VolumeInstance v = generated(1, GeneratedVolume::sphereDistance, 48);
   v.transfer.key = {0.0f, 0.44f, 0.45f, 0.5f, 0.51f, 1.0f};
@@ -373,6 +374,11 @@ TEST_F(GlSlices, PreIntegrationResolvesAThinShellAtACoarseStep) {
   v.transfer.opacity = {0.0f, 0.0f, 0.6f, 0.6f, 0.0f, 0.0f};
   list.volumes.push_back(v);
   list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  return list;
+}
+
+TEST_F(GlSlices, PreIntegrationResolvesAThinShellAtACoarseStep) {
+  RenderList list = thinShellWorld();
   expectPsnr("thin shell", list,
              {{GlMethod::slices3d, 4.0f, 20.0},
               {GlMethod::slices3d, 4.0f, 30.0, true},
@@ -380,20 +386,8 @@ TEST_F(GlSlices, PreIntegrationResolvesAThinShellAtACoarseStep) {
 }
 
 TEST_F(GlSlices, RaycastPreIntegrationBeatsPostClassificationAtStepTwo) {
-  // The thin shell above: at step 2 post-classified samples step over it in places, while
-  // pre-integration sees every value between a step's ends.
-  RenderList list = withCamera(orbit(20.0f, -10.0f, 4.5f));
-  VolumeInstance v = generated(1, GeneratedVolume::sphereDistance, 48);
-  v.transfer.key = {0.0f, 0.44f, 0.45f, 0.5f, 0.51f, 1.0f};
-  v.transfer.color = {glm::vec3(0),
-                      glm::vec3(1, 0.5f, 0),
-                      glm::vec3(1, 0.8f, 0.2f),
-                      glm::vec3(1, 0.8f, 0.2f),
-                      glm::vec3(0.2f, 0.5f, 1),
-                      glm::vec3(0)};
-  v.transfer.opacity = {0.0f, 0.0f, 0.6f, 0.6f, 0.0f, 0.0f};
-  list.volumes.push_back(v);
-  list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  // At step 2 post-classified samples step over the shell in places.
+  RenderList list = thinShellWorld();
   RgbaImage reference = renderReference(list, imageSize, imageSize);
   double post = psnr(toImage(render(list, GlMethod::raycast, 2.0f)), reference);
   double pre = psnr(toImage(render(list, GlMethod::raycast, 2.0f, true)), reference);

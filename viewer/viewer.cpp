@@ -275,10 +275,9 @@ void Viewer::Impl::selectAtPointer() {
   // The world's pick with threshold 0: a volume is selected anywhere in its box, so a
   // faint one (or one seen through its empty bore) can still be chosen.
   PointerInput input = ray(false);
-  const PickOptions sensors = world.pickOptions();
-  world.pickOptions().opacityThreshold = 0.0f;
-  std::optional<PickResult> hit = world.pick(input.origin, input.direction);
-  world.pickOptions() = sensors;
+  PickOptions anywhere = world.pickOptions();
+  anywhere.opacityThreshold = 0.0f;
+  std::optional<PickResult> hit = world.pick(input.origin, input.direction, anywhere);
   // The render list hands out const nodes of this (mutable) world's scene.
   if (hit && hit->node) select(const_cast<Node*>(hit->node));
 }

@@ -80,6 +80,19 @@ bool hitsBox(const glm::dvec3& origin, const glm::dvec3& inverse, const glm::dve
 
 }  // namespace
 
+std::vector<BvhTriangle> bvhTrianglesOf(const Mesh& mesh) {
+  std::vector<BvhTriangle> tris;
+  if (mesh.primitive != Primitive::triangles) return tris;
+  for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+    uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
+    if (a >= mesh.positions.size() || b >= mesh.positions.size() || c >= mesh.positions.size())
+      continue;
+    tris.push_back({glm::dvec3(mesh.positions[a]), glm::dvec3(mesh.positions[b]),
+                    glm::dvec3(mesh.positions[c]), 0, static_cast<uint32_t>(i / 3)});
+  }
+  return tris;
+}
+
 TriangleBvh::TriangleBvh(std::vector<BvhTriangle> triangles) : triangles_(std::move(triangles)) {
   if (triangles_.empty()) return;
   nodes_.reserve(2 * triangles_.size() / kLeafSize + 2);

@@ -9,6 +9,8 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "runtime/mesh.h"
+
 namespace volscene {
 
 /// A ray in double precision; `direction` need not be unit length (t is in its units).
@@ -24,6 +26,10 @@ struct BvhTriangle {
   uint32_t batch = 0;
   uint32_t index = 0;
 };
+
+/// The triangles of a triangle mesh in its own frame, tagged with batch 0 and their index;
+/// indices out of range are skipped, and a line or point mesh gives none.
+std::vector<BvhTriangle> bvhTrianglesOf(const Mesh& mesh);
 
 /// One ray–triangle hit: distance and barycentric weights of v0, v1, v2.
 struct BvhHit {

@@ -37,19 +37,8 @@ const glm::dvec3 kParityDirection = glm::normalize(glm::dvec3(0.5773, 0.6123, 0.
 PreparedClipRegion::PreparedClipRegion(const ClipRegion& region) : mode_(region.mode) {
   for (const ClipShape& shape : region.shapes) {
     Shape s{shape, glm::dmat4(shape.worldToShape), {}};
-    if (shape.kind == ClipShape::Kind::mesh && shape.mesh &&
-        shape.mesh->primitive == Primitive::triangles) {
-      const Mesh& mesh = *shape.mesh;
-      std::vector<BvhTriangle> tris;
-      for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
-        uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
-        if (a >= mesh.positions.size() || b >= mesh.positions.size() || c >= mesh.positions.size())
-          continue;
-        tris.push_back({glm::dvec3(mesh.positions[a]), glm::dvec3(mesh.positions[b]),
-                        glm::dvec3(mesh.positions[c]), 0, static_cast<uint32_t>(i / 3)});
-      }
-      s.bvh = TriangleBvh(std::move(tris));
-    }
+    if (shape.kind == ClipShape::Kind::mesh && shape.mesh)
+      s.bvh = TriangleBvh(bvhTrianglesOf(*shape.mesh));
     shapes_.push_back(std::move(s));
   }
 }

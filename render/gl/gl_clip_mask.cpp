@@ -14,19 +14,6 @@ constexpr int maxCells = 256;
 // Masks unused for this many frames are dropped.
 constexpr uint64_t maskLifetime = 120;
 
-std::vector<BvhTriangle> trianglesOf(const Mesh& mesh) {
-  std::vector<BvhTriangle> tris;
-  if (mesh.primitive != Primitive::triangles) return tris;
-  for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
-    uint32_t a = mesh.indices[i], b = mesh.indices[i + 1], c = mesh.indices[i + 2];
-    if (a >= mesh.positions.size() || b >= mesh.positions.size() || c >= mesh.positions.size())
-      continue;
-    tris.push_back({glm::dvec3(mesh.positions[a]), glm::dvec3(mesh.positions[b]),
-                    glm::dvec3(mesh.positions[c]), 0, static_cast<uint32_t>(i / 3)});
-  }
-  return tris;
-}
-
 }  // namespace
 
 std::vector<uint8_t> voxeliseMesh(const Mesh& mesh, glm::vec3 lo, glm::vec3 hi, glm::ivec3 dims) {
@@ -34,7 +21,7 @@ std::vector<uint8_t> voxeliseMesh(const Mesh& mesh, glm::vec3 lo, glm::vec3 hi, 
          ny = static_cast<size_t>(std::max(dims.y, 0)),
          nz = static_cast<size_t>(std::max(dims.z, 0));
   std::vector<uint8_t> voxels(nx * ny * nz, 0);
-  TriangleBvh bvh(trianglesOf(mesh));
+  TriangleBvh bvh(bvhTrianglesOf(mesh));
   if (bvh.size() == 0 || voxels.empty()) return voxels;
   glm::dvec3 cell = (glm::dvec3(hi) - glm::dvec3(lo)) / glm::dvec3(dims);
   // Rays start left of the grid, so a crossing's t is its x distance from there.
