@@ -38,7 +38,10 @@ std::string read(const fs::path& path) {
 class MethodTable : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "volscene-method-table";
+    // A folder per test: ctest runs the tests of this suite in parallel processes.
+    dir_ = fs::temp_directory_path() /
+           ("volscene-method-table-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     for (double angle : {0.0, 45.0, 90.0}) {
