@@ -41,6 +41,15 @@ find_package(glfw3 3.3 QUIET)
 if(NOT glfw3_FOUND)
   message(WARNING "GLFW not found: the GL renderer is built without windows")
 endif()
+# EGL (libegl-dev) is the optional second headless platform: a GPU without a display, or
+# Mesa's llvmpipe through its device or surfaceless platform.
+option(VOLSCENE_EGL "Build the EGL headless platform where libEGL is found" ON)
+if(VOLSCENE_EGL)
+  pkg_check_modules(EGL QUIET IMPORTED_TARGET egl)
+  if(NOT EGL_FOUND)
+    message(WARNING "EGL not found: the GL renderer is built without the EGL platform")
+  endif()
+endif()
 
 # Compiler flags are carried by INTERFACE targets, so every target gets the same ones.
 add_library(volscene_warnings INTERFACE)
@@ -76,6 +85,10 @@ target_link_libraries(volscene PRIVATE PkgConfig::FreeType PkgConfig::Fontconfig
 if(glfw3_FOUND)
   target_link_libraries(volscene PRIVATE glfw)
   target_compile_definitions(volscene PRIVATE VOLSCENE_HAVE_GLFW)
+endif()
+if(VOLSCENE_EGL AND EGL_FOUND)
+  target_link_libraries(volscene PRIVATE PkgConfig::EGL)
+  target_compile_definitions(volscene PRIVATE VOLSCENE_HAVE_EGL)
 endif()
 if(VOLSCENE_FUZZERS)
   # libFuzzer steers by the coverage of the code under test, so the library is instrumented

@@ -288,7 +288,12 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
     result.error = "--depth is written by the reference method only";
     return result;
   }
-  if (!gl_) gl_ = GlRenderer::createHeadless(settings.width, settings.height, diagnostics_);
+  if (gl_ && glPlatform_ != settings.platform) gl_.reset();
+  if (!gl_) {
+    gl_ = GlRenderer::createHeadless(settings.width, settings.height, diagnostics_,
+                                     settings.platform);
+    glPlatform_ = settings.platform;
+  }
   if (!gl_) {
     result.error = "no OpenGL 4.5 context could be made";
     return result;
@@ -312,6 +317,10 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
     for (int x = 0; x < frame.width; ++x)
       result.image.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1.0f);
   return result;
+}
+
+std::string World::glDescription() const {
+  return gl_ ? gl_->platform().name() + ": " + gl_->glRenderer() + ", " + gl_->glVersion() : "";
 }
 
 Camera orbitCamera(const Camera& camera, glm::vec3 centre, float degrees) {

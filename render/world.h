@@ -35,6 +35,8 @@ struct RenderSettings {
   bool preIntegrated = false;
   /// Worker threads for the CPU methods; 0: all cores.
   int threads = 0;
+  /// Where the GL methods get their context (`--platform`); a change makes a new one.
+  gl::HeadlessPlatform platform = gl::HeadlessPlatform::osmesa;
   /// The camera turned this many degrees about the vertical axis through the world's
   /// bounding-box centre (`--orbit`).
   float orbitDegrees = 0.0f;
@@ -119,6 +121,9 @@ class World {
   void setVolumeBudget(size_t bytes) { volumes_.setBudget(bytes); }
   /// Voxel bytes of the volumes held now.
   size_t volumeBytesHeld() const { return volumes_.bytesHeld(); }
+  /// The GL methods' context as "PLATFORM: GL_RENDERER, GL_VERSION" (which GPU, or
+  /// llvmpipe), or empty before the first GL frame.
+  std::string glDescription() const;
 
  private:
   World() = default;
@@ -135,6 +140,7 @@ class World {
   TraversalResources resources_;
   /// The GL renderer, made on the first frame a GL method draws.
   std::unique_ptr<GlRenderer> gl_;
+  gl::HeadlessPlatform glPlatform_ = gl::HeadlessPlatform::osmesa;
   std::unique_ptr<EventRuntime> events_;
   /// The last frame, which pointer input picks against.
   RenderList lastList_;

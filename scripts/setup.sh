@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config ccache
   libglm-dev libglfw3-dev libosmesa6-dev libgl-dev libimgui-dev
+  libegl-dev libegl-mesa0  # optional: the EGL headless platform (a GPU without a display)
   libopenimageio-dev openimageio-tools
   zlib1g-dev libbz2-dev
   libfreetype-dev libfontconfig-dev fonts-dejavu-core

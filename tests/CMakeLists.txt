@@ -46,6 +46,16 @@ add_test(NAME Check.ReportsTheVolumesAWorldNames
 set_tests_properties(Check.ReportsTheVolumesAWorldNames PROPERTIES
   PASS_REGULAR_EXPRESSION "volume data/engine-block.nrrd: NRRD 128x128x128 uint8 spacing 0.015625")
 
+# With no EGL vendor library to load, `render --platform egl` says why there is no context.
+if(VOLSCENE_EGL AND EGL_FOUND)
+  add_test(NAME Render.SaysWhyEglGivesNoContext
+    COMMAND volscene_cli render ${PROJECT_BINARY_DIR}/worlds/example.wrl
+            -o ${CMAKE_CURRENT_BINARY_DIR}/no-egl.png --platform egl)
+  set_tests_properties(Render.SaysWhyEglGivesNoContext PROPERTIES
+    PASS_REGULAR_EXPRESSION "error: EGL: no OpenGL 4.5 core context could be created"
+    ENVIRONMENT "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endif()
+
 # `volscene view` says what it needs when it was built without GLFW or imgui.
 if(TARGET volscene_viewer)
   add_test(NAME View.WantsAWorld COMMAND volscene_cli view)

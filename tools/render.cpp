@@ -1,5 +1,6 @@
 // `volscene render WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S]
-//  [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]` (SPEC §7).
+//  [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]
+//  [--platform osmesa|egl]` (SPEC §7).
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -26,7 +27,7 @@ int usage(const char* message) {
   std::fprintf(stderr,
                "volscene render: %s\nusage: volscene render WORLD -o OUT [--size WxH] "
                "[--viewpoint NAME|N] [--method M] [--step S] [--time T] [--frames N [--orbit DEG]] "
-               "[--depth OUT.exr] [--threads N]\n",
+               "[--depth OUT.exr] [--threads N] [--platform osmesa|egl]\n",
                message);
   return 2;
 }
@@ -69,6 +70,10 @@ int runRender(int argc, char** argv) {
     } else if (arg == "--threads") {
       if (!parseNumber(value, settings.threads) || settings.threads < 0)
         return usage("--threads wants a count");
+    } else if (arg == "--platform") {
+      auto platform = gl::headlessPlatformFromName(value);
+      if (!platform) return usage("unknown --platform (osmesa egl)");
+      settings.platform = *platform;
     } else if (arg == "--time") {
       if (!parseNumber(value, time) || !(time >= 0.0)) return usage("--time wants seconds >= 0");
     } else if (arg.starts_with("-")) {
@@ -112,6 +117,9 @@ int runRender(int argc, char** argv) {
       std::fprintf(stderr, "volscene render: %s\n", result.error.c_str());
       return 1;
     }
+    // Which GL it ran on, so that a user on a GPU machine sees whether they got the GPU.
+    if (frame == 0 && !world->glDescription().empty())
+      std::fprintf(stderr, "volscene render: GL %s\n", world->glDescription().c_str());
     frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count());
     bool every = out.find("%d") != std::string::npos;
     if (every || frame == frames - 1) {

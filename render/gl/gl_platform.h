@@ -1,13 +1,17 @@
 #pragma once
 
 // Where a GL 4.5 core context comes from: an off-screen OSMesa context (llvmpipe, the
-// default headless backend) or a GLFW window. The renderer draws into its own
-// framebuffer object and only asks the platform for a current context, its entry points,
-// the window's size and a buffer swap.
+// default headless backend), an off-screen EGL context (a GPU without a display, or
+// Mesa's llvmpipe) or a GLFW window. The renderer draws into its own framebuffer object
+// and only asks the platform for a current context, its entry points, the window's size
+// and a buffer swap.
 
+#include <cstdint>
 #include <glm/glm.hpp>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "parser/diagnostics.h"
 
@@ -30,12 +34,37 @@ class Platform {
   virtual ProcAddressFn procAddress() const = 0;
   /// Shows the default framebuffer (a no-op off screen).
   virtual void swapBuffers() = 0;
-  /// "OSMesa", "GLFW".
+  /// "OSMesa", "EGL", "GLFW".
   virtual std::string name() const = 0;
 };
 
+/// The off-screen platforms a headless renderer can run on.
+enum class HeadlessPlatform : uint8_t { osmesa, egl };
+
+/// "osmesa", "egl".
+std::string_view headlessPlatformName(HeadlessPlatform platform);
+std::optional<HeadlessPlatform> headlessPlatformFromName(std::string_view name);
+
+/// The off-screen platform `kind`; null (with an error) when refused.
+std::unique_ptr<Platform> createHeadlessPlatform(HeadlessPlatform kind, int width, int height,
+                                                 Diagnostics& diagnostics);
+
+/// True when width x height is an off-screen size (1..16384 each); else an error naming
+/// `platform`.
+bool checkHeadlessSize(const std::string& platform, int width, int height,
+                       Diagnostics& diagnostics);
+
 /// An off-screen OSMesa context asking for GL 4.5 core; null (with an error) when refused.
 std::unique_ptr<Platform> createOsMesaPlatform(int width, int height, Diagnostics& diagnostics);
+
+/// True when volscene was built with EGL.
+bool eglAvailable();
+
+/// An off-screen EGL 1.5 context asking for GL 4.5 core, without a surface: on a hardware
+/// device of EGL_EXT_platform_device where there is one, else a software device, else
+/// Mesa's surfaceless platform. Null (with an error saying what each one refused) when
+/// none gives a context.
+std::unique_ptr<Platform> createEglPlatform(int width, int height, Diagnostics& diagnostics);
 
 /// True when volscene was built with GLFW.
 bool glfwAvailable();

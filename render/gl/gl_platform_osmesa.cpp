@@ -45,11 +45,7 @@ class OsMesaPlatform final : public Platform {
 }  // namespace
 
 std::unique_ptr<Platform> createOsMesaPlatform(int width, int height, Diagnostics& diagnostics) {
-  if (width <= 0 || height <= 0 || width > 16384 || height > 16384) {
-    diagnostics.error({}, "OSMesa: image size " + std::to_string(width) + "x" +
-                              std::to_string(height) + " is out of range (1..16384)");
-    return nullptr;
-  }
+  if (!checkHeadlessSize("OSMesa", width, height, diagnostics)) return nullptr;
   const int attributes[] = {OSMESA_FORMAT,
                             OSMESA_RGBA,
                             OSMESA_DEPTH_BITS,

@@ -1188,9 +1188,10 @@ GlRenderer::GlRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 GlRenderer::~GlRenderer() = default;
 
 std::unique_ptr<GlRenderer> GlRenderer::createHeadless(int width, int height,
-                                                       Diagnostics& diagnostics) {
+                                                       Diagnostics& diagnostics,
+                                                       gl::HeadlessPlatform platform) {
   auto impl = std::make_unique<Impl>();
-  impl->platform = gl::createOsMesaPlatform(width, height, diagnostics);
+  impl->platform = gl::createHeadlessPlatform(platform, width, height, diagnostics);
   if (!impl->platform || !impl->init(diagnostics)) return nullptr;
   return std::unique_ptr<GlRenderer>(new GlRenderer(std::move(impl)));
 }

@@ -2,7 +2,7 @@
 
 // The OpenGL 4.5 core renderer: surfaces with VRML97 lighting and volumes by ray casting
 // between depth-sorted translucent fragments (SPEC §5, §6 `raycast`), headless through
-// OSMesa or in a GLFW window.
+// OSMesa or EGL or in a GLFW window.
 
 #include <cstdint>
 #include <memory>
@@ -70,9 +70,11 @@ struct GlStats {
 /// Renders render lists with one GL context; not thread-safe.
 class GlRenderer {
  public:
-  /// An off-screen renderer on an OSMesa 4.5 core context; null with an error if refused.
-  static std::unique_ptr<GlRenderer> createHeadless(int width, int height,
-                                                    Diagnostics& diagnostics);
+  /// An off-screen renderer on a 4.5 core context of `platform` (OSMesa unless told);
+  /// null with an error if refused.
+  static std::unique_ptr<GlRenderer> createHeadless(
+      int width, int height, Diagnostics& diagnostics,
+      gl::HeadlessPlatform platform = gl::HeadlessPlatform::osmesa);
   /// A renderer in a GLFW window (shown or hidden); null with an error if no display.
   static std::unique_ptr<GlRenderer> createWindow(int width, int height, bool visible,
                                                   const std::string& title,
