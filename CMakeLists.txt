@@ -88,7 +88,9 @@ if(glfw3_FOUND)
 endif()
 if(VOLSCENE_EGL AND EGL_FOUND)
   target_link_libraries(volscene PRIVATE PkgConfig::EGL)
-  target_compile_definitions(volscene PRIVATE VOLSCENE_HAVE_EGL)
+  # Only the EGL platform looks at it: the other sources build the same with or without.
+  set_source_files_properties(render/gl/gl_platform_egl.cpp PROPERTIES
+                              COMPILE_DEFINITIONS VOLSCENE_HAVE_EGL)
 endif()
 if(VOLSCENE_FUZZERS)
   # libFuzzer steers by the coverage of the code under test, so the library is instrumented

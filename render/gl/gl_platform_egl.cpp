@@ -197,8 +197,12 @@ std::unique_ptr<Platform> createEglPlatform(int width, int height, Diagnostics& 
   for (const Candidate& candidate : candidates(clientExtensions)) {
     std::string why;
     EGLContext context = openContext(candidate.display, why);
-    if (context != EGL_NO_CONTEXT)
+    if (context != EGL_NO_CONTEXT) {
+      // A GPU that refused and llvmpipe in its place would otherwise go unseen.
+      if (!refusals.empty())
+        diagnostics.warning({}, "EGL: " + refusals + "; using " + candidate.what);
       return std::make_unique<EglPlatform>(candidate.display, context, width, height);
+    }
     refusals += (refusals.empty() ? "" : "; ") + candidate.what + ": " + why;
   }
   diagnostics.error(
