@@ -5,25 +5,14 @@
 #include <EGL/eglext.h>
 
 #include <array>
-#include <map>
-#include <mutex>
 #include <vector>
 
 namespace volscene::gl {
 namespace {
 
-// eglInitialize on an initialised display does nothing and one eglTerminate ends it for
-// every context on it, so displays are counted across the platforms that share them.
-std::mutex displayMutex;
-std::map<EGLDisplay, int> displayUsers;
-
-void releaseDisplay(EGLDisplay display) {
-  std::lock_guard lock(displayMutex);
-  if (--displayUsers[display] == 0) {
-    displayUsers.erase(display);
-    eglTerminate(display);
-  }
-}
+// Displays stay initialised for the process's lifetime, as OSMesa's state does: EGL counts
+// no references, so one eglTerminate would end a display for every other context on it
+// (the same device's display is one handle), and it unloads the driver.
 
 std::string errorText() {
   static constexpr std::array<const char*, 15> names = {
@@ -61,7 +50,6 @@ class EglPlatform final : public Platform {
     if (eglGetCurrentContext() == context_)
       eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     eglDestroyContext(display_, context_);
-    releaseDisplay(display_);
   }
   EglPlatform(const EglPlatform&) = delete;
   EglPlatform& operator=(const EglPlatform&) = delete;
@@ -140,13 +128,8 @@ EGLContext openContext(EGLDisplay display, std::string& why) {
     why = "eglInitialize failed (" + errorText() + ")";
     return EGL_NO_CONTEXT;
   }
-  {
-    std::lock_guard lock(displayMutex);
-    ++displayUsers[display];
-  }
   auto fail = [&](std::string reason) {
     why = std::move(reason);
-    releaseDisplay(display);
     return EGL_NO_CONTEXT;
   };
   if (major * 10 + minor < 15)
