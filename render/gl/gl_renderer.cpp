@@ -72,7 +72,7 @@ struct VoxelEntry {
   double texelScale = 1.0, texelOffset = 0.0;
   glm::ivec3 dims{0};
   glm::ivec3 bricks{0};
-  std::vector<glm::vec2> brickRange;  // min, max stored value, neighbours included
+  std::vector<glm::vec2> brickRange;  // min, max stored value its samples read (brickRanges)
   uint64_t budget = 0;                // the texture budget it was made under
   // Paged (over the 3D texture limit or the budget): `texture` is an atlas of slots of
   // (pageSize + 2·pageApron)³ texels; a page is uploaded when a classification first finds
@@ -104,23 +104,42 @@ struct DrawItem {
   glm::ivec4 lists;
 };
 
+/// Per brick, the range of the stored values a trilinear sample inside it reads: its own
+/// voxels and one voxel beyond on each side (a sample between voxel centres 8b - 1 and 8b).
 template <class T>
-void brickRanges(const T* data, glm::ivec3 dims, glm::ivec3 bricks, std::vector<glm::vec2>& own) {
-  for (int k = 0; k < dims.z; ++k)
+void brickRanges(const T* data, glm::ivec3 dims, glm::ivec3 bricks,
+                 std::vector<glm::vec2>& ranges) {
+  // The bricks whose samples read voxel i along an axis of n bricks: i's own and, on a
+  // brick's first or last voxel, the neighbour's.
+  auto readers = [](int i, int n) {
+    return glm::ivec2(std::max((i - 1 + brickSize) / brickSize - 1, 0),
+                      std::min((i + 1) / brickSize, n - 1));
+  };
+  std::vector<glm::ivec2> across(static_cast<size_t>(dims.x));
+  for (int i = 0; i < dims.x; ++i) across[static_cast<size_t>(i)] = readers(i, bricks.x);
+  for (int k = 0; k < dims.z; ++k) {
+    glm::ivec2 bz = readers(k, bricks.z);
     for (int j = 0; j < dims.y; ++j) {
+      glm::ivec2 by = readers(j, bricks.y);
       const T* row =
           data + (static_cast<size_t>(k) * static_cast<size_t>(dims.y) + static_cast<size_t>(j)) *
                      static_cast<size_t>(dims.x);
-      size_t base = (static_cast<size_t>(k / brickSize) * static_cast<size_t>(bricks.y) +
-                     static_cast<size_t>(j / brickSize)) *
-                    static_cast<size_t>(bricks.x);
       for (int i = 0; i < dims.x; ++i) {
-        glm::vec2& r = own[base + static_cast<size_t>(i / brickSize)];
         float v = static_cast<float>(row[i]);
-        r.x = std::min(r.x, v);
-        r.y = std::max(r.y, v);
+        glm::ivec2 bx = across[static_cast<size_t>(i)];
+        for (int z = bz.x; z <= bz.y; ++z)
+          for (int y = by.x; y <= by.y; ++y)
+            for (int x = bx.x; x <= bx.y; ++x) {
+              glm::vec2& r = ranges[(static_cast<size_t>(z) * static_cast<size_t>(bricks.y) +
+                                     static_cast<size_t>(y)) *
+                                        static_cast<size_t>(bricks.x) +
+                                    static_cast<size_t>(x)];
+              r.x = std::min(r.x, v);
+              r.y = std::max(r.y, v);
+            }
       }
     }
+  }
 }
 
 }  // namespace
@@ -551,7 +570,7 @@ struct GlRenderer::Impl {
       gl.TextureSubImage3D(e.pageTable, 0, 0, 0, 0, e.pages.x, e.pages.y, e.pages.z,
                            GL_RGBA_INTEGER, GL_INT, e.pageOrigin.data());
     }
-    std::vector<glm::vec2> own(
+    std::vector<glm::vec2> ranges(
         static_cast<size_t>(e.bricks.x) * static_cast<size_t>(e.bricks.y) *
             static_cast<size_t>(e.bricks.z),
         glm::vec2(std::numeric_limits<float>::max(), -std::numeric_limits<float>::max()));
@@ -585,7 +604,7 @@ struct GlRenderer::Impl {
           p = shifted.data();
         }
         store(GL_R8, GL_RED, GL_UNSIGNED_BYTE, p);
-        brickRanges(p, d, e.bricks, own);
+        brickRanges(p, d, e.bricks, ranges);
         e.texelScale = 255.0;
         e.texelOffset = data.type == VoxelType::int8 ? -128.0 : 0.0;
         break;
@@ -597,7 +616,7 @@ struct GlRenderer::Impl {
         if (data.type == VoxelType::int16)
           for (uint16_t& v : values) v ^= 0x8000u;
         store(GL_R16, GL_RED, GL_UNSIGNED_SHORT, values.data());
-        brickRanges(values.data(), d, e.bricks, own);
+        brickRanges(values.data(), d, e.bricks, ranges);
         e.texelScale = 65535.0;
         e.texelOffset = data.type == VoxelType::int16 ? -32768.0 : 0.0;
         break;
@@ -617,30 +636,11 @@ struct GlRenderer::Impl {
         if (data.type == VoxelType::uint32) convert(uint32_t{});
         if (data.type == VoxelType::int32) convert(int32_t{});
         store(GL_R32F, GL_RED, GL_FLOAT, values.data());
-        brickRanges(values.data(), d, e.bricks, own);
+        brickRanges(values.data(), d, e.bricks, ranges);
         break;
       }
     }
-    // Trilinear samples in a brick read one voxel beyond it: widen by the neighbours.
-    e.brickRange.assign(own.size(), glm::vec2(0.0f));
-    glm::ivec3 b = e.bricks;
-    auto at = [&](int x, int y, int z) {
-      return (static_cast<size_t>(z) * static_cast<size_t>(b.y) + static_cast<size_t>(y)) *
-                 static_cast<size_t>(b.x) +
-             static_cast<size_t>(x);
-    };
-    for (int z = 0; z < b.z; ++z)
-      for (int y = 0; y < b.y; ++y)
-        for (int x = 0; x < b.x; ++x) {
-          glm::vec2 r = own[at(x, y, z)];
-          for (int dz = std::max(z - 1, 0); dz <= std::min(z + 1, b.z - 1); ++dz)
-            for (int dy = std::max(y - 1, 0); dy <= std::min(y + 1, b.y - 1); ++dy)
-              for (int dx = std::max(x - 1, 0); dx <= std::min(x + 1, b.x - 1); ++dx) {
-                r.x = std::min(r.x, own[at(dx, dy, dz)].x);
-                r.y = std::max(r.y, own[at(dx, dy, dz)].y);
-              }
-          e.brickRange[at(x, y, z)] = r;
-        }
+    e.brickRange = std::move(ranges);
     for (GLenum p : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T, GL_TEXTURE_WRAP_R})
       gl.TextureParameteri(e.texture, p, GL_CLAMP_TO_EDGE);
     gl.TextureParameteri(e.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
