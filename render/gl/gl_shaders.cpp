@@ -334,6 +334,8 @@ float sampleValue(int v, vec3 coord) {
 
 // Volume v's transfer entry for a normalised value: rgb colour, a extinction per unitDistance.
 vec4 transferAt(int v, float value) {
+  // The nearest of the 4096 entries: a filtered fetch costs more on llvmpipe than the
+  // sub-entry difference is worth.
   return texelFetch(transfer[v], int(value * (TRANSFER_SIZE - 1.0) + 0.5), 0);
 }
 
@@ -450,8 +452,11 @@ float carried[VOLUME_COUNT];   // the last step's back value, at carriedT
 float carriedT[VOLUME_COUNT];
 #endif
 ivec3 lastBrick[VOLUME_COUNT];
+ivec3 currentBrick[VOLUME_COUNT];  // the brick brickOccupied was fetched for
+bool brickOccupied[VOLUME_COUNT];
 float volumeEnter[VOLUME_COUNT];
 float volumeExit[VOLUME_COUNT];
+bool insideBox[VOLUME_COUNT];
 float raysEnter = 1e30;
 float raysExit = -1e30;
 
@@ -482,6 +487,7 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
     coordOrigin[v] = (rayOrigin[v] + 0.5) / dims;
     coordStep[v] = rayStep[v] / dims;
     lastBrick[v] = textureSize(occupancy[v], 0) - 1;
+    currentBrick[v] = ivec3(-1);
     vec3 t0 = (vec3(-0.5) - rayOrigin[v]) * rayInverse[v];
     vec3 t1 = (dims - 0.5 - rayOrigin[v]) * rayInverse[v];
     vec3 lo = min(t0, t1), hi = max(t0, t1);
@@ -497,28 +503,46 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
   }
 }
 
-// Whether some volume of `include` (a bit per volume) may be non-empty at t: the brick
-// there reaches a transfer entry with opacity (its range includes the voxels trilinear
-// filtering reads beyond it). `until` is where the answer may change: the nearest exit from
-// the current bricks, or entry into a box.
-bool occupiedAt(float t, uint include, out float until) {
+ivec3 brickAt(int v, vec3 index) {
+  return clamp(ivec3(floor((index + 0.5) / volumes[v].dims.w)), ivec3(0), lastBrick[v]);
+}
+
+// Whether a sample at t may be non-empty in some volume of `include` (a bit per volume): its
+// brick (with the voxels trilinear filtering reads beyond it) reaches a transfer entry with
+// opacity. The brick's occupancy is fetched only when the ray enters a new brick.
+bool occupiedAt(float t, uint include) {
   bool occupied = false;
-  until = 1e30;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
-    if ((include & (1u << v)) == 0u || t >= volumeExit[v]) continue;
-    if (t < volumeEnter[v]) {
-      until = min(until, volumeEnter[v]);
-      continue;
+    insideBox[v] = (include & (1u << v)) != 0u && t >= volumeEnter[v] && t < volumeExit[v];
+    if (insideBox[v]) {
+      ivec3 brick = brickAt(v, rayOrigin[v] + t * rayStep[v]);
+      if (brick != currentBrick[v]) {
+        currentBrick[v] = brick;
+        brickOccupied[v] = texelFetch(occupancy[v], brick, 0).r > 0.0;
+      }
+      occupied = occupied || brickOccupied[v];
     }
-    vec3 index = rayOrigin[v] + t * rayStep[v];
-    float size = volumes[v].dims.w;
-    vec3 brick = floor((index + 0.5) / size);
-    occupied = occupied ||
-               texelFetch(occupancy[v], clamp(ivec3(brick), ivec3(0), lastBrick[v]), 0).r > 0.0;
-    vec3 exits = ((brick + step(0.0, rayStep[v])) * size - 0.5 - index) * rayInverse[v];
-    until = min(until, t + max(min(min(min(exits.x, exits.y), exits.z), volumeExit[v] - t), 0.0));
   }
   return occupied;
+}
+
+// From an empty sample at t, how far the ray runs before it may meet a non-empty one:
+// to the nearest exit from the current bricks or entry into a box.
+float emptyDistance(float t, uint include) {
+  float skip = 1e30;
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if ((include & (1u << v)) == 0u) continue;
+    if (t < volumeEnter[v]) {
+      skip = min(skip, volumeEnter[v] - t);
+    } else if (insideBox[v]) {
+      vec3 index = rayOrigin[v] + t * rayStep[v];
+      float brick = volumes[v].dims.w;
+      vec3 bound = (floor((index + 0.5) / brick) + step(0.0, rayStep[v])) * brick - 0.5;
+      vec3 exits = (bound - index) * rayInverse[v];
+      skip = min(skip, max(min(min(min(exits.x, exits.y), exits.z), volumeExit[v] - t), 0.0));
+    }
+  }
+  return skip;
 }
 
 // The classified sample of volume v at texture coordinate `coord` (world point `world`, seen
@@ -586,7 +610,7 @@ vec3 texelDifferences(int v, vec3 coord) {
 }
 
 // Emission-absorption of the volumes in `include` (a bit per volume) over (a, b): equal
-// steps no longer than stepLength, one sample at each step's centre, runs of empty bricks
+// steps no longer than stepLength, one sample at each step's centre, whole empty bricks
 // jumped.
 void integrateVolumes(float a, float b, uint include) {
   a = max(a, raysEnter);
@@ -594,24 +618,20 @@ void integrateVolumes(float a, float b, uint include) {
   int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
   float delta = (b - a) / float(n);
 #if PRE_INTEGRATED
-  // A pre-integrated step reads the values at its ends: it may be jumped only when it lies
-  // wholly in empty bricks.
+  // A pre-integrated step reads the values at its ends: it is jumped only when it lies
+  // wholly in an empty brick, so its occupancy is looked up at its front.
   float reach = 0.5 * delta;
 #else
   float reach = 0.0;
 #endif
-  vec3 view[VOLUME_COUNT];
-  for (int v = 0; v < VOLUME_COUNT; ++v) view[v] = -normalize(worldStep[v]);
-  // The occupancy found at the front of the current step holds up to `until`: bricks are
-  // looked up once per brick crossed, not once per sample.
-  float until = -1e30;
-  bool occupied = false;
   int k = 0;
   while (k < n && transmittance >= EARLY_TERMINATION) {
     float t = a + (float(k) + 0.5) * delta;
-    if (t - reach >= until) occupied = occupiedAt(t - reach, include, until);
-    if (!occupied) {
-      int next = int(min(ceil((until - reach - a) / delta - 0.5), float(n)));
+    // One fetch per brick entered; the jump is worked out only where a brick is empty, so
+    // that dense volumes pay little for the skipping.
+    float probe = t - reach;
+    if (!occupiedAt(probe, include)) {
+      int next = int(min(ceil((probe + emptyDistance(probe, include) - reach - a) / delta - 0.5), float(n)));
       if (next > k) {
         k = next;
         continue;
@@ -620,11 +640,16 @@ void integrateVolumes(float a, float b, uint include) {
     float sigma = 0.0;
     vec3 emission = vec3(0.0);
     for (int v = 0; v < VOLUME_COUNT; ++v) {
+#if VOLUME_COUNT > 1 || PRE_INTEGRATED
       if ((include & (1u << v)) == 0u || t < volumeEnter[v] || t >= volumeExit[v]) continue;
+#else
+      if (!insideBox[v]) continue;
+#endif
       vec3 world = worldOrigin[v] + t * worldStep[v];
 #if CLIPPED
       if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
 #endif
+      vec3 view = -normalize(worldStep[v]);
 #if PRE_INTEGRATED
       // The values at the step's ends; a step's back is the next one's front.
       float tFront = t - 0.5 * delta, tBack = t + 0.5 * delta;
@@ -635,9 +660,9 @@ void integrateVolumes(float a, float b, uint include) {
       carriedT[v] = tBack;
       vec4 c = preIntegratedSlab(v, front, carried[v], tableThickness);
       float s = c.a * pathScale[v];
-      if (s > 0.0) c.rgb = shade(v, coordOrigin[v] + t * coordStep[v], world, view[v], c.rgb);
+      if (s > 0.0) c.rgb = shade(v, coordOrigin[v] + t * coordStep[v], world, view, c.rgb);
 #else
-      vec4 c = classifySample(v, coordOrigin[v] + t * coordStep[v], world, view[v]);
+      vec4 c = classifySample(v, coordOrigin[v] + t * coordStep[v], world, view);
       float s = c.a * classify[v].z;
 #endif
 #if STYLED && !PRE_INTEGRATED
@@ -646,7 +671,7 @@ void integrateVolumes(float a, float b, uint include) {
         vec3 coord = coordOrigin[v] + t * coordStep[v];
         vec4 styled = applyVolumeStyles(v, vec4(c.rgb, 1.0 - exp(-c.a)),
                                         0.5 * classify[v].x * texelDifferences(v, coord), world,
-                                        view[v]);
+                                        view);
         c.rgb = styled.rgb;
         s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * classify[v].z;
       }
