@@ -334,7 +334,9 @@ float sampleValue(int v, vec3 coord) {
 
 // Volume v's transfer entry for a normalised value: rgb colour, a extinction per unitDistance.
 vec4 transferAt(int v, float value) {
-  return textureLod(transfer[v], value * ((TRANSFER_SIZE - 1.0) / TRANSFER_SIZE) + 0.5 / TRANSFER_SIZE, 0.0);
+  // The nearest of the 4096 entries: a filtered fetch costs more on llvmpipe than the
+  // sub-entry difference is worth.
+  return texelFetch(transfer[v], int(value * (TRANSFER_SIZE - 1.0) + 0.5), 0);
 }
 
 // `color` lit by the gradient at `coord` where the volume has a Material (SPEC §2), at the
@@ -506,7 +508,7 @@ ivec3 brickAt(int v, vec3 index) {
 }
 
 // Whether a sample at t may be non-empty in some volume of `include` (a bit per volume): its
-// brick, widened by the neighbours trilinear filtering reads, reaches a transfer entry with
+// brick (with the voxels trilinear filtering reads beyond it) reaches a transfer entry with
 // opacity. The brick's occupancy is fetched only when the ray enters a new brick.
 bool occupiedAt(float t, uint include) {
   bool occupied = false;
@@ -615,19 +617,34 @@ void integrateVolumes(float a, float b, uint include) {
   b = min(b, raysExit);
   int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
   float delta = (b - a) / float(n);
+#if PRE_INTEGRATED
+  // A pre-integrated step reads the values at its ends: it is jumped only when it lies
+  // wholly in an empty brick, so its occupancy is looked up at its front.
+  float reach = 0.5 * delta;
+#else
+  float reach = 0.0;
+#endif
   int k = 0;
   while (k < n && transmittance >= EARLY_TERMINATION) {
     float t = a + (float(k) + 0.5) * delta;
-    // One fetch per sample; the jump is worked out only where a brick is empty, so that
-    // dense volumes pay little for the skipping.
-    if (!occupiedAt(t, include)) {
-      k = max(k + 1, int(min(ceil((t + emptyDistance(t, include) - a) / delta - 0.5), float(n))));
-      continue;
+    // One fetch per brick entered; the jump is worked out only where a brick is empty, so
+    // that dense volumes pay little for the skipping.
+    float probe = t - reach;
+    if (!occupiedAt(probe, include)) {
+      int next = int(min(ceil((probe + emptyDistance(probe, include) - reach - a) / delta - 0.5), float(n)));
+      if (next > k) {
+        k = next;
+        continue;
+      }
     }
     float sigma = 0.0;
     vec3 emission = vec3(0.0);
     for (int v = 0; v < VOLUME_COUNT; ++v) {
+#if VOLUME_COUNT > 1 || PRE_INTEGRATED
+      if ((include & (1u << v)) == 0u || t < volumeEnter[v] || t >= volumeExit[v]) continue;
+#else
       if (!insideBox[v]) continue;
+#endif
       vec3 world = worldOrigin[v] + t * worldStep[v];
 #if CLIPPED
       if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
