@@ -121,7 +121,7 @@ FieldRead World::readField(std::string_view node, std::string_view field) const 
 
 const RayPicker& World::picker() {
   if (!haveFrame_) renderList({});
-  if (!picker_) picker_ = std::make_unique<RayPicker>(lastList_);
+  if (!picker_) picker_ = std::make_unique<RayPicker>(lastList_, &meshBvhs_);
   return *picker_;
 }
 
@@ -173,6 +173,9 @@ RenderList World::renderList(const TraversalOptions& options, int width, int hei
   events_->observeFrame(list, lastSeen_, width, height);
   lastList_ = list;
   picker_.reset();
+  std::vector<const Mesh*> drawn;
+  for (const SurfaceBatch& batch : list.surfaces) drawn.push_back(batch.mesh.get());
+  meshBvhs_.keepOnly(drawn);
   haveFrame_ = true;
   // The previous frame's list is gone: what only it used may now be evicted.
   if (!volumes_.trim())

@@ -146,8 +146,10 @@ class World {
   RenderList lastList_;
   TraversalObservations lastSeen_;
   bool haveFrame_ = false;
-  /// Made from lastList_ on the first pick after each frame.
+  /// Made from lastList_ on the first pick after each frame, over the meshes' BVHs kept
+  /// while frames draw them.
   std::unique_ptr<RayPicker> picker_;
+  MeshBvhCache meshBvhs_;
   PickOptions pickOptions_;
   /// Classified volumes of the `shearwarp` method, kept from frame to frame.
   ShearWarpCache shearWarp_;

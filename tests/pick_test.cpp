@@ -203,5 +203,41 @@ ROUTE Drag.translation_changed TO Moved.set_translation)");
   EXPECT_EQ(std::get<bool>(world->readField("Touch", "isOver").value), false);
 }
 
+// One mesh USEd under two Transforms: each instance is hit at its own place through the one
+// BVH the cache builds for the mesh, and a frame that no longer draws it drops the BVH.
+TEST(MeshBvhCache, InstancesOfOneMeshShareItsBvhAndUnusedOnesAreDropped) {
+  auto world = World::parse(
+      "#VRML V2.0 utf8\nViewpoint { position 0 0 6 fieldOfView 0.5 }\n"
+      "DEF Left Transform { translation -0.5 0 0 children DEF Quad Shape {\n"
+      "  geometry IndexedFaceSet { coord Coordinate { point [ -0.25 -0.25 0, 0.25 -0.25 0,\n"
+      "    0.25 0.25 0, -0.25 0.25 0 ] } coordIndex [ 0 1 2 3 -1 ] } } }\n"
+      "DEF Right Transform { translation 0.5 0 1 children USE Quad }\n",
+      "instances.wrl");
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  world->renderList({});
+  auto left = world->pick({-0.5f, 0.1f, 6.0f}, {0.0f, 0.0f, -1.0f});
+  auto right = world->pick({0.5f, -0.1f, 6.0f}, {0.0f, 0.0f, -1.0f});
+  auto between = world->pick({0.0f, 0.0f, 6.0f}, {0.0f, 0.0f, -1.0f});
+  ASSERT_TRUE(left && right);
+  EXPECT_FLOAT_EQ(left->hit.distance, 6.0f);
+  EXPECT_FLOAT_EQ(right->hit.distance, 5.0f);
+  EXPECT_NEAR(right->hit.point.x, 0.5f, 1e-6f);
+  EXPECT_NEAR(right->hit.point.y, -0.1f, 1e-6f);
+  EXPECT_FALSE(between);
+
+  MeshBvhCache cache;
+  RenderList list = world->renderList({});
+  ASSERT_EQ(list.surfaces.size(), 2u);
+  ASSERT_EQ(list.surfaces[0].mesh, list.surfaces[1].mesh);
+  RayPicker picker(list, &cache);
+  EXPECT_TRUE(picker.pick({{0.5, 0.0, 6.0}, {0.0, 0.0, -1.0}}, 0.0, 100.0));
+  EXPECT_TRUE(picker.pick({{-0.5, 0.0, 6.0}, {0.0, 0.0, -1.0}}, 0.0, 100.0));
+  EXPECT_EQ(cache.size(), 1u);
+  cache.keepOnly({list.surfaces[0].mesh.get()});
+  EXPECT_EQ(cache.size(), 1u);
+  cache.keepOnly({});
+  EXPECT_EQ(cache.size(), 0u);
+}
+
 }  // namespace
 }  // namespace volscene

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 #include <utility>
 
 namespace volscene {
@@ -162,6 +163,18 @@ void TriangleBvh::intersectAll(const Ray& ray, double tMin, double tMax,
       }
     }
   }
+}
+
+const TriangleBvh& MeshBvhCache::of(const std::shared_ptr<const Mesh>& mesh) {
+  auto found = entries_.find(mesh.get());
+  if (found != entries_.end()) return found->second.bvh;
+  return entries_.emplace(mesh.get(), Entry{mesh, TriangleBvh(bvhTrianglesOf(*mesh))})
+      .first->second.bvh;
+}
+
+void MeshBvhCache::keepOnly(const std::vector<const Mesh*>& drawn) {
+  std::unordered_set<const Mesh*> keep(drawn.begin(), drawn.end());
+  std::erase_if(entries_, [&](const auto& entry) { return !keep.contains(entry.first); });
 }
 
 }  // namespace volscene

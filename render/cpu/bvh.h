@@ -7,6 +7,8 @@
 
 #include <cstdint>
 #include <glm/glm.hpp>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "runtime/mesh.h"
@@ -59,6 +61,24 @@ class TriangleBvh {
 
   std::vector<BvhTriangle> triangles_;
   std::vector<Node> nodes_;
+};
+
+/// Object-space BVHs of the meshes a scene draws, kept from frame to frame, so that picking
+/// after a frame indexes only the meshes it has not seen before.
+class MeshBvhCache {
+ public:
+  /// The BVH of `mesh` in its own frame (bvhTrianglesOf), built on first use.
+  const TriangleBvh& of(const std::shared_ptr<const Mesh>& mesh);
+  /// Drops the BVHs of meshes not in `drawn`.
+  void keepOnly(const std::vector<const Mesh*>& drawn);
+  size_t size() const { return entries_.size(); }
+
+ private:
+  struct Entry {
+    std::shared_ptr<const Mesh> mesh;  ///< held, so that its address is not reused
+    TriangleBvh bvh;
+  };
+  std::unordered_map<const Mesh*, Entry> entries_;
 };
 
 }  // namespace volscene

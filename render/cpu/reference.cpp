@@ -157,7 +157,10 @@ bool drawnAsFragments(const PreparedVolume& v) {
          styling->styles[0].enabled && styling->styles[0].kind == VolumeStyle::Kind::projection;
 }
 
-Frame prepareFrame(const RenderList& list, int width, int height, const ReferenceOptions& options) {
+/// The frame's prepared surfaces, volumes and lines; `indexSurfaces` false leaves the
+/// world-space BVH empty (the picker intersects each mesh's own).
+Frame prepareFrame(const RenderList& list, int width, int height, const ReferenceOptions& options,
+                   bool indexSurfaces = true) {
   Frame frame;
   frame.list = &list;
   frame.width = width;
@@ -182,6 +185,7 @@ Frame prepareFrame(const RenderList& list, int width, int height, const Referenc
     uint32_t index = static_cast<uint32_t>(frame.batches.size());
     frame.batches.push_back({&batch, glm::transpose(glm::inverse(linear)), det < 0.0,
                              lightsFor(list, batch.scopedLights)});
+    if (!indexSurfaces) continue;
     const Mesh& mesh = *batch.mesh;
     std::vector<glm::dvec3> world(mesh.positions.size());
     for (size_t i = 0; i < world.size(); ++i)
@@ -516,8 +520,8 @@ glm::dvec3 faceNormal(const Frame& frame, const BvhTriangle& tri) {
 
 /// The surface's unit normal at a hit: its interpolated vertex normals, else the face's
 /// (the ray's reverse for a degenerate face).
-glm::dvec3 surfaceNormal(const Frame& frame, const Ray& ray, const BvhHit& hit) {
-  const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
+glm::dvec3 surfaceNormal(const Frame& frame, const BvhTriangle& tri, const Ray& ray,
+                         const BvhHit& hit) {
   const PreparedBatch& prepared = frame.batches[tri.batch];
   const Mesh& mesh = *prepared.batch->mesh;
   size_t first = static_cast<size_t>(tri.index) * 3;
@@ -545,7 +549,7 @@ SurfaceFragment shadeSurface(const Frame& frame, const Ray& ray, const BvhHit& h
   glm::dvec3 point = ray.origin + hit.t * ray.direction;
 
   bool front = glm::dot(faceNormal(frame, tri), ray.direction) < 0.0;
-  glm::dvec3 normal = surfaceNormal(frame, ray, hit);
+  glm::dvec3 normal = surfaceNormal(frame, tri, ray, hit);
   if (!front) normal = -normal;  // the back of a non-solid face is lit as its front
   size_t n = mesh.positions.size();
 
@@ -750,8 +754,7 @@ void sortHits(const Frame& frame, std::vector<BvhHit>& hits) {
 }
 
 /// False for the back face of a solid mesh and for a fragment its clip regions remove.
-bool visibleHit(const Frame& frame, const Ray& ray, const BvhHit& hit) {
-  const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
+bool visibleHit(const Frame& frame, const BvhTriangle& tri, const Ray& ray, const BvhHit& hit) {
   const PreparedBatch& prepared = frame.batches[tri.batch];
   if (prepared.batch->mesh->solid && glm::dot(faceNormal(frame, tri), ray.direction) >= 0.0)
     return false;
@@ -770,7 +773,7 @@ bool collectFragments(const Frame& frame, const Ray& ray, double tNear, double t
   tEnd = tFar;
   bool opaque = false;
   for (const BvhHit& hit : hits) {
-    if (!visibleHit(frame, ray, hit)) continue;
+    if (!visibleHit(frame, frame.bvh.triangle(hit.triangle), ray, hit)) continue;
     fragments.push_back(shadeSurface(frame, ray, hit));
     if (fragments.back().alpha >= 1.0) {
       tEnd = hit.t;
@@ -1055,29 +1058,53 @@ bool SurfaceTracer::trace(const Ray& ray, double tNear, double tFar, std::vector
 
 namespace {
 
-std::optional<PickHit> pickSurface(const Frame& frame, const Ray& ray, double tMin, double tMax,
-                                   std::vector<BvhHit>& hits) {
-  hits.clear();
-  frame.bvh.intersectAll(ray, tMin, tMax, hits);
-  sortHits(frame, hits);
-  for (const BvhHit& hit : hits) {
-    if (!visibleHit(frame, ray, hit)) continue;
-    const BvhTriangle& tri = frame.bvh.triangle(hit.triangle);
-    const SurfaceBatch* batch = frame.batches[tri.batch].batch;
+/// The nearest visible surface hit: the ray taken into each batch's mesh frame against the
+/// mesh's own BVH (t and the barycentric weights carry over, the map being affine), the
+/// hits then ordered as the renderer orders them.
+std::optional<PickHit> pickSurface(const Frame& frame, MeshBvhCache& meshes, const Ray& ray,
+                                   double tMin, double tMax) {
+  struct Candidate {
+    BvhTriangle tri;  // in world space, tagged with its batch
+    BvhHit hit;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<BvhHit> local;
+  for (uint32_t b = 0; b < frame.batches.size(); ++b) {
+    const SurfaceBatch& batch = *frame.batches[b].batch;
+    const TriangleBvh& bvh = meshes.of(batch.mesh);
+    const glm::dmat4 model(batch.modelMatrix);
+    const glm::dmat4 toMesh = glm::inverse(model);
+    const Ray inMesh{glm::dvec3(toMesh * glm::dvec4(ray.origin, 1.0)),
+                     glm::dvec3(toMesh * glm::dvec4(ray.direction, 0.0))};
+    local.clear();
+    bvh.intersectAll(inMesh, tMin, tMax, local);
+    auto world = [&](const glm::dvec3& p) { return glm::dvec3(model * glm::dvec4(p, 1.0)); };
+    for (const BvhHit& hit : local) {
+      const BvhTriangle& t = bvh.triangle(hit.triangle);
+      candidates.push_back({{world(t.v0), world(t.v1), world(t.v2), b, t.index}, hit});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.hit.t != b.hit.t) return a.hit.t < b.hit.t;
+    return std::pair(a.tri.batch, a.tri.index) < std::pair(b.tri.batch, b.tri.index);
+  });
+  for (const Candidate& c : candidates) {
+    if (!visibleHit(frame, c.tri, ray, c.hit)) continue;
+    const SurfaceBatch* batch = frame.batches[c.tri.batch].batch;
     const Mesh& mesh = *batch->mesh;
     glm::vec2 st(0.0f);
     if (mesh.texCoords.size() == mesh.positions.size()) {
-      const size_t first = static_cast<size_t>(tri.index) * 3;
-      const glm::vec3 w(hit.barycentric);
+      const size_t first = static_cast<size_t>(c.tri.index) * 3;
+      const glm::vec3 w(c.hit.barycentric);
       st = w.x * mesh.texCoords[mesh.indices[first]] +
            w.y * mesh.texCoords[mesh.indices[first + 1]] +
            w.z * mesh.texCoords[mesh.indices[first + 2]];
     }
     return PickHit{PickHit::Kind::surface,
                    static_cast<uint32_t>(batch - frame.list->surfaces.data()),
-                   static_cast<float>(hit.t),
-                   glm::vec3(ray.origin + hit.t * ray.direction),
-                   glm::vec3(surfaceNormal(frame, ray, hit)),
+                   static_cast<float>(c.hit.t),
+                   glm::vec3(ray.origin + c.hit.t * ray.direction),
+                   glm::vec3(surfaceNormal(frame, c.tri, ray, c.hit)),
                    st};
   }
   return std::nullopt;
@@ -1153,18 +1180,21 @@ PixelRay pixelRay(const Camera& camera, int width, int height, int x, int y) {
 
 struct RayPicker::Impl {
   Frame frame;
+  MeshBvhCache own;
+  MeshBvhCache* meshes;
 };
 
-RayPicker::RayPicker(const RenderList& list)
-    : impl_(std::make_unique<Impl>(Impl{prepareFrame(list, 1, 1, {})})) {}
+RayPicker::RayPicker(const RenderList& list, MeshBvhCache* meshes)
+    : impl_(std::make_unique<Impl>(Impl{prepareFrame(list, 1, 1, {}, false), {}, meshes})) {
+  if (impl_->meshes == nullptr) impl_->meshes = &impl_->own;
+}
 
 RayPicker::~RayPicker() = default;
 
 std::optional<PickHit> RayPicker::pick(const Ray& ray, double tMin, double tMax,
                                        const PickOptions& options) const {
   const Frame& frame = impl_->frame;
-  std::vector<BvhHit> hits;
-  std::optional<PickHit> best = pickSurface(frame, ray, tMin, tMax, hits);
+  std::optional<PickHit> best = pickSurface(frame, *impl_->meshes, ray, tMin, tMax);
   auto nearer = [&](const std::optional<PickHit>& hit) {
     if (hit && (!best || hit->distance < best->distance)) best = hit;
   };

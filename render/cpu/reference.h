@@ -87,10 +87,12 @@ struct PickOptions {
 /// Picks along rays through a render list as the reference renders it: exact ray–triangle
 /// hits on surfaces (translucent ones included; not the culled back faces of solid meshes
 /// nor what clip regions remove), and volumes and `slice k` rectangles where their classified
-/// opacity first reaches the threshold. Read-only after construction; `list` must outlive it.
+/// opacity first reaches the threshold. `list` must outlive it. Each mesh's BVH is built on
+/// the first pick that reaches it, in `meshes` when given (kept across frames by the caller),
+/// so picks sharing a cache are not to run concurrently.
 class RayPicker {
  public:
-  explicit RayPicker(const RenderList& list);
+  explicit RayPicker(const RenderList& list, MeshBvhCache* meshes = nullptr);
   ~RayPicker();
   RayPicker(const RayPicker&) = delete;
   RayPicker& operator=(const RayPicker&) = delete;
