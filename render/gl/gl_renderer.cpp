@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "render/gl/gl_clip_mask.h"
+#include "render/gl/gl_fog.h"
 #include "render/gl/gl_functions.h"
 #include "render/gl/gl_shaders.h"
 #include "render/gl/gl_slices.h"
@@ -133,7 +134,8 @@ struct GlRenderer::Impl {
   glm::ivec2 size{0};
   uint64_t frame = 0;
 
-  GLuint surfaceProgram = 0, captureProgram = 0;
+  // Surface programs by [capture][fog]; the fogged ones compiled when a frame first has Fog.
+  GLuint surfacePrograms[2][2] = {{0, 0}, {0, 0}};
   std::map<int, GLuint> raycastPrograms;  // by RaycastVariant::key()
   GLuint emptyVao = 0;
   // Frame targets: opaque colour and distance with depth, per-pixel list heads, output.
@@ -164,8 +166,8 @@ struct GlRenderer::Impl {
     for (auto& [key, e] : voxelTextures) releaseVoxels(e);
     for (auto& [key, e] : classes) releaseClass(e);
     for (auto& [key, p] : raycastPrograms) gl.DeleteProgram(p);
-    gl.DeleteProgram(surfaceProgram);
-    gl.DeleteProgram(captureProgram);
+    for (auto& programs : surfacePrograms)
+      for (GLuint p : programs) gl.DeleteProgram(p);
     gl.DeleteVertexArrays(1, &emptyVao);
     releaseTargets();
     GLuint buffers[] = {nodeBuffer,       counterBuffer, lightBuffer, clipShapeBuffer,
@@ -326,11 +328,9 @@ struct GlRenderer::Impl {
     }
     gl.GetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max3dTexture);
     gl.GetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &maxStorageBlock);
-    surfaceProgram = compile(gl::surfaceVertexShader(), gl::surfaceFragmentShader(false), "surface",
-                             diagnostics);
-    captureProgram = compile(gl::surfaceVertexShader(), gl::surfaceFragmentShader(true),
-                             "fragment capture", diagnostics);
-    if (surfaceProgram == 0 || captureProgram == 0) return false;
+    if (surfaceProgram(false, false, diagnostics) == 0 ||
+        surfaceProgram(true, false, diagnostics) == 0)
+      return false;
     gl.CreateVertexArrays(1, &emptyVao);
     GLuint buffers[7];
     gl.CreateBuffers(7, buffers);
@@ -749,6 +749,15 @@ struct GlRenderer::Impl {
       }
   }
 
+  /// The opaque (or, with `capture`, the fragment capture) surface program.
+  GLuint surfaceProgram(bool capture, bool fog, Diagnostics& diagnostics) {
+    GLuint& p = surfacePrograms[capture ? 1 : 0][fog ? 1 : 0];
+    if (p == 0)
+      p = compile(gl::surfaceVertexShader(), gl::surfaceFragmentShader(capture, fog),
+                  capture ? "fragment capture" : "surface", diagnostics);
+    return p;
+  }
+
   GLuint raycastProgram(const gl::RaycastVariant& variant, Diagnostics& diagnostics) {
     auto it = raycastPrograms.find(variant.key());
     if (it != raycastPrograms.end()) return it->second;
@@ -774,6 +783,7 @@ void GlRenderer::Impl::drawSurfaces(const RenderList& list, const std::vector<Dr
                              glm::value_ptr(viewProjection));
   gl.ProgramUniform3fv(program, loc(program, "cameraPosition"), 1,
                        glm::value_ptr(list.camera.position));
+  if (gl::fogOn(list.fog)) gl::setFogUniforms(gl, program, list.fog);
   for (const DrawItem& item : items) {
     MeshEntry* mesh = useBatch(item, program, diagnostics);
     if (mesh == nullptr) continue;
@@ -1008,6 +1018,8 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   variant.volumeCount = volumeCount;
   variant.fragments = !translucent.empty() && !slicing;
   variant.preIntegrated = options.preIntegrated && volumeCount > 0;
+  bool fog = gl::fogOn(list.fog);
+  variant.fog = fog && volumeCount > 0;
   for (VolumeGpu& g : volumeData) {
     variant.clipped = variant.clipped || g.lists.w > 0;
     variant.lit = variant.lit || g.classify.w > 0.0f;
@@ -1039,7 +1051,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     variant.projected = variant.projected || style->projection > 0;
   }
   GLuint raycast = raycastProgram(variant, diagnostics);
-  if (raycast == 0) return;
+  GLuint opaqueProgram = surfaceProgram(false, fog, diagnostics);
+  GLuint captureProgram = surfaceProgram(true, fog, diagnostics);
+  if (raycast == 0 || opaqueProgram == 0 || captureProgram == 0) return;
 
   upload(lightBuffer, lightData);
   upload(clipShapeBuffer, shapes);
@@ -1070,7 +1084,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   gl.ClearNamedFramebufferfv(opaqueFbo, GL_DEPTH, 0, &farDepth);
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
-  drawSurfaces(list, opaque, surfaceProgram, viewProjection, diagnostics);
+  drawSurfaces(list, opaque, opaqueProgram, viewProjection, diagnostics);
 
   // Translucent fragments into per-pixel lists, behind-the-opaque ones rejected early.
   gl.DepthMask(GL_FALSE);
@@ -1153,8 +1167,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   };
   gradient("skyCount", "skyAngle", "skyColor", bg.skyAngle, bg.skyColor, 1);
   gradient("groundCount", "groundAngle", "groundColor", bg.groundAngle, bg.groundColor, 0);
-  if (list.fog.visibilityRange > 0.0f)
-    diagnostics.warnOnce("gl-fog", {}, "GL: Fog is not implemented in the GL renderer");
+  if (variant.fog) gl::setFogUniforms(gl, raycast, list.fog);
   gl.BindVertexArray(emptyVao);
   gl.DrawArrays(GL_TRIANGLES, 0, 3);
   if (slicing) {

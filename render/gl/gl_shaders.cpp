@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "render/gl/gl_clip_mask.h"
+#include "render/gl/gl_fog.h"
 
 namespace volscene::gl {
 namespace {
@@ -175,8 +176,8 @@ layout(location = 0) out vec4 fragColor;
 layout(location = 1) out float fragDistance;
 void main() {
   if (!clipKeeps(worldPosition, lists.z, lists.w)) discard;
-  fragColor = vec4(surfaceColor().rgb, 1.0);
   fragDistance = distance(worldPosition, cameraPosition);
+  fragColor = vec4(fogged(surfaceColor().rgb, fragDistance), 1.0);
 }
 )glsl";
 
@@ -192,6 +193,7 @@ void main() {
   if (!clipKeeps(worldPosition, lists.z, lists.w)) return;
   vec4 c = surfaceColor();
   if (c.a <= 0.0) return;
+  c.rgb = fogged(c.rgb, distance(worldPosition, cameraPosition));
   uint index = atomicCounterIncrement(nodeCounter);
   if (index >= nodeCapacity) return;
   uint next = imageAtomicExchange(headImage, ivec2(gl_FragCoord.xy), index);
@@ -592,6 +594,7 @@ bool projectVolumes(vec3 dir, inout float tEnd, out vec3 color) {
     if (count == 0 || (found && tBest >= nearest)) continue;
     nearest = tBest;
     color = vec3(clamp(type == 3 ? sum / float(count) : sign * best, 0.0, 1.0));
+    color = fogged(color, distance(worldOrigin[v] + tBest * worldStep[v], cameraPosition));
     found = true;
   }
   tEnd = nearest;
@@ -659,6 +662,7 @@ void integrateVolumes(float a, float b, uint include) {
         s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * classify[v].z;
       }
 #endif
+      c.rgb = fogged(c.rgb, distance(world, cameraPosition));
       sigma += s;
       emission += s * c.rgb;
     }
@@ -764,6 +768,7 @@ void sliceFragments(vec3 dir, float tNear, float tEnd) {
     if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
 #endif
     vec4 c = classifySample(v, (index + 0.5) / dims, world, -dir);
+    c.rgb = fogged(c.rgb, t);
     addFragment(t, vec4(c.rgb, 1.0 - exp(-c.a * volumes[v].slab.x)));
   }
 }
@@ -844,12 +849,13 @@ std::string surfaceVertexShader() {
   return std::string(header) + surfaceVertexSource;
 }
 
-std::string surfaceFragmentShader(bool capture) {
-  return surfaceFragmentShaderWithMain(capture ? captureMainSource : opaqueMainSource);
+std::string surfaceFragmentShader(bool capture, bool fog) {
+  return surfaceFragmentShaderWithMain(capture ? captureMainSource : opaqueMainSource, fog);
 }
 
-std::string surfaceFragmentShaderWithMain(std::string_view mainSource) {
-  return std::string(header) + clipSource() + surfaceFragmentSource + std::string(mainSource);
+std::string surfaceFragmentShaderWithMain(std::string_view mainSource, bool fog) {
+  return std::string(header) + fogShader(fog) + clipSource() + surfaceFragmentSource +
+         std::string(mainSource);
 }
 
 std::string slabSurfaceVertexShader() {
@@ -874,8 +880,8 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
     return std::string("#define ") + name + " " + std::to_string(value) + "\n";
   };
   // The variant's switches go right after the #version line the prelude starts with.
-  std::string source = volumeShaderPrelude(variant.volumeCount) + volumeSamplingSource +
-                       volumeStyleSource + raycastSource;
+  std::string source = volumeShaderPrelude(variant.volumeCount) + fogShader(variant.fog) +
+                       volumeSamplingSource + volumeStyleSource + raycastSource;
   source.insert(
       std::strlen(header),
       define("FRAGMENTS", variant.fragments ? 1 : 0) + define("SLICES", variant.slices ? 1 : 0) +

@@ -11,10 +11,11 @@ namespace volscene::gl {
 /// Surface vertex shader.
 std::string surfaceVertexShader();
 /// Surface fragment shader; `capture` appends translucent fragments to per-pixel lists
-/// instead of writing colour.
-std::string surfaceFragmentShader(bool capture);
-/// Surface fragment shader with the caller's `main` (lights, clips and surfaceColor() defined).
-std::string surfaceFragmentShaderWithMain(std::string_view mainSource);
+/// instead of writing colour; `fog`: fragments fogged by their distance (gl_fog.h).
+std::string surfaceFragmentShader(bool capture, bool fog);
+/// Surface fragment shader with the caller's `main` (lights, clips, surfaceColor() and
+/// fogged() defined).
+std::string surfaceFragmentShaderWithMain(std::string_view mainSource, bool fog);
 /// Surface vertex shader that also clips to the slab uniforms slabAxis, slabBounds, slabOrigin.
 std::string slabSurfaceVertexShader();
 /// Version, VOLUME_COUNT, lights, clip regions and the volume buffer, for volume passes.
@@ -27,7 +28,7 @@ std::string fullscreenVertexShader();
 /// What a ray casting shader is specialised for: the frame's volume count, whether it has
 /// translucent fragments to sort, clipped volumes, lit (Material) volumes, `slice k`
 /// volumes, `sorted` MultiVolume members, `perspective FALSE` volumes, pre-integration,
-/// paged volumes and X3D render styles.
+/// paged volumes, X3D render styles and Fog.
 struct RaycastVariant {
   int volumeCount = 0;
   bool fragments = false;
@@ -41,13 +42,15 @@ struct RaycastVariant {
   /// Some volume has X3D render styles (gl_styles.h); `projected`: a ProjectionVolumeStyle.
   bool styled = false;
   bool projected = false;
+  /// Samples and fragments fogged by their distance from the eye (gl_fog.h).
+  bool fog = false;
 
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
            (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0) |
            (preIntegrated ? 16384 : 0) | (paged ? 32768 : 0) | (styled ? 65536 : 0) |
-           (projected ? 131072 : 0);
+           (projected ? 131072 : 0) | (fog ? 262144 : 0);
   }
 };
 

@@ -1,5 +1,6 @@
 #include "render/gl/gl_slice_shaders.h"
 
+#include "render/gl/gl_fog.h"
 #include "render/gl/gl_shaders.h"
 
 namespace volscene::gl {
@@ -113,6 +114,7 @@ void main() {
     if (!occupied(v, front) && !occupied(v, back)) continue;
     vec3 color;
     float sigma = classify(v, front, back, world, dir, color) * (b - a);
+    color = fogged(color, t);
     depth += sigma;
     emission += sigma * color;
   }
@@ -129,7 +131,7 @@ void main() {
   vec4 c = surfaceColor();
   if (c.a <= 0.0) discard;
   c.a = clamp(c.a, 0.0, 1.0);
-  fragColor = vec4(c.rgb * c.a, c.a);
+  fragColor = vec4(fogged(c.rgb, distance(worldPosition, cameraPosition)) * c.a, c.a);
 }
 )glsl";
 
@@ -139,13 +141,13 @@ std::string sliceVertexShader() {
   return sliceVertexSource;
 }
 
-std::string sliceFragmentShader(int volumeCount, bool preIntegrated) {
-  return volumeShaderPrelude(volumeCount) + "#define PRE_INTEGRATED " +
+std::string sliceFragmentShader(int volumeCount, bool preIntegrated, bool fog) {
+  return volumeShaderPrelude(volumeCount) + fogShader(fog) + "#define PRE_INTEGRATED " +
          (preIntegrated ? "1" : "0") + "\n" + volumeSamplingShader() + sliceSource;
 }
 
-std::string slabSurfaceFragmentShader() {
-  return surfaceFragmentShaderWithMain(slabSurfaceMainSource);
+std::string slabSurfaceFragmentShader(bool fog) {
+  return surfaceFragmentShaderWithMain(slabSurfaceMainSource, fog);
 }
 
 }  // namespace volscene::gl

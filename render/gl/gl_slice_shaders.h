@@ -12,8 +12,9 @@ std::string sliceVertexShader();
 /// slice's interval, composited as premultiplied colour and opacity; `preIntegrated` looks
 /// the segment up by its front and back values in a table per volume. Texture units from 2:
 /// voxels, transfer functions, brick occupancy, pre-integration tables, one per volume each.
-std::string sliceFragmentShader(int volumeCount, bool preIntegrated);
-/// Translucent surface fragments as premultiplied colour, for "over" blending.
-std::string slabSurfaceFragmentShader();
+/// `fog`: each sample fogged by its distance (gl_fog.h).
+std::string sliceFragmentShader(int volumeCount, bool preIntegrated, bool fog);
+/// Translucent surface fragments as premultiplied colour, for "over" blending; `fog`: fogged.
+std::string slabSurfaceFragmentShader(bool fog);
 
 }  // namespace volscene::gl

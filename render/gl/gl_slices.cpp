@@ -5,6 +5,7 @@
 #include <cmath>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/gl/gl_fog.h"
 #include "render/gl/gl_shaders.h"
 #include "render/gl/gl_slice_shaders.h"
 
@@ -311,12 +312,13 @@ std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, flo
   return table;
 }
 
-GLuint SliceRenderer::sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated) {
-  auto key = std::pair(volumeCount, preIntegrated);
+GLuint SliceRenderer::sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated,
+                                   bool fog) {
+  auto key = std::tuple(volumeCount, preIntegrated, fog);
   auto it = slicePrograms_.find(key);
   if (it != slicePrograms_.end()) return it->second;
-  GLuint p =
-      frame.compile(sliceVertexShader(), sliceFragmentShader(volumeCount, preIntegrated), "slice");
+  GLuint p = frame.compile(sliceVertexShader(),
+                           sliceFragmentShader(volumeCount, preIntegrated, fog), "slice");
   slicePrograms_.emplace(key, p);
   return p;
 }
@@ -345,11 +347,12 @@ GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, floa
   return t.texture;
 }
 
-GLuint SliceRenderer::surfaceProgram(const SliceFrame& frame) {
-  if (surfaceProgram_ == 0)
-    surfaceProgram_ =
-        frame.compile(slabSurfaceVertexShader(), slabSurfaceFragmentShader(), "slab surface");
-  return surfaceProgram_;
+GLuint SliceRenderer::surfaceProgram(const SliceFrame& frame, bool fog) {
+  GLuint& program = surfacePrograms_[fog ? 1 : 0];
+  if (program == 0)
+    program =
+        frame.compile(slabSurfaceVertexShader(), slabSurfaceFragmentShader(fog), "slab surface");
+  return program;
 }
 
 void SliceRenderer::release(Functions& gl) {
@@ -357,12 +360,15 @@ void SliceRenderer::release(Functions& gl) {
   slicePrograms_.clear();
   for (auto& [id, t] : tables_) gl.DeleteTextures(1, &t.texture);
   tables_.clear();
-  gl.DeleteProgram(surfaceProgram_);
+  for (GLuint& program : surfacePrograms_) {
+    gl.DeleteProgram(program);
+    program = 0;
+  }
   gl.DeleteFramebuffers(1, &framebuffer_);
   gl.DeleteVertexArrays(1, &vertexArray_);
   GLuint buffers[] = {vertexBuffer_, indexBuffer_};
   gl.DeleteBuffers(2, buffers);
-  surfaceProgram_ = framebuffer_ = vertexArray_ = vertexBuffer_ = indexBuffer_ = 0;
+  framebuffer_ = vertexArray_ = vertexBuffer_ = indexBuffer_ = 0;
 }
 
 void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& diagnostics) {
@@ -525,8 +531,9 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   }
   if (vertices.empty() && pieces.empty()) return;
 
-  GLuint slices = volumeCount > 0 ? sliceProgram(frame, volumeCount, preIntegrated) : 0;
-  GLuint surfaces = pieces.empty() ? 0 : surfaceProgram(frame);
+  bool fog = fogOn(frame.list->fog);
+  GLuint slices = volumeCount > 0 ? sliceProgram(frame, volumeCount, preIntegrated, fog) : 0;
+  GLuint surfaces = pieces.empty() ? 0 : surfaceProgram(frame, fog);
   if ((volumeCount > 0 && slices == 0) || (!pieces.empty() && surfaces == 0)) return;
   auto bytes = [](const auto& v) {
     return static_cast<GLsizeiptr>(std::max<size_t>(v.size(), 1) * sizeof(v[0]));
@@ -570,6 +577,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
             tableFor(gl, *frame.volumes[static_cast<size_t>(v)].instance, stack.spacing));
     }
     if (preIntegrated) gl.ProgramUniform1f(slices, loc("slabThickness"), stack.spacing);
+    if (fog) setFogUniforms(gl, slices, frame.list->fog);
   }
   if (surfaces != 0) {
     auto loc = [&](const char* name) { return gl.GetUniformLocation(surfaces, name); };
@@ -578,6 +586,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
     gl.ProgramUniform3fv(surfaces, loc("cameraPosition"), 1, glm::value_ptr(camera.position));
     gl.ProgramUniform3fv(surfaces, loc("slabOrigin"), 1, glm::value_ptr(camera.position));
     gl.ProgramUniform3fv(surfaces, loc("slabAxis"), 1, glm::value_ptr(stack.axis));
+    if (fog) setFogUniforms(gl, surfaces, frame.list->fog);
   }
   GLint slabBounds = surfaces != 0 ? gl.GetUniformLocation(surfaces, "slabBounds") : -1;
 

@@ -16,6 +16,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -93,13 +94,13 @@ class SliceRenderer {
     uint64_t lastFrame = 0;
   };
 
-  GLuint sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated);
-  GLuint surfaceProgram(const SliceFrame& frame);
+  GLuint sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated, bool fog);
+  GLuint surfaceProgram(const SliceFrame& frame, bool fog);
 
-  std::map<std::pair<int, bool>, GLuint> slicePrograms_;
+  std::map<std::tuple<int, bool, bool>, GLuint> slicePrograms_;
   std::unordered_map<uint64_t, Table> tables_;
   uint64_t frame_ = 0;
-  GLuint surfaceProgram_ = 0;
+  GLuint surfacePrograms_[2] = {0, 0};  // unfogged, fogged
   GLuint framebuffer_ = 0, vertexArray_ = 0, vertexBuffer_ = 0, indexBuffer_ = 0;
 };
 
