@@ -415,5 +415,98 @@ Transform { translation 0.3 0.1 1.2 children Shape {
   }
 }
 
+// The view, light and background of the X3D volume data worlds below.
+constexpr const char* x3dView = R"(#X3D V3.3 utf8
+PROFILE Full
+NavigationInfo { headlight FALSE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0.3 0.4 3.4 orientation -0.6 1 0 0.15 }
+DirectionalLight { direction -0.6 -0.3 -0.7 }
+)";
+
+TEST_F(GlVsReference, SegmentedVolumeDataStylesEachSegment) {
+  // Identifiers on a 2×2×2 grid over the head: segment 0 mapped and boundary-enhanced,
+  // segment 1 edge-enhanced on the grey ramp, segment 2 disabled, segment 3 without a style.
+  expectAgreement(std::string(x3dView) + R"(
+SegmentedVolumeData {
+  dimensions 2 2 2
+  voxels ImageTexture3D { url "head.nrrd" }
+  segmentIdentifiers PixelTexture3D { image [ 1 2 2 2  0 1 2 3  1 0 3 2 ] }
+  segmentEnabled [ TRUE TRUE FALSE ]
+  renderStyle [
+    ComposedVolumeStyle { renderStyle [
+      OpacityMapVolumeStyle { transferFunction TransferFunction {
+        key [0 0.1 0.3 1] color [0 0 0, 0.5 0.3 0.2, 0.9 0.7 0.5, 1 1 1] opacity [0 0.05 0.2 0.6]
+      } }
+      BoundaryEnhancementVolumeStyle { retainedOpacity 0.4 boundaryOpacity 3 opacityFactor 1 }
+    ] }
+    EdgeEnhancementVolumeStyle { edgeColor 0.1 0.3 0.9 1 gradientThreshold 0.5 }
+  ]
+}
+)",
+                  37.0);
+}
+
+TEST_F(GlVsReference, IsoSurfaceVolumeDataWithAStyleEachAndContours) {
+  auto sphere = generateVolume(GeneratedVolume::sphereDistance, glm::ivec3(32));
+  ASSERT_NE(sphere, nullptr);
+  ASSERT_EQ(writeNrrd((dir_ / "sphere.nrrd").string(), *sphere, false), "");
+  // A translucent shaded outer surface over an opaque cartoon one.
+  expectAgreement(std::string(x3dView) + R"(
+IsoSurfaceVolumeData {
+  dimensions 2 2 2
+  voxels ImageTexture3D { url "sphere.nrrd" }
+  surfaceValues [ 0.35 0.7 ]
+  renderStyle [
+    ComposedVolumeStyle { renderStyle [
+      OpacityMapVolumeStyle { transferFunction TransferFunction { color [ 0.9 0.5 0.2, 0.9 0.5 0.2 ] opacity [ 1 1 ] } }
+      ShadedVolumeStyle { lighting TRUE material Material { specularColor 0.4 0.4 0.4 shininess 0.3 transparency 0.6 } }
+    ] }
+    CartoonVolumeStyle { colorSteps 3 parallelColor 0.2 0.7 0.3 1 orthogonalColor 0 0.2 0 1 }
+  ]
+}
+)",
+                  40.0);
+  // One value and a contour step: surfaces every 0.2, the tolerance hiding none of them.
+  expectAgreement(std::string(x3dView) + R"(
+IsoSurfaceVolumeData {
+  dimensions 2 2 2
+  voxels ImageTexture3D { url "sphere.nrrd" }
+  surfaceValues [ 0.5 ] contourStepSize 0.2 surfaceTolerance 0.01
+  renderStyle ShadedVolumeStyle { lighting TRUE material Material { diffuseColor 1 1 1 transparency 0.5 } }
+}
+)",
+                  44.0);
+}
+
+TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
+  // The second volume on a coarser grid than the head, edge-enhanced on the grey ramp.
+  auto blobs = generateVolume(GeneratedVolume::blobs, glm::ivec3(20));
+  ASSERT_NE(blobs, nullptr);
+  ASSERT_EQ(writeNrrd((dir_ / "blobs20.nrrd").string(), *blobs, false), "");
+  for (const char* weights : {"weightFunction1 \"CONSTANT\" weightFunction2 \"CONSTANT\"",
+                              "weightFunction1 \"ONE_MINUS_ALPHA2\" weightFunction2 \"ALPHA2\""}) {
+    SCOPED_TRACE(weights);
+    expectAgreement(std::string(x3dView) + R"(
+VolumeData {
+  dimensions 2 2 2
+  voxels ImageTexture3D { url "head.nrrd" }
+  renderStyle ComposedVolumeStyle { renderStyle [
+    OpacityMapVolumeStyle { transferFunction TransferFunction {
+      key [0 0.1 0.3 1] color [0 0 0, 0.5 0.3 0.2, 0.9 0.7 0.5, 1 1 1] opacity [0 0.05 0.2 0.6]
+    } }
+    BlendedVolumeStyle {
+      voxels ImageTexture3D { url "blobs20.nrrd" }
+      weightConstant1 0.6 weightConstant2 0.3 )" +
+                        weights + R"(
+      renderStyle EdgeEnhancementVolumeStyle { edgeColor 0.9 0.2 0.1 1 gradientThreshold 0.4 }
+    }
+  ] }
+}
+)",
+                    46.0);
+  }
+}
+
 }  // namespace
 }  // namespace volscene

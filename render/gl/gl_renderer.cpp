@@ -94,6 +94,7 @@ struct ClassEntry {
   const VoxelBuffer* voxels = nullptr;
   TransferFunction transfer;
   glm::vec2 normalise{0.0f};  // stored value -> [0,1]: value * x + y
+  bool everyBrick = false;    // styles may give opacity anywhere: no brick is empty
   GLuint transferTexture = 0;
   GLuint occupancyTexture = 0;
   uint64_t lastFrame = 0;
@@ -145,8 +146,13 @@ struct GlRenderer::Impl {
   uint64_t nodeCapacity = 0;
   GLuint lightBuffer = 0, clipShapeBuffer = 0, clipRegionBuffer = 0, indexBuffer = 0,
          volumeBuffer = 0;
-  /// X3D render styles: per volume (first op, op count), and the ops (gl_styles.h).
-  GLuint styleRangeBuffer = 0, styleOpBuffer = 0;
+  /// X3D render styles (gl_styles.h): per volume its range and set, the ops, the segment
+  /// and surface entries, the style volumes' texel maps; the opacity maps' table and the
+  /// maps it holds.
+  GLuint styleRangeBuffer = 0, styleOpBuffer = 0, styleSetBuffer = 0, styleEntryBuffer = 0,
+         styleVolumeBuffer = 0;
+  GLuint styleMapTexture = 0;
+  std::vector<TransferFunction> styleMaps;
   GLint max3dTexture = 0;
   GLint64 maxStorageBlock = 0;
 
@@ -173,8 +179,10 @@ struct GlRenderer::Impl {
     GLuint buffers[] = {nodeBuffer,       counterBuffer, lightBuffer, clipShapeBuffer,
                         clipRegionBuffer, indexBuffer,   volumeBuffer};
     gl.DeleteBuffers(7, buffers);
-    GLuint styleBuffers[] = {styleRangeBuffer, styleOpBuffer};
-    gl.DeleteBuffers(2, styleBuffers);
+    GLuint styleBuffers[] = {styleRangeBuffer, styleOpBuffer, styleSetBuffer, styleEntryBuffer,
+                             styleVolumeBuffer};
+    gl.DeleteBuffers(5, styleBuffers);
+    gl.DeleteTextures(1, &styleMapTexture);
   }
 
   void releaseMesh(MeshEntry& e) {
@@ -341,10 +349,13 @@ struct GlRenderer::Impl {
     clipRegionBuffer = buffers[4];
     indexBuffer = buffers[5];
     volumeBuffer = buffers[6];
-    GLuint styleBuffers[2];
-    gl.CreateBuffers(2, styleBuffers);
+    GLuint styleBuffers[5];
+    gl.CreateBuffers(5, styleBuffers);
     styleRangeBuffer = styleBuffers[0];
     styleOpBuffer = styleBuffers[1];
+    styleSetBuffer = styleBuffers[2];
+    styleEntryBuffer = styleBuffers[3];
+    styleVolumeBuffer = styleBuffers[4];
     gl.NamedBufferData(counterBuffer, sizeof(GLuint), nullptr, GL_DYNAMIC_DRAW);
     gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
     gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -650,11 +661,12 @@ struct GlRenderer::Impl {
   }
 
   ClassEntry& classFor(const VolumeInstance& volume, VoxelEntry& voxels, glm::vec2 normalise,
-                       Diagnostics& diagnostics) {
+                       bool everyBrick, Diagnostics& diagnostics) {
     ClassEntry& e = classes[volume.id];
     e.lastFrame = frame;
     bool transferChanged = e.transferTexture == 0 || e.transfer != volume.transfer;
-    bool rangeChanged = e.voxels != volume.data->voxels.get() || e.normalise != normalise;
+    bool rangeChanged = e.voxels != volume.data->voxels.get() || e.normalise != normalise ||
+                        e.everyBrick != everyBrick;
     std::vector<float> opacity(transferSize);
     if (transferChanged || rangeChanged || e.occupancyTexture == 0) {
       // Colour and extinction per unitDistance, so that no sample takes a logarithm.
@@ -695,7 +707,10 @@ struct GlRenderer::Impl {
         int lo = static_cast<int>(std::floor(entry(std::min(v0, v1))));
         int hi = std::min(static_cast<int>(std::ceil(entry(std::max(v0, v1)))), transferSize - 1);
         occupied[b] =
-            nonZero[static_cast<size_t>(hi) + 1] - nonZero[static_cast<size_t>(lo)] > 0 ? 255 : 0;
+            everyBrick ||
+                    nonZero[static_cast<size_t>(hi) + 1] - nonZero[static_cast<size_t>(lo)] > 0
+                ? 255
+                : 0;
       }
       if (voxels.pageSize > 0) residePages(voxels, occupied, diagnostics);
       if (e.occupancyTexture == 0 || rangeChanged) {
@@ -710,6 +725,7 @@ struct GlRenderer::Impl {
                            voxels.bricks.z, GL_RED, GL_UNSIGNED_BYTE, occupied.data());
       e.voxels = volume.data->voxels.get();
       e.normalise = normalise;
+      e.everyBrick = everyBrick;
       ++stats.occupancyUpdates;
     }
     return e;
@@ -756,6 +772,65 @@ struct GlRenderer::Impl {
       p = compile(gl::surfaceVertexShader(), gl::surfaceFragmentShader(capture, fog),
                   capture ? "fragment capture" : "surface", diagnostics);
     return p;
+  }
+
+  /// Uploads the style volumes `style` samples and appends their textures to `units` and
+  /// their texel maps to `maps`;
+  /// false, with a warning, when they cannot be sampled whole or there are too many.
+  bool styleVolumesFor(const gl::RaycastStyle& style, uint64_t budget, std::vector<GLuint>& units,
+                       std::vector<glm::vec4>& maps, Diagnostics& diagnostics) {
+    if (units.size() + style.volumes.size() > static_cast<size_t>(gl::maxStyleVolumes)) {
+      diagnostics.warnOnce("gl-style-volumes", {},
+                           "GL: more than " + std::to_string(gl::maxStyleVolumes) +
+                               " Blended volumes and segment identifiers in one frame; the "
+                               "others' volumes are classified by their transfer function");
+      return false;
+    }
+    size_t before = units.size();
+    for (const gl::StyleVolume& sv : style.volumes) {
+      VoxelEntry* e = voxelsFor(*sv.data, budget, diagnostics);
+      if (e == nullptr || e->pageSize > 0) {
+        diagnostics.warnOnce("gl-style-volume-paged", {},
+                             "GL: a Blended volume or segment identifier volume is over the "
+                             "texture limit or budget; its volume is classified by its "
+                             "transfer function");
+        units.resize(before);
+        maps.resize(before);
+        return false;
+      }
+      // texel -> stored -> data value -> [0, 1] over the range.
+      double scale = sv.range.y > sv.range.x ? 1.0 / (sv.range.y - sv.range.x) : 0.0;
+      double a = e->texelScale * sv.data->valueScale * scale;
+      double b =
+          ((e->texelOffset * sv.data->valueScale + sv.data->valueOffset) - sv.range.x) * scale;
+      units.push_back(e->texture);
+      maps.emplace_back(static_cast<float>(a), static_cast<float>(b), 0.0f, 0.0f);
+    }
+    return true;
+  }
+
+  /// The opacity maps' table, one transfer function per row (colour, opacity), uploaded when
+  /// the maps change.
+  GLuint styleMapTable(const std::vector<TransferFunction>& maps) {
+    if (styleMapTexture != 0 && maps == styleMaps) return styleMapTexture;
+    gl.DeleteTextures(1, &styleMapTexture);
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &styleMapTexture);
+    GLsizei rows = static_cast<GLsizei>(maps.size());
+    gl.TextureStorage2D(styleMapTexture, 1, GL_RGBA32F, transferSize, rows);
+    for (GLenum p : {GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T})
+      gl.TextureParameteri(styleMapTexture, p, GL_CLAMP_TO_EDGE);
+    gl.TextureParameteri(styleMapTexture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl.TextureParameteri(styleMapTexture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    std::vector<glm::vec4> table;
+    table.reserve(static_cast<size_t>(transferSize) * maps.size());
+    for (const TransferFunction& map : maps)
+      for (int i = 0; i < transferSize; ++i)
+        table.push_back(map.evaluate(static_cast<float>(i) / static_cast<float>(transferSize - 1)));
+    gl.TextureSubImage2D(styleMapTexture, 0, 0, 0, transferSize, rows, GL_RGBA, GL_FLOAT,
+                         table.data());
+    styleMaps = maps;
+    ++stats.transferUploads;
+    return styleMapTexture;
   }
 
   GLuint raycastProgram(const gl::RaycastVariant& variant, Diagnostics& diagnostics) {
@@ -945,6 +1020,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   std::vector<VolumeGpu> volumeData;
   std::vector<std::array<GLuint, 3>> volumeTextures;
   std::vector<const VolumeInstance*> volumeInstances;
+  std::vector<std::optional<gl::RaycastStyle>> volumeStyles;
   std::vector<GLuint> pageTables;
   float smallestSpacing = std::numeric_limits<float>::max();
   for (const VolumeInstance& v : list.volumes) {
@@ -975,9 +1051,11 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     float texelScale = static_cast<float>(voxels->texelScale);
     glm::vec2 texelToValue(normalise.x * texelScale,
                            normalise.x * static_cast<float>(voxels->texelOffset) + normalise.y);
+    std::optional<gl::RaycastStyle> style =
+        !slicing && v.styling ? gl::raycastStyle(*v.styling) : std::nullopt;
     // Brick ranges are in texel × texelScale units.
-    ClassEntry& cls =
-        classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y), diagnostics);
+    ClassEntry& cls = classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y),
+                               style && style->opacityAnywhere, diagnostics);
     glm::mat3 axes(v.indexToWorld);
     float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
     smallestSpacing = std::min(smallestSpacing, spacing);
@@ -1012,6 +1090,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     pageTables.push_back(voxels->pageTable);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
     volumeInstances.push_back(&v);
+    volumeStyles.push_back(std::move(style));
   }
   int volumeCount = slicing ? 0 : static_cast<int>(volumeData.size());
   gl::RaycastVariant variant;
@@ -1038,18 +1117,27 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     }
   }
   std::vector<glm::ivec4> styleRanges(volumeInstances.size(), glm::ivec4(0));
-  std::vector<glm::vec4> styleOps;
+  std::vector<glm::ivec4> styleSets(volumeInstances.size(), glm::ivec4(0, 0, 0, -1));
+  gl::FrameStyles frameStyles;
+  std::vector<GLuint> styleTextures;
+  std::vector<glm::vec4> styleVolumeMaps;
   for (size_t i = 0; i < volumeInstances.size() && volumeCount > 0; ++i) {
-    const auto& styling = volumeInstances[i]->styling;
-    auto style = styling ? gl::raycastStyle(*styling) : std::nullopt;
-    if (!style || (style->ops.empty() && style->projection == 0)) continue;
-    styleRanges[i] =
-        glm::ivec4(static_cast<int>(styleOps.size() / 3), static_cast<int>(style->ops.size() / 3),
-                   style->projection, glm::floatBitsToInt(style->intensityThreshold));
-    styleOps.insert(styleOps.end(), style->ops.begin(), style->ops.end());
+    const std::optional<gl::RaycastStyle>& style = volumeStyles[i];
+    if (!style || (style->data == VolumeStyling::Data::volume && style->ops.empty() &&
+                   style->projection == 0))
+      continue;
+    if (!styleVolumesFor(*style, options.textureBudget, styleTextures, styleVolumeMaps,
+                         diagnostics))
+      continue;
+    gl::StylePlacement placed = gl::appendStyle(*style, frameStyles);
+    styleRanges[i] = placed.range;
+    styleSets[i] = placed.set;
     variant.styled = true;
     variant.projected = variant.projected || style->projection > 0;
+    variant.iso = variant.iso || style->data == VolumeStyling::Data::isoSurface;
   }
+  variant.styleVolumes = static_cast<int>(styleTextures.size());
+  variant.styleMaps = !frameStyles.maps.empty();
   GLuint raycast = raycastProgram(variant, diagnostics);
   GLuint opaqueProgram = surfaceProgram(false, fog, diagnostics);
   GLuint captureProgram = surfaceProgram(true, fog, diagnostics);
@@ -1065,9 +1153,17 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   for (GLuint i = 0; i < 6; ++i) gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, i, storage[i]);
   if (variant.styled) {
     upload(styleRangeBuffer, styleRanges);
-    upload(styleOpBuffer, styleOps);
-    gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, styleRangeBuffer);
-    gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, styleOpBuffer);
+    upload(styleOpBuffer, frameStyles.ops);
+    upload(styleSetBuffer, styleSets);
+    upload(styleEntryBuffer, frameStyles.entries);
+    upload(styleVolumeBuffer, styleVolumeMaps);
+    GLuint styleBuffers[] = {styleRangeBuffer, styleOpBuffer, styleSetBuffer, styleEntryBuffer,
+                             styleVolumeBuffer};
+    for (GLuint i = 0; i < 5; ++i)
+      gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 8 + i, styleBuffers[i]);
+    for (size_t i = 0; i < styleTextures.size(); ++i)
+      gl.BindTextureUnit(gl::styleVolumeUnit + static_cast<GLuint>(i), styleTextures[i]);
+    if (variant.styleMaps) gl.BindTextureUnit(gl::styleMapUnit, styleMapTable(frameStyles.maps));
   }
   gl.BindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, counterBuffer);
   gl.Viewport(0, 0, size.x, size.y);

@@ -228,13 +228,30 @@ layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[];
 )glsl";
 
 // X3D render styles (ISO/IEC 19775-1 §41.4) for the ray caster, as render/cpu/reference.cpp
-// evaluates them: operations from render/gl/gl_styles.cpp, three vec4 each.
+// evaluates them: operations from render/gl/gl_styles.cpp, three vec4 each. After the
+// sampling source.
 constexpr const char* volumeStyleSource = R"glsl(
 #if STYLED
 // Per volume: first op, op count, projection (0 none, 1 MAX, 2 MIN, 3 AVERAGE), its
 // intensityThreshold's float bits.
 layout(std430, binding = 8) readonly buffer StyleRangeBuffer { ivec4 styleRanges[]; };
 layout(std430, binding = 9) readonly buffer StyleOpBuffer { vec4 styleOps[]; };
+// Per volume (StylePlacement::set in gl_styles.h): x data kind (0 one style, 1 segmented,
+// 2 iso-surfaces) + 16 where styles may give opacity the transfer function does not; y, z
+// its first entry and entry count; w segmented: its identifiers' style volume (-1 none),
+// iso-surfaces: surfaceTolerance's float bits.
+layout(std430, binding = 10) readonly buffer StyleSetBuffer { ivec4 styleSets[]; };
+// Per segment or surface: first op, op count, 1 when enabled, the surface value's bits.
+layout(std430, binding = 11) readonly buffer StyleEntryBuffer { ivec4 styleEntries[]; };
+// Per style volume: texel to value, x scale, y offset.
+layout(std430, binding = 12) readonly buffer StyleVolumeBuffer { vec4 styleVolumeMaps[]; };
+#if STYLE_VOLUMES > 0
+layout(binding = STYLE_VOLUME_UNIT) uniform sampler3D styleVolumes[STYLE_VOLUMES];
+#endif
+#if STYLE_MAPS
+// One opacity map per row: colour and opacity (reached over unitDistance).
+layout(binding = STYLE_MAP_UNIT) uniform sampler2D styleMaps;
+#endif
 
 vec3 towardLight(LightData light, vec3 p) {
   if (int(light.position.w) == 0) return -light.direction.xyz;
@@ -245,44 +262,160 @@ vec3 towardLight(LightData light, vec3 p) {
 // pow with 0^0 = 1, as C++ has it.
 float powOf(float x, float e) { return x > 0.0 ? pow(x, e) : (e == 0.0 ? 1.0 : 0.0); }
 
-// Colour and opacity c (opacity reached over unitDistance) of a sample of volume v, with the
-// gradient in normalised value per voxel; styles needing a normal leave a flat sample alone.
-vec4 applyVolumeStyles(int v, vec4 c, vec3 gradient, vec3 world, vec3 toViewer) {
+// What a style sees at a sample of volume v: the gradient in normalised value per voxel, the
+// unit normal toward the viewer (zero without gradient), |n.V|, the value, where it lies and
+// whether it is an iso-surface crossing.
+struct StyleSample {
+  vec3 gradient;
+  vec3 n;
+  float nv;
+  float value;
+  vec3 world;
+  vec3 toViewer;
+  bool surface;
+};
+
+StyleSample styleSampleOf(int v, vec3 gradient, float value, vec3 world, vec3 toViewer,
+                          bool surface) {
   vec3 gw = mat3(volumes[v].gradientToWorld) * gradient;
   bool hasNormal = dot(gw, gw) > 0.0;
   vec3 n = hasNormal ? normalize(gw) : vec3(0.0);
   if (dot(n, toViewer) < 0.0) n = -n;
   float nv = hasNormal ? min(1.0, abs(dot(n, toViewer))) : 1.0;
-  ivec4 range = styleRanges[v];
-  for (int i = 0; i < range.y; ++i) {
-    int at = 3 * (range.x + i);
-    vec4 p = styleOps[at], a = styleOps[at + 1], b = styleOps[at + 2];
-    int kind = int(p.x);
-    if (kind == 1) {  // boundary: Og = Ov (kgc + kgs |grad f|^kge)
-      c.a = clamp(c.a * (p.y + p.z * powOf(length(gradient), p.w)), 0.0, 1.0);
-    } else if (kind == 2 && hasNormal) {  // silhouette: Os = Ov (ksc + kss (1 - |n.V|)^kse)
-      c.a = clamp(c.a * (p.y + p.z * powOf(1.0 - nv, p.w)), 0.0, 1.0);
-    } else if (kind == 3 && hasNormal && nv < p.y) {  // edge
-      c.rgb = c.rgb * nv + a.rgb * (1.0 - nv);
-    } else if (kind == 4 && hasNormal) {  // tone mapped (Gooch), over the volume's lights
-      vec3 tone = vec3(0.0);
-      for (int l = 0; l < volumes[v].lists.y; ++l) {
-        float f = 0.5 * (1.0 + dot(towardLight(lights[indexLists[volumes[v].lists.x + l]], world), n));
-        tone += f * b.rgb + (1.0 - f) * a.rgb;
-      }
-      c.rgb = clamp(tone, 0.0, 1.0);
-    } else if (kind == 5 && hasNormal) {  // cartoon: colorSteps bands from parallel to orthogonal
-      int steps = max(int(p.y), 1);
-      int band = min(steps - 1, int(acos(nv) / 1.57079633 * float(steps)));
-      c.rgb = mix(b.rgb, a.rgb, steps > 1 ? float(band) / float(steps - 1) : 0.0);
-    } else if (kind == 6) {  // shaded: transparency thins extinction; lit with its material
-      c.a = 1.0 - pow(max(1.0 - c.a, 1.0 / 1048576.0), clamp(p.w, 0.0, 1.0));
-      if (hasNormal)
-        c.rgb = vrmlLighting(world, n, toViewer, c.rgb, a.rgb, p.z, p.y, b.rgb,
-                             volumes[v].lists.x, volumes[v].lists.y);
+  return StyleSample(gradient, n, nv, value, world, toViewer, surface);
+}
+
+// The gradient of volume v's normalised value (value = texel * scale + ...) per voxel at
+// texture coordinate `coord`, by central differences.
+vec3 styleGradient(int v, vec3 coord, float scale) {
+  vec3 h = 1.0 / volumes[v].dims.xyz;
+  return 0.5 * scale *
+         vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
+              texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
+              texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
+}
+
+// Operation `at` on colour and opacity c (opacity reached over unitDistance); styles needing
+// a normal leave a flat sample alone.
+vec4 applyStyleOp(int v, int at, vec4 c, StyleSample s) {
+  vec4 p = styleOps[at], a = styleOps[at + 1], b = styleOps[at + 2];
+  int kind = int(p.x);
+  bool hasNormal = dot(s.n, s.n) > 0.0;
+  float nv = s.nv;
+  vec3 n = s.n;
+  if (kind == 1) {  // boundary: Og = Ov (kgc + kgs |grad f|^kge)
+    c.a = clamp(c.a * (p.y + p.z * powOf(length(s.gradient), p.w)), 0.0, 1.0);
+  } else if (kind == 2 && hasNormal) {  // silhouette: Os = Ov (ksc + kss (1 - |n.V|)^kse)
+    c.a = clamp(c.a * (p.y + p.z * powOf(1.0 - nv, p.w)), 0.0, 1.0);
+  } else if (kind == 3 && hasNormal && nv < p.y) {  // edge
+    c.rgb = c.rgb * nv + a.rgb * (1.0 - nv);
+  } else if (kind == 4 && hasNormal) {  // tone mapped (Gooch), over the volume's lights
+    vec3 tone = vec3(0.0);
+    for (int l = 0; l < volumes[v].lists.y; ++l) {
+      float f = 0.5 * (1.0 + dot(towardLight(lights[indexLists[volumes[v].lists.x + l]], s.world), n));
+      tone += f * b.rgb + (1.0 - f) * a.rgb;
     }
+    c.rgb = clamp(tone, 0.0, 1.0);
+  } else if (kind == 5 && hasNormal) {  // cartoon: colorSteps bands from parallel to orthogonal
+    int steps = max(int(p.y), 1);
+    int band = min(steps - 1, int(acos(nv) / 1.57079633 * float(steps)));
+    c.rgb = mix(b.rgb, a.rgb, steps > 1 ? float(band) / float(steps - 1) : 0.0);
+  } else if (kind == 6) {
+    // Shaded: transparency thins extinction (an iso-surface's opacity); lit with its material.
+    float keep = clamp(p.w, 0.0, 1.0);
+    c.a = s.surface ? c.a * keep : 1.0 - pow(max(1.0 - c.a, 1.0 / 1048576.0), keep);
+    if (hasNormal)
+      c.rgb = vrmlLighting(s.world, n, s.toViewer, c.rgb, a.rgb, p.z, p.y, b.rgb,
+                           volumes[v].lists.x, volumes[v].lists.y);
+#if STYLE_MAPS
+  } else if (kind == 8) {  // opacity map
+    float size = float(textureSize(styleMaps, 0).x);
+    vec2 st = vec2(clamp(s.value, 0.0, 1.0) * (size - 1.0) / size + 0.5 / size,
+                   (p.y + 0.5) / float(textureSize(styleMaps, 0).y));
+    c = textureLod(styleMaps, st, 0.0);
+#endif
   }
   return c;
+}
+
+// BlendedVolumeStyle weightFunction: CONSTANT, ALPHA1, ALPHA2, ONE_MINUS_ALPHA1, ONE_MINUS_ALPHA2.
+float blendWeight(int function, float constant, float alpha1, float alpha2) {
+  return function == 1 ? alpha1
+         : function == 2 ? alpha2
+         : function == 3 ? 1.0 - alpha1
+         : function == 4 ? 1.0 - alpha2
+                         : constant;
+}
+
+// `count` operations from `first` on c at texture coordinate `coord`. A Blended operation
+// classifies its second volume at the same relative place by the grey ramp, applies its
+// inner operations to that and mixes the two by its weights.
+vec4 applyStyleOps(int v, int first, int count, vec4 c, StyleSample s, vec3 coord) {
+  for (int i = 0; i < count; ++i) {
+    int at = 3 * (first + i);
+    if (int(styleOps[at].x) != 7) {
+      c = applyStyleOp(v, at, c, s);
+      continue;
+    }
+    vec4 p = styleOps[at], a = styleOps[at + 1];
+#if STYLE_VOLUMES > 0
+    int tex = int(a.z);
+    vec2 map = styleVolumeMaps[tex].xy;
+    vec3 h = 1.0 / vec3(textureSize(styleVolumes[tex], 0));
+    float value2 = textureLod(styleVolumes[tex], coord, 0.0).r * map.x + map.y;
+    vec3 d = vec3(textureLod(styleVolumes[tex], coord + vec3(h.x, 0, 0), 0.0).r -
+                      textureLod(styleVolumes[tex], coord - vec3(h.x, 0, 0), 0.0).r,
+                  textureLod(styleVolumes[tex], coord + vec3(0, h.y, 0), 0.0).r -
+                      textureLod(styleVolumes[tex], coord - vec3(0, h.y, 0), 0.0).r,
+                  textureLod(styleVolumes[tex], coord + vec3(0, 0, h.z), 0.0).r -
+                      textureLod(styleVolumes[tex], coord - vec3(0, 0, h.z), 0.0).r);
+    // Per voxel of the second grid, scaled by the ratio of the grids as the reference has it.
+    StyleSample s2 = styleSampleOf(v, 0.5 * map.x * d * volumes[v].dims.xyz * h, value2,
+                                   s.world, s.toViewer, s.surface);
+    vec4 c2 = vec4(clamp(value2, 0.0, 1.0));
+    for (int j = 1; j <= int(p.w); ++j) c2 = applyStyleOp(v, at + 3 * j, c2, s2);
+    c = clamp(c * blendWeight(int(p.y), a.x, c.a, c2.a) + c2 * blendWeight(int(p.z), a.y, c.a, c2.a),
+              0.0, 1.0);
+#endif
+    i += int(p.w);
+  }
+  return c;
+}
+
+// Styles a post-classified sample of volume v at texture coordinate `coord`: c (rgb colour,
+// a extinction per unitDistance) and s, its extinction with cls.z applied. A SegmentedVolumeData
+// takes the style of the segment its nearest identifier voxel names; a disabled segment
+// leaves nothing.
+void styleVolumeSample(int v, vec3 coord, vec3 world, vec3 view, vec4 cls, inout vec4 c,
+                       inout float s) {
+  ivec4 set = styleSets[v];
+  if (s <= 0.0 && (set.x & 16) == 0) return;
+  ivec2 range = styleRanges[v].xy;
+  if ((set.x & 15) == 1) {
+    int segment = 0;
+#if STYLE_VOLUMES > 0
+    if (set.w >= 0) {
+      ivec3 size = textureSize(styleVolumes[set.w], 0);
+      ivec3 at = clamp(ivec3(floor(coord * vec3(size) - 0.5 + 0.5)), ivec3(0), size - 1);
+      vec2 map = styleVolumeMaps[set.w].xy;
+      float id = floor(texelFetch(styleVolumes[set.w], at, 0).r * map.x + map.y + 0.5);
+      segment = id > 0.0 && id < 1e9 ? int(id) : 0;
+    }
+#endif
+    if (segment >= set.z) return;  // no style: the default classification
+    ivec4 entry = styleEntries[set.y + segment];
+    if (entry.z == 0) {
+      s = 0.0;
+      return;
+    }
+    range = entry.xy;
+  }
+  if (range.y <= 0) return;
+  StyleSample at = styleSampleOf(v, styleGradient(v, coord, cls.x),
+                                 texelValue(v, coord) * cls.x + cls.y, world, view, false);
+  vec4 styled = applyStyleOps(v, range.x, range.y, vec4(c.rgb, 1.0 - exp(-c.a)), at, coord);
+  c.rgb = styled.rgb;
+  s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * cls.z;
 }
 #endif
 )glsl";
@@ -602,14 +735,6 @@ bool projectVolumes(vec3 dir, inout float tEnd, out vec3 color) {
 }
 #endif
 
-// Central differences of the texel values one voxel either side, per axis (not halved).
-vec3 texelDifferences(int v, vec3 coord) {
-  vec3 h = 1.0 / volumes[v].dims.xyz;
-  return vec3(texelValue(v, coord + vec3(h.x, 0, 0)) - texelValue(v, coord - vec3(h.x, 0, 0)),
-              texelValue(v, coord + vec3(0, h.y, 0)) - texelValue(v, coord - vec3(0, h.y, 0)),
-              texelValue(v, coord + vec3(0, 0, h.z)) - texelValue(v, coord - vec3(0, 0, h.z)));
-}
-
 // Emission-absorption of the volumes in `include` (a bit per volume) over (a, b): equal
 // steps no longer than stepLength, one sample at each step's centre, whole empty bricks
 // jumped.
@@ -653,14 +778,7 @@ void integrateVolumes(float a, float b, uint include) {
 #endif
 #if STYLED && !PRE_INTEGRATED
       // Styles act on the post-classified sample: c.a is its extinction per unitDistance.
-      if (styleRanges[v].y > 0 && s > 0.0) {
-        vec3 coord = coordOrigin[v] + t * coordStep[v];
-        vec4 styled = applyVolumeStyles(v, vec4(c.rgb, 1.0 - exp(-c.a)),
-                                        0.5 * classify[v].x * texelDifferences(v, coord), world,
-                                        view);
-        c.rgb = styled.rgb;
-        s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * classify[v].z;
-      }
+      styleVolumeSample(v, coordOrigin[v] + t * coordStep[v], world, view, classify[v], c, s);
 #endif
       c.rgb = fogged(c.rgb, distance(world, cameraPosition));
       sigma += s;
@@ -729,7 +847,7 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {}
 void integrate(float a, float b, vec3 dir) {}
 #endif
 
-#if FRAGMENTS || SLICES
+#if FRAGMENTS || SLICES || ISO
 // This pixel's fragments (captured surfaces and `slice k` rectangles), the nearest
 // MAX_FRAGMENTS in order.
 float fragT[MAX_FRAGMENTS];
@@ -747,6 +865,93 @@ void addFragment(float t, vec4 c) {
     fragC[i] = c;
     fragCount = min(fragCount + 1, MAX_FRAGMENTS);
   }
+}
+#endif
+
+#if ISO
+// IsoSurfaceVolumeData, as the reference: along an iso volume's samples (stepLength apart, in
+// front of tEnd) a fragment where consecutive values cross a surface value (placed linearly
+// between them) and the gradient reaches surfaceTolerance, coloured by that surface's style
+// from the transfer colour of the value, made opaque. Its first opaque crossing ends the
+// ray: tEnd moves there and `color` takes its colour. Iso volumes are not integrated.
+bool isoFragments(inout float tEnd, inout vec3 color) {
+  bool ended = false;
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    ivec4 set = styleSets[v];
+    if ((set.x & 15) != 2) continue;
+    float a = volumeEnter[v], b = min(volumeExit[v], tEnd);
+    volumeEnter[v] = 1e30;
+    volumeExit[v] = -1e30;
+    if (!(b > a)) continue;
+    int n = max(int(ceil((b - a) / stepLength - 1e-4)), 1);
+    float h = (b - a) / float(n);
+    float tolerance = intBitsToFloat(set.w);
+    vec3 toViewer = -normalize(worldStep[v]);
+    bool first = true;
+    float tPrev = a, prev = 0.0;
+    for (int k = 0; k <= n; ++k) {
+      float t = a + float(k) * h;
+#if CLIPPED
+      if (!clipKeeps(worldOrigin[v] + t * worldStep[v], volumes[v].lists.z, volumes[v].lists.w)) continue;
+#endif
+      float value = texelValue(v, coordOrigin[v] + t * coordStep[v]) * classify[v].x + classify[v].y;
+      float tHit = 1e30;
+      int surface = 0;
+      for (int i = 0; i < set.z && !first; ++i) {
+        float sv = intBitsToFloat(styleEntries[set.y + i].w);
+        if (!((prev - sv) * (value - sv) < 0.0 || (value == sv && prev != sv))) continue;
+        float tc = tPrev + (sv - prev) / (value - prev) * (t - tPrev);
+        if (tc < tHit) {
+          tHit = tc;
+          surface = i;
+        }
+      }
+      first = false;
+      tPrev = t;
+      prev = value;
+      if (tHit >= 1e30) continue;
+      vec3 world = worldOrigin[v] + tHit * worldStep[v];
+      vec3 coord = coordOrigin[v] + tHit * coordStep[v];
+      vec3 g = styleGradient(v, coord, classify[v].x);
+      if (length(g) < tolerance) continue;
+      ivec4 entry = styleEntries[set.y + surface];
+      float sv = intBitsToFloat(entry.w);
+      vec4 c = applyStyleOps(v, entry.x, entry.y, vec4(transferAt(v, sv).rgb, 1.0),
+                             styleSampleOf(v, g, sv, world, toViewer, true), coord);
+      c.rgb = fogged(c.rgb, distance(world, cameraPosition));
+      if (c.a >= 1.0) {
+        if (tHit < tEnd) {
+          tEnd = tHit;
+          color = c.rgb;
+          ended = true;
+        }
+        break;
+      }
+      addFragment(tHit, vec4(c.rgb, clamp(c.a, 0.0, 1.0)));
+    }
+  }
+  return ended;
+}
+#endif
+
+#if PROJECTED || ISO
+// The fragments volumes are drawn as: iso-surfaces first (they may end the ray), then the
+// projections of what lies in front, as the reference orders them. True when they end the
+// ray at the new tEnd, with `color` there.
+bool volumeFragments(vec3 dir, inout float tEnd, out vec3 color) {
+  bool ended = false;
+  color = vec3(0.0);
+#if ISO
+  ended = isoFragments(tEnd, color);
+#endif
+#if PROJECTED
+  vec3 projected;
+  if (projectVolumes(dir, tEnd, projected)) {
+    color = projected;
+    ended = true;
+  }
+#endif
+  return ended;
 }
 #endif
 
@@ -785,14 +990,14 @@ void main() {
   bool hit = surface >= 0.0;
   float tEnd = hit ? surface : farDistance / cosine;
   setupVolumes(dir, tNear, tEnd);
-#if PROJECTED
+#if PROJECTED || ISO
   vec3 projectedColor;
-  bool projected = projectVolumes(dir, tEnd, projectedColor);
+  bool projected = volumeFragments(dir, tEnd, projectedColor);
   for (int v = 0; v < VOLUME_COUNT; ++v) volumeExit[v] = min(volumeExit[v], tEnd);
   raysExit = min(raysExit, tEnd);
 #endif
 
-#if FRAGMENTS || SLICES
+#if FRAGMENTS || SLICES || ISO
 #if FRAGMENTS
   uint node = imageLoad(headImage, pixel).r;
   // The list walk has a fixed bound: on llvmpipe (Mesa 22.3) an unbounded while loop over
@@ -807,7 +1012,7 @@ void main() {
   sliceFragments(dir, tNear, tEnd);
 #endif
 
-#if PROJECTED
+#if PROJECTED || ISO
   while (fragCount > 0 && fragT[fragCount - 1] >= tEnd) --fragCount;
 #endif
   // The segments between consecutive fragments, the last one ending at tEnd.
@@ -825,7 +1030,7 @@ void main() {
   integrate(tNear, tEnd, dir);
 #endif
   vec3 behind = hit ? texelFetch(opaqueColor, pixel, 0).rgb : background(dir);
-#if PROJECTED
+#if PROJECTED || ISO
   if (projected) {
     behind = projectedColor;
     hit = true;
@@ -889,7 +1094,11 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
           define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
           define("PAGED", variant.paged ? 1 : 0) + define("CLIPPED", variant.clipped ? 1 : 0) +
           define("LIT", variant.lit ? 1 : 0) + define("STYLED", variant.styled ? 1 : 0) +
-          define("PROJECTED", variant.projected ? 1 : 0));
+          define("PROJECTED", variant.projected ? 1 : 0) + define("ISO", variant.iso ? 1 : 0) +
+          define("STYLE_VOLUMES", variant.styleVolumes) +
+          define("STYLE_MAPS", variant.styleMaps ? 1 : 0) +
+          define("STYLE_VOLUME_UNIT", static_cast<int>(styleVolumeUnit)) +
+          define("STYLE_MAP_UNIT", static_cast<int>(styleMapUnit)));
   return source;
 }
 

@@ -18,6 +18,13 @@ std::string surfaceFragmentShader(bool capture, bool fog);
 std::string surfaceFragmentShaderWithMain(std::string_view mainSource, bool fog);
 /// Surface vertex shader that also clips to the slab uniforms slabAxis, slabBounds, slabOrigin.
 std::string slabSurfaceVertexShader();
+/// Texture units of the ray caster's style volumes (consecutive from the first) and of its
+/// opacity-map table, above the volume and clip mask units.
+constexpr unsigned styleMapUnit = 47;
+constexpr unsigned styleVolumeUnit = 48;
+/// Style volumes one frame may sample.
+constexpr int maxStyleVolumes = 8;
+
 /// Version, VOLUME_COUNT, lights, clip regions and the volume buffer, for volume passes.
 std::string volumeShaderPrelude(int volumeCount);
 /// Sampling, classification (transfer and pre-integration tables) and gradient shading of
@@ -42,6 +49,11 @@ struct RaycastVariant {
   /// Some volume has X3D render styles (gl_styles.h); `projected`: a ProjectionVolumeStyle.
   bool styled = false;
   bool projected = false;
+  /// Some volume is an IsoSurfaceVolumeData; `styleVolumes`: the frame's second volumes and
+  /// segment identifiers (gl_styles.h StyleVolume); `styleMaps`: opacity maps in styles.
+  bool iso = false;
+  int styleVolumes = 0;
+  bool styleMaps = false;
   /// Samples and fragments fogged by their distance from the eye (gl_fog.h).
   bool fog = false;
 
@@ -50,7 +62,8 @@ struct RaycastVariant {
     return volumeCount | (fragments ? 256 : 0) | (clipped ? 512 : 0) | (lit ? 1024 : 0) |
            (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0) |
            (preIntegrated ? 16384 : 0) | (paged ? 32768 : 0) | (styled ? 65536 : 0) |
-           (projected ? 131072 : 0) | (fog ? 262144 : 0);
+           (projected ? 131072 : 0) | (fog ? 262144 : 0) | (iso ? 524288 : 0) |
+           (styleMaps ? 1048576 : 0) | (styleVolumes << 21);
   }
 };
 

@@ -1,18 +1,21 @@
 #include "render/gl/gl_styles.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace volscene::gl {
 namespace {
 
-// Operation codes, as applyVolumeStyles in gl_shaders.cpp reads them.
+// Operation codes, as applyStyleOp in gl_shaders.cpp reads them.
 enum class Op : int {
   boundary = 1,
   silhouette = 2,
   edge = 3,
   toneMapped = 4,
   cartoon = 5,
-  shaded = 6
+  shaded = 6,
+  blended = 7,
+  opacityMap = 8
 };
 
 void push(std::vector<glm::vec4>& ops, Op op, glm::vec3 p, glm::vec4 a = glm::vec4(0.0f),
@@ -22,19 +25,41 @@ void push(std::vector<glm::vec4>& ops, Op op, glm::vec3 p, glm::vec4 a = glm::ve
   ops.push_back(b);
 }
 
-// `depth` 1: a child of the VolumeData's own ComposedVolumeStyle.
-bool flatten(const VolumeStyle& style, int depth, bool& mapped, std::vector<glm::vec4>& ops) {
+/// Flattens one style into out.ops. `transferFirst`: the VolumeData's own style, whose first
+/// opacity map at depth 1 the traversal put into the transfer function; `inBlend`: inside a
+/// Blended style.
+bool flatten(const VolumeStyle& style, int depth, bool transferFirst, bool inBlend,
+             RaycastStyle& out) {
   using K = VolumeStyle::Kind;
+  std::vector<glm::vec4>& ops = out.ops;
   if (!style.enabled) return true;
   switch (style.kind) {
     case K::opacityMap:
-      // The traversal put the sequence's first opacity map into the transfer function.
-      if (mapped || depth != 1 || !ops.empty()) return false;
-      mapped = true;
+      if (transferFirst && depth == 1 && ops.empty()) return true;
+      push(ops, Op::opacityMap, {static_cast<float>(out.maps.size()), 0.0f, 0.0f});
+      out.maps.push_back(style.transfer);
+      out.opacityAnywhere = true;
       return true;
     case K::projection:  // only a VolumeData's own style, handled by raycastStyle
-    case K::blended:
       return false;
+    case K::blended: {
+      using W = VolumeStyle::Weight;
+      if (inBlend || style.weightFunction1 == W::table || style.weightFunction2 == W::table)
+        return false;
+      if (!style.voxels || !style.voxels->voxels) return true;  // the first volume alone
+      size_t at = ops.size();
+      push(ops, Op::blended,
+           {static_cast<float>(style.weightFunction1), static_cast<float>(style.weightFunction2),
+            0.0f},
+           {style.weightConstant1, style.weightConstant2, static_cast<float>(out.volumes.size()),
+            0.0f});
+      out.volumes.push_back({style.voxels, style.voxelsRange});
+      out.opacityAnywhere = true;
+      for (const VolumeStyle& inner : style.styles)
+        if (!flatten(inner, depth + 1, false, true, out)) return false;
+      ops[at].w = static_cast<float>((ops.size() - at) / 3 - 1);
+      return true;
+    }
     case K::boundaryEnhancement:
       push(ops, Op::boundary, {style.retainedOpacity, style.boundaryOpacity, style.opacityFactor});
       return true;
@@ -62,27 +87,91 @@ bool flatten(const VolumeStyle& style, int depth, bool& mapped, std::vector<glm:
       return true;
     case K::composed:
       for (const VolumeStyle& inner : style.styles)
-        if (!flatten(inner, depth + 1, mapped, ops)) return false;
+        if (!flatten(inner, depth + 1, transferFirst, inBlend, out)) return false;
       return true;
   }
   return false;
 }
 
+/// One segment's or surface's style as an entry: its op range in out.ops.
+bool flattenEntry(const VolumeStyle& style, RaycastStyle& out, glm::ivec2& range) {
+  int first = static_cast<int>(out.ops.size() / 3);
+  if (!flatten(style, 0, false, false, out)) return false;
+  range = {first, static_cast<int>(out.ops.size() / 3) - first};
+  return true;
+}
+
 }  // namespace
 
 std::optional<RaycastStyle> raycastStyle(const VolumeStyling& styling) {
-  if (styling.data != VolumeStyling::Data::volume) return std::nullopt;
+  using D = VolumeStyling::Data;
   RaycastStyle out;
-  if (styling.styles.size() == 1 && styling.styles[0].enabled &&
-      styling.styles[0].kind == VolumeStyle::Kind::projection) {
-    out.projection = 1 + static_cast<int>(styling.styles[0].type);
-    out.intensityThreshold = styling.styles[0].intensityThreshold;
+  out.data = styling.data;
+  if (styling.data == D::volume) {
+    if (styling.styles.size() == 1 && styling.styles[0].enabled &&
+        styling.styles[0].kind == VolumeStyle::Kind::projection) {
+      out.projection = 1 + static_cast<int>(styling.styles[0].type);
+      out.intensityThreshold = styling.styles[0].intensityThreshold;
+      return out;
+    }
+    for (const VolumeStyle& style : styling.styles)
+      if (!flatten(style, 0, true, false, out)) return std::nullopt;
     return out;
   }
-  bool mapped = false;
-  for (const VolumeStyle& style : styling.styles)
-    if (!flatten(style, 0, mapped, out.ops)) return std::nullopt;
+  std::vector<glm::ivec2> ranges(styling.styles.size());
+  for (size_t i = 0; i < styling.styles.size(); ++i)
+    if (!flattenEntry(styling.styles[i], out, ranges[i])) return std::nullopt;
+  if (styling.data == D::segmented) {
+    // Identifiers with no style are drawn by the default classification, unless disabled.
+    size_t count = std::max(ranges.size(), styling.segmentEnabled.size());
+    for (size_t i = 0; i < count; ++i) {
+      glm::ivec2 r = i < ranges.size() ? ranges[i] : glm::ivec2(0);
+      bool enabled = i >= styling.segmentEnabled.size() || styling.segmentEnabled[i];
+      out.entries.emplace_back(r, enabled ? 1 : 0, 0);
+    }
+    if (styling.segmentIdentifiers && styling.segmentIdentifiers->voxels) {
+      out.segmentVolume = static_cast<int>(out.volumes.size());
+      out.volumes.push_back({styling.segmentIdentifiers, {0.0f, 1.0f}});
+    }
+    return out;
+  }
+  // Iso-surfaces: surface i takes style i, the last style the rest.
+  out.surfaceTolerance = styling.surfaceTolerance;
+  for (size_t i = 0; i < styling.surfaceValues.size(); ++i) {
+    glm::ivec2 r = ranges.empty() ? glm::ivec2(0) : ranges[std::min(i, ranges.size() - 1)];
+    out.entries.emplace_back(r, 1, glm::floatBitsToInt(styling.surfaceValues[i]));
+  }
   return out;
+}
+
+StylePlacement appendStyle(const RaycastStyle& style, FrameStyles& frame) {
+  int opBase = static_cast<int>(frame.ops.size() / 3);
+  int volumeBase = static_cast<int>(frame.volumes.size());
+  int mapBase = static_cast<int>(frame.maps.size());
+  int entryBase = static_cast<int>(frame.entries.size());
+  for (size_t i = 0; i + 2 < style.ops.size(); i += 3) {
+    glm::vec4 p = style.ops[i], a = style.ops[i + 1];
+    if (p.x == static_cast<float>(Op::blended)) a.z += static_cast<float>(volumeBase);
+    if (p.x == static_cast<float>(Op::opacityMap)) p.y += static_cast<float>(mapBase);
+    frame.ops.insert(frame.ops.end(), {p, a, style.ops[i + 2]});
+  }
+  for (glm::ivec4 e : style.entries) frame.entries.emplace_back(e.x + opBase, e.y, e.z, e.w);
+  frame.volumes.insert(frame.volumes.end(), style.volumes.begin(), style.volumes.end());
+  frame.maps.insert(frame.maps.end(), style.maps.begin(), style.maps.end());
+  StylePlacement placed;
+  bool own = style.data == VolumeStyling::Data::volume;
+  placed.range = {opBase, own ? static_cast<int>(style.ops.size() / 3) : 0, style.projection,
+                  glm::floatBitsToInt(style.intensityThreshold)};
+  int data = style.data == VolumeStyling::Data::segmented    ? 1
+             : style.data == VolumeStyling::Data::isoSurface ? 2
+                                                             : 0;
+  int w = style.data == VolumeStyling::Data::isoSurface
+              ? glm::floatBitsToInt(style.surfaceTolerance)
+          : style.segmentVolume >= 0 ? style.segmentVolume + volumeBase
+                                     : -1;
+  placed.set = {data + (style.opacityAnywhere ? 16 : 0), entryBase,
+                static_cast<int>(style.entries.size()), w};
+  return placed;
 }
 
 }  // namespace volscene::gl
