@@ -485,7 +485,11 @@ TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
   ASSERT_NE(blobs, nullptr);
   ASSERT_EQ(writeNrrd((dir_ / "blobs20.nrrd").string(), *blobs, false), "");
   for (const char* weights : {"weightFunction1 \"CONSTANT\" weightFunction2 \"CONSTANT\"",
-                              "weightFunction1 \"ONE_MINUS_ALPHA2\" weightFunction2 \"ALPHA2\""}) {
+                              "weightFunction1 \"ONE_MINUS_ALPHA2\" weightFunction2 \"ALPHA2\"",
+                              "weightFunction1 \"TABLE\" weightFunction2 \"TABLE\" "
+                              "weightTransferFunction1 PixelTexture { image 2 2 1 0x20 0xC0 "
+                              "0x80 0xFF } weightTransferFunction2 PixelTexture { image 2 2 "
+                              "1 0xE0 0x40 0x10 0x60 }"}) {
     SCOPED_TRACE(weights);
     expectAgreement(std::string(x3dView) + R"(
 VolumeData {

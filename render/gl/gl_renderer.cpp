@@ -1126,6 +1126,14 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     if (!style || (style->data == VolumeStyling::Data::volume && style->ops.empty() &&
                    style->projection == 0))
       continue;
+    if (frameStyles.tables.size() + style->tables.size() >
+        static_cast<size_t>(gl::maxStyleTables)) {
+      diagnostics.warnOnce("gl-style-tables", {},
+                           "GL: more than " + std::to_string(gl::maxStyleTables) +
+                               " Blended weight tables in one frame; the others' volumes are "
+                               "classified by their transfer function");
+      continue;
+    }
     if (!styleVolumesFor(*style, options.textureBudget, styleTextures, styleVolumeMaps,
                          diagnostics))
       continue;
@@ -1138,6 +1146,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   }
   variant.styleVolumes = static_cast<int>(styleTextures.size());
   variant.styleMaps = !frameStyles.maps.empty();
+  variant.styleTables = static_cast<int>(frameStyles.tables.size());
   GLuint raycast = raycastProgram(variant, diagnostics);
   GLuint opaqueProgram = surfaceProgram(false, fog, diagnostics);
   GLuint captureProgram = surfaceProgram(true, fog, diagnostics);
@@ -1164,6 +1173,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     for (size_t i = 0; i < styleTextures.size(); ++i)
       gl.BindTextureUnit(gl::styleVolumeUnit + static_cast<GLuint>(i), styleTextures[i]);
     if (variant.styleMaps) gl.BindTextureUnit(gl::styleMapUnit, styleMapTable(frameStyles.maps));
+    for (size_t i = 0; i < frameStyles.tables.size(); ++i)
+      gl.BindTextureUnit(gl::styleTableUnit + static_cast<GLuint>(i),
+                         textureFor(frameStyles.tables[i]));
   }
   gl.BindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, counterBuffer);
   gl.Viewport(0, 0, size.x, size.y);

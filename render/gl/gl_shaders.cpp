@@ -248,6 +248,10 @@ layout(std430, binding = 12) readonly buffer StyleVolumeBuffer { vec4 styleVolum
 #if STYLE_VOLUMES > 0
 layout(binding = STYLE_VOLUME_UNIT) uniform sampler3D styleVolumes[STYLE_VOLUMES];
 #endif
+#if STYLE_TABLES > 0
+// Blended TABLE weights, looked up at (opacity 1, opacity 2).
+layout(binding = STYLE_TABLE_UNIT) uniform sampler2D styleTables[STYLE_TABLES];
+#endif
 #if STYLE_MAPS
 // One opacity map per row: colour and opacity (reached over unitDistance).
 layout(binding = STYLE_MAP_UNIT) uniform sampler2D styleMaps;
@@ -338,8 +342,12 @@ vec4 applyStyleOp(int v, int at, vec4 c, StyleSample s) {
   return c;
 }
 
-// BlendedVolumeStyle weightFunction: CONSTANT, ALPHA1, ALPHA2, ONE_MINUS_ALPHA1, ONE_MINUS_ALPHA2.
-float blendWeight(int function, float constant, float alpha1, float alpha2) {
+// BlendedVolumeStyle weightFunction: CONSTANT, ALPHA1, ALPHA2, ONE_MINUS_ALPHA1,
+// ONE_MINUS_ALPHA2, TABLE (its image `table`, -1: none, the constant).
+float blendWeight(int function, float constant, float table, float alpha1, float alpha2) {
+#if STYLE_TABLES > 0
+  if (function == 5 && table >= 0.0) return texture(styleTables[int(table)], vec2(alpha1, alpha2)).r;
+#endif
   return function == 1 ? alpha1
          : function == 2 ? alpha2
          : function == 3 ? 1.0 - alpha1
@@ -357,7 +365,7 @@ vec4 applyStyleOps(int v, int first, int count, vec4 c, StyleSample s, vec3 coor
       c = applyStyleOp(v, at, c, s);
       continue;
     }
-    vec4 p = styleOps[at], a = styleOps[at + 1];
+    vec4 p = styleOps[at], a = styleOps[at + 1], b = styleOps[at + 2];
 #if STYLE_VOLUMES > 0
     int tex = int(a.z);
     vec2 map = styleVolumeMaps[tex].xy;
@@ -374,8 +382,9 @@ vec4 applyStyleOps(int v, int first, int count, vec4 c, StyleSample s, vec3 coor
                                    s.world, s.toViewer, s.surface);
     vec4 c2 = vec4(clamp(value2, 0.0, 1.0));
     for (int j = 1; j <= int(p.w); ++j) c2 = applyStyleOp(v, at + 3 * j, c2, s2);
-    c = clamp(c * blendWeight(int(p.y), a.x, c.a, c2.a) + c2 * blendWeight(int(p.z), a.y, c.a, c2.a),
-              0.0, 1.0);
+    float w1 = blendWeight(int(p.y), a.x, b.x, c.a, c2.a);
+    float w2 = blendWeight(int(p.z), a.y, b.y, c.a, c2.a);
+    c = clamp(c * w1 + c2 * w2, 0.0, 1.0);
 #endif
     i += int(p.w);
   }
@@ -1097,6 +1106,8 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
           define("PROJECTED", variant.projected ? 1 : 0) + define("ISO", variant.iso ? 1 : 0) +
           define("STYLE_VOLUMES", variant.styleVolumes) +
           define("STYLE_MAPS", variant.styleMaps ? 1 : 0) +
+          define("STYLE_TABLES", variant.styleTables) +
+          define("STYLE_TABLE_UNIT", static_cast<int>(styleTableUnit)) +
           define("STYLE_VOLUME_UNIT", static_cast<int>(styleVolumeUnit)) +
           define("STYLE_MAP_UNIT", static_cast<int>(styleMapUnit)));
   return source;

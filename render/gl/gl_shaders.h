@@ -22,8 +22,10 @@ std::string slabSurfaceVertexShader();
 /// opacity-map table, above the volume and clip mask units.
 constexpr unsigned styleMapUnit = 47;
 constexpr unsigned styleVolumeUnit = 48;
-/// Style volumes one frame may sample.
+constexpr unsigned styleTableUnit = 56;
+/// Style volumes and weight tables one frame may sample.
 constexpr int maxStyleVolumes = 8;
+constexpr int maxStyleTables = 8;
 
 /// Version, VOLUME_COUNT, lights, clip regions and the volume buffer, for volume passes.
 std::string volumeShaderPrelude(int volumeCount);
@@ -54,6 +56,8 @@ struct RaycastVariant {
   bool iso = false;
   int styleVolumes = 0;
   bool styleMaps = false;
+  /// Blended TABLE weight images in the frame.
+  int styleTables = 0;
   /// Samples and fragments fogged by their distance from the eye (gl_fog.h).
   bool fog = false;
 
@@ -63,7 +67,7 @@ struct RaycastVariant {
            (slices ? 2048 : 0) | (sorted ? 4096 : 0) | (parallel ? 8192 : 0) |
            (preIntegrated ? 16384 : 0) | (paged ? 32768 : 0) | (styled ? 65536 : 0) |
            (projected ? 131072 : 0) | (fog ? 262144 : 0) | (iso ? 524288 : 0) |
-           (styleMaps ? 1048576 : 0) | (styleVolumes << 21);
+           (styleMaps ? 1048576 : 0) | (styleVolumes << 21) | (styleTables << 25);
   }
 };
 

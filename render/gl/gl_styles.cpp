@@ -43,16 +43,28 @@ bool flatten(const VolumeStyle& style, int depth, bool transferFirst, bool inBle
     case K::projection:  // only a VolumeData's own style, handled by raycastStyle
       return false;
     case K::blended: {
-      using W = VolumeStyle::Weight;
-      if (inBlend || style.weightFunction1 == W::table || style.weightFunction2 == W::table)
-        return false;
+      if (inBlend) return false;
       if (!style.voxels || !style.voxels->voxels) return true;  // the first volume alone
+      // A TABLE weight without an image is its constant (-1).
+      glm::vec2 tables(-1.0f);
+      for (int i = 0; i < 2; ++i) {
+        bool table =
+            (i == 0 ? style.weightFunction1 : style.weightFunction2) == VolumeStyle::Weight::table;
+        const auto& image = i == 0 ? style.weightTransferFunction1 : style.weightTransferFunction2;
+        if (!table || !image || image->width <= 0) continue;
+        if (image->height <= 0 || image->texels.size() < static_cast<size_t>(image->width) *
+                                                             static_cast<size_t>(image->height))
+          return false;
+        tables[i] = static_cast<float>(out.tables.size());
+        out.tables.push_back(image);
+      }
       size_t at = ops.size();
       push(ops, Op::blended,
            {static_cast<float>(style.weightFunction1), static_cast<float>(style.weightFunction2),
             0.0f},
            {style.weightConstant1, style.weightConstant2, static_cast<float>(out.volumes.size()),
-            0.0f});
+            0.0f},
+           glm::vec4(tables, 0.0f, 0.0f));
       out.volumes.push_back({style.voxels, style.voxelsRange});
       out.opacityAnywhere = true;
       for (const VolumeStyle& inner : style.styles)
@@ -149,12 +161,18 @@ StylePlacement appendStyle(const RaycastStyle& style, FrameStyles& frame) {
   int volumeBase = static_cast<int>(frame.volumes.size());
   int mapBase = static_cast<int>(frame.maps.size());
   int entryBase = static_cast<int>(frame.entries.size());
+  float tableBase = static_cast<float>(frame.tables.size());
   for (size_t i = 0; i + 2 < style.ops.size(); i += 3) {
-    glm::vec4 p = style.ops[i], a = style.ops[i + 1];
-    if (p.x == static_cast<float>(Op::blended)) a.z += static_cast<float>(volumeBase);
+    glm::vec4 p = style.ops[i], a = style.ops[i + 1], b = style.ops[i + 2];
+    if (p.x == static_cast<float>(Op::blended)) {
+      a.z += static_cast<float>(volumeBase);
+      for (int t = 0; t < 2; ++t)
+        if (b[t] >= 0.0f) b[t] += tableBase;
+    }
     if (p.x == static_cast<float>(Op::opacityMap)) p.y += static_cast<float>(mapBase);
-    frame.ops.insert(frame.ops.end(), {p, a, style.ops[i + 2]});
+    frame.ops.insert(frame.ops.end(), {p, a, b});
   }
+  frame.tables.insert(frame.tables.end(), style.tables.begin(), style.tables.end());
   for (glm::ivec4 e : style.entries) frame.entries.emplace_back(e.x + opBase, e.y, e.z, e.w);
   frame.volumes.insert(frame.volumes.end(), style.volumes.begin(), style.volumes.end());
   frame.maps.insert(frame.maps.end(), style.maps.begin(), style.maps.end());

@@ -11,10 +11,11 @@
 //   4     toneMapped -                    coolColor                 warmColor
 //   5     cartoon    colorSteps           orthogonalColor           parallelColor
 //   6     shaded     ambient shininess 1-t specularColor            emissiveColor
-//   7     blended    weightFunction1 2, n weightConstant1 2, volume -     (n inner ops follow)
+//   7     blended    weightFunction1 2, n weightConstant1 2, volume weight tables 1 2 or -1
+//                                                                       (n inner ops follow)
 //   8     opacityMap map row              -                         -
 //
-// Indices inside operations (a blended op's volume, an opacity map's row) and in entries
+// Indices inside operations (a blended op's volume and tables, an opacity map's row) and in entries
 // are relative to one RaycastStyle; appendStyle() moves them to the frame's tables.
 
 #include <memory>
@@ -52,13 +53,15 @@ struct RaycastStyle {
   std::vector<StyleVolume> volumes;
   /// The opacity maps' transfer functions, one per opacityMap operation.
   std::vector<TransferFunction> maps;
+  /// Blended TABLE weight functions' images, looked up at (opacity 1, opacity 2).
+  std::vector<std::shared_ptr<const TextureImage>> tables;
   /// True where a sample the transfer function leaves empty may gain opacity (an opacity map
   /// or a Blended second volume), so no brick may be skipped as empty.
   bool opacityAnywhere = false;
 };
 
 /// The ray caster's form of a styling; nullopt when it needs what only `reference` draws (a
-/// Blended style inside a Blended one, or TABLE weight functions).
+/// Blended style inside a Blended one, or a TABLE weight image short of its texels).
 std::optional<RaycastStyle> raycastStyle(const VolumeStyling& styling);
 
 /// The frame's style tables, as the ray caster's buffers and textures hold them.
@@ -67,6 +70,7 @@ struct FrameStyles {
   std::vector<glm::ivec4> entries;
   std::vector<StyleVolume> volumes;
   std::vector<TransferFunction> maps;
+  std::vector<std::shared_ptr<const TextureImage>> tables;
 };
 
 /// Where one volume's style lies in the frame's tables.
