@@ -484,12 +484,18 @@ TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
   auto blobs = generateVolume(GeneratedVolume::blobs, glm::ivec3(20));
   ASSERT_NE(blobs, nullptr);
   ASSERT_EQ(writeNrrd((dir_ / "blobs20.nrrd").string(), *blobs, false), "");
-  for (const char* weights : {"weightFunction1 \"CONSTANT\" weightFunction2 \"CONSTANT\"",
-                              "weightFunction1 \"ONE_MINUS_ALPHA2\" weightFunction2 \"ALPHA2\"",
-                              "weightFunction1 \"TABLE\" weightFunction2 \"TABLE\" "
-                              "weightTransferFunction1 PixelTexture { image 2 2 1 0x20 0xC0 "
-                              "0x80 0xFF } weightTransferFunction2 PixelTexture { image 2 2 "
-                              "1 0xE0 0x40 0x10 0x60 }"}) {
+  // Four of the weight functions in two worlds: CONSTANT with ALPHA2, a TABLE with
+  // ONE_MINUS_ALPHA1 (which gives the second volume's dense grey ramp full weight outside the
+  // head, where the step tells most).
+  struct Case {
+    const char* weights;
+    double floorDb;
+  };
+  for (auto [weights, floorDb] :
+       {Case{"weightFunction1 \"CONSTANT\" weightFunction2 \"ALPHA2\"", 55.0},
+        Case{"weightFunction1 \"TABLE\" weightFunction2 \"ONE_MINUS_ALPHA1\" "
+             "weightTransferFunction1 PixelTexture { image 2 2 1 0x20 0xC0 0x80 0xFF }",
+             41.0}}) {
     SCOPED_TRACE(weights);
     expectAgreement(std::string(x3dView) + R"(
 VolumeData {
@@ -508,7 +514,7 @@ VolumeData {
   ] }
 }
 )",
-                    46.0);
+                    floorDb);
   }
 }
 

@@ -346,7 +346,7 @@ vec4 applyStyleOp(int v, int at, vec4 c, StyleSample s) {
 // ONE_MINUS_ALPHA2, TABLE (its image `table`, -1: none, the constant).
 float blendWeight(int function, float constant, float table, float alpha1, float alpha2) {
 #if STYLE_TABLES > 0
-  if (function == 5 && table >= 0.0) return texture(styleTables[int(table)], vec2(alpha1, alpha2)).r;
+  if (function == 5 && table >= 0.0) return textureLod(styleTables[int(table)], vec2(alpha1, alpha2), 0.0).r;
 #endif
   return function == 1 ? alpha1
          : function == 2 ? alpha2
