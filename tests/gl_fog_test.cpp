@@ -150,5 +150,51 @@ Shape { geometry IndexedFaceSet {
   }
 }
 
+// The ray caster's fragments from volumes take the fog too: an iso-surface, a maximum
+// intensity projection and a `slice k` rectangle, side by side.
+TEST_F(GlFog, RaycastFogsIsoSurfacesProjectionsAndSlices) {
+  auto sphere = generateVolume(GeneratedVolume::sphereDistance, glm::ivec3(32));
+  ASSERT_NE(sphere, nullptr);
+  ASSERT_EQ(writeNrrd((dir_ / "sphere.nrrd").string(), *sphere, false), "");
+  auto world = load(R"(#X3D V3.3 utf8
+PROFILE Full
+NavigationInfo { headlight FALSE }
+Background { skyColor 0.1 0.1 0.2 }
+Viewpoint { position 0 0 4.5 }
+Fog { color 0.7 0.75 0.8 visibilityRange 15 fogType "EXPONENTIAL" }
+DirectionalLight { direction -0.3 -0.5 -1 }
+Transform { translation -1.1 0.6 0 children IsoSurfaceVolumeData {
+  dimensions 1 1 1
+  voxels ImageTexture3D { url "sphere.nrrd" }
+  surfaceValues [ 0.5 ]
+  renderStyle ShadedVolumeStyle { lighting TRUE material Material { diffuseColor 1 0.6 0.3 } }
+} }
+Transform { translation 1.1 0.6 -1 children VolumeData {
+  dimensions 1 1 1
+  voxels ImageTexture3D { url "blobs.nrrd" }
+  renderStyle ProjectionVolumeStyle { type "MAX" }
+} }
+Transform { translation 0 -0.7 -0.5 children Shape {
+  appearance Appearance { texture TransferFunction {
+    key [0 1] color [0.2 0.4 1, 1 0.8 0.3] opacity [0.6 1] } }
+  geometry Volume { url "blobs.nrrd" slice 16 size 1.2 1.2 1.2 }
+} }
+)");
+  ASSERT_TRUE(world && world->ok());
+  RgbaImage reference = render(*world, RenderMethod::reference);
+  RgbaImage raycast = render(*world, RenderMethod::raycast);
+  ASSERT_EQ(raycast.width, imageSize);
+  double db = psnr(raycast, reference);
+  // Floor about 5 dB below what llvmpipe (Mesa 22.3) reaches.
+  const double floorDb = 48.0;
+  std::printf("  PSNR raycast (step %.2f) vs reference: %.2f dB (floor %.1f)\n",
+              static_cast<double>(glStep), db, floorDb);
+  EXPECT_GE(db, floorDb) << "images in " << dir_.string();
+  if (db < floorDb) {
+    writeImage(reference, (dir_ / "reference.png").string());
+    writeImage(raycast, (dir_ / "raycast.png").string());
+  }
+}
+
 }  // namespace
 }  // namespace volscene
