@@ -480,7 +480,8 @@ IsoSurfaceVolumeData {
 }
 
 TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
-  // The second volume on a coarser grid than the head, edge-enhanced on the grey ramp.
+  // The second volume on a coarser grid than the head, edge-enhanced on the grey ramp; the
+  // box kept small in the image, as the reference's dense samples of both are slow.
   auto blobs = generateVolume(GeneratedVolume::blobs, glm::ivec3(20));
   ASSERT_NE(blobs, nullptr);
   ASSERT_EQ(writeNrrd((dir_ / "blobs20.nrrd").string(), *blobs, false), "");
@@ -492,14 +493,14 @@ TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
     double floorDb;
   };
   for (auto [weights, floorDb] :
-       {Case{"weightFunction1 \"CONSTANT\" weightFunction2 \"ALPHA2\"", 55.0},
+       {Case{"weightFunction1 \"CONSTANT\" weightFunction2 \"ALPHA2\"", 58.0},
         Case{"weightFunction1 \"TABLE\" weightFunction2 \"ONE_MINUS_ALPHA1\" "
              "weightTransferFunction1 PixelTexture { image 2 2 1 0x20 0xC0 0x80 0xFF }",
-             41.0}}) {
+             43.0}}) {
     SCOPED_TRACE(weights);
     expectAgreement(std::string(x3dView) + R"(
 VolumeData {
-  dimensions 2 2 2
+  dimensions 1.3 1.3 1.3
   voxels ImageTexture3D { url "head.nrrd" }
   renderStyle ComposedVolumeStyle { renderStyle [
     OpacityMapVolumeStyle { transferFunction TransferFunction {
