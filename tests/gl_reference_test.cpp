@@ -1,4 +1,4 @@
-// The GL ray caster against the CPU reference on small worlds: both evaluate the
+// The GL methods against the CPU reference on small worlds: both evaluate the
 // compositing rule of SPEC §5, so their images must agree to within a stated PSNR.
 
 #include <gtest/gtest.h>
@@ -17,10 +17,10 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int imageSize = 96;
-// The ray caster's step (in voxel spacings) for the comparisons; the reference keeps
+// The GL methods' step (in voxel spacings) for the comparisons; the reference keeps
 // its own 1/8.
 constexpr float raycastStep = 0.5f;
-// Each world's floor is about 5 dB below what raycast reaches on llvmpipe (Mesa 22.3);
+// Each world's floor is about 5 dB below what the method reaches on llvmpipe (Mesa 22.3);
 // the differences left are sample placement (the reference splits its steps at clip
 // crossings and samples 16 times as densely) and rasterised against exact surface edges.
 
@@ -68,20 +68,30 @@ class GlVsReference : public ::testing::Test {
   /// Renders `text` both ways and checks the PSNR of raycast against reference; on
   /// failure both images and their difference are kept in the test's folder.
   void expectAgreement(const std::string& text, double floorDb) {
+    expectMethods(text, {{RenderMethod::raycast, floorDb}});
+  }
+
+  /// As expectAgreement, for each GL method with its own floor.
+  void expectMethods(const std::string& text,
+                     std::initializer_list<std::pair<RenderMethod, double>> floors) {
     auto world = load(text);
     ASSERT_TRUE(world && world->ok());
     RgbaImage reference = render(*world, RenderMethod::reference);
-    RgbaImage raycast = render(*world, RenderMethod::raycast);
-    ASSERT_EQ(raycast.width, imageSize);
-    double db = psnr(raycast, reference);
-    EXPECT_GE(db, floorDb) << "images in " << dir_.string();
-    RecordProperty("psnr_db", std::to_string(db));
-    std::printf("  PSNR raycast (step %.2f) vs reference: %.2f dB (floor %.1f)\n",
-                static_cast<double>(raycastStep), db, floorDb);
-    if (db < floorDb) {
-      writeImage(reference, (dir_ / "reference.png").string());
-      writeImage(raycast, (dir_ / "raycast.png").string());
-      writeImage(differenceImage(raycast, reference, 16.0f), (dir_ / "difference.png").string());
+    for (auto [method, floorDb] : floors) {
+      std::string name(renderMethodName(method));
+      RgbaImage image = render(*world, method);
+      ASSERT_EQ(image.width, imageSize);
+      double db = psnr(image, reference);
+      EXPECT_GE(db, floorDb) << name << ": images in " << dir_.string();
+      RecordProperty("psnr_db_" + name, std::to_string(db));
+      std::printf("  PSNR %s (step %.2f) vs reference: %.2f dB (floor %.1f)\n", name.c_str(),
+                  static_cast<double>(raycastStep), db, floorDb);
+      if (db < floorDb) {
+        writeImage(reference, (dir_ / "reference.png").string());
+        writeImage(image, (dir_ / (name + ".png")).string());
+        writeImage(differenceImage(image, reference, 16.0f),
+                   (dir_ / (name + "_difference.png")).string());
+      }
     }
   }
 
@@ -265,8 +275,8 @@ Transform { translation 0 0 -1.3 rotation 1 0 0 0.3 children Shape {
 TEST_F(GlVsReference, SortedMultiVolumeCompositesEachVolumeWhole) {
   // Where the boxes overlap the nearer volume is composited in front of the other, which
   // differs from interleaving by far more than the floor.
-  expectAgreement(world(unlitView, std::string("MultiVolume { composite \"sorted\" children [") +
-                                       blobsShape + R"(
+  expectMethods(world(unlitView, std::string("MultiVolume { composite \"sorted\" children [") +
+                                     blobsShape + R"(
 Transform { translation 0.5 0.3 -0.4 rotation 0 0 1 0.4 scale 0.8 0.8 0.8 children Shape {
   appearance Appearance {
     texture TransferFunction {
@@ -275,14 +285,16 @@ Transform { translation 0.5 0.3 -0.4 rotation 0 0 1 0.4 scale 0.8 0.8 0.8 childr
   }
   geometry Volume { url "head.nrrd" } } }
 ] })"),
-                  53.0);
+                {{RenderMethod::raycast, 53.0},
+                 {RenderMethod::slices3d, 55.0},
+                 {RenderMethod::slices2d, 54.0}});
 }
 
 TEST_F(GlVsReference, PerspectiveFalseSamplesParallelRays) {
-  expectAgreement(world(R"(NavigationInfo { headlight FALSE }
+  expectMethods(world(R"(NavigationInfo { headlight FALSE }
 Background { skyColor 0.1 0.1 0.2 }
 Viewpoint { position 0.6 0.5 2.2 orientation -0.6 1 0 0.3 fieldOfView 1.2 })",
-                        R"(Shape {
+                      R"(Shape {
   appearance Appearance {
     texture TransferFunction {
       key [0 0.1 0.5 1] color [0 0 0, 0.2 0.4 1, 1 0.6 0.2, 1 1 0.9] opacity [0 0.1 0.5 0.9]
@@ -291,16 +303,18 @@ Viewpoint { position 0.6 0.5 2.2 orientation -0.6 1 0 0.3 fieldOfView 1.2 })",
   }
   geometry Volume { url "blobs.nrrd" perspective FALSE }
 })"),
-                  55.0);
+                {{RenderMethod::raycast, 55.0},
+                 {RenderMethod::slices3d, 64.0},
+                 {RenderMethod::slices2d, 62.0}});
 }
 
 TEST_F(GlVsReference, SliceSortsWithATranslucentPlane) {
   // A lit slice across y and a translucent plane through it: each covers the other on one
   // side of their crossing.
-  expectAgreement(world(R"(NavigationInfo { headlight TRUE }
+  expectMethods(world(R"(NavigationInfo { headlight TRUE }
 Background { skyColor 0.1 0.1 0.2 }
 Viewpoint { position 0.3 1.6 3.0 orientation -1 0.3 0 0.5 })",
-                        R"(Shape {
+                      R"(Shape {
   appearance Appearance {
     material Material { ambientIntensity 0.3 specularColor 0.4 0.4 0.4 }
     texture TransferFunction {
@@ -314,7 +328,9 @@ Transform { rotation 1 0 0 1.2 children Shape {
   appearance Appearance { material Material { emissiveColor 0.9 0.2 0.2 diffuseColor 0 0 0 transparency 0.5 } }
   geometry IndexedFaceSet { solid FALSE coord Coordinate { point [-0.8 -0.8 0, 0.8 -0.8 0, 0.8 0.8 0, -0.8 0.8 0] }
                             coordIndex [0 1 2 3 -1] } } })"),
-                  50.0);
+                {{RenderMethod::raycast, 50.0},
+                 {RenderMethod::slices3d, 48.0},
+                 {RenderMethod::slices2d, 50.0}});
 }
 
 TEST(GlVsReferenceOrbit, NoFrameIsBlackOrNaN) {

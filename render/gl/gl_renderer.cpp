@@ -947,11 +947,6 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     if (v.intermediate)
       diagnostics.warnOnce("gl-intermediate", {},
                            "GL: the GL methods have no intermediate image; the final one is shown");
-    if (slicing && (!v.perspective || v.slice >= 0 || v.sortedGroup >= 0))
-      diagnostics.warnOnce(
-          "gl-volume-modes", {},
-          "GL: perspective FALSE, slice and sorted MultiVolume are implemented by "
-          "raycast only; the slicing methods draw the volume whole and interleaved");
     VoxelEntry* voxels = voxelsFor(*v.data, options.textureBudget, diagnostics);
     if (voxels == nullptr) continue;
     glm::vec2 range = v.valueRange;
@@ -992,12 +987,6 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     g.slab = glm::vec4(glm::length(axes[axis]) / unit, 0.0f, 0.0f, 0.0f);
     g.paging =
         glm::vec4(static_cast<float>(voxels->pageSize), static_cast<float>(pageApron), 0.0f, 0.0f);
-    if (voxels->pageSize > 0 && slicing) {
-      diagnostics.error({}, "GL: volume " + v.data->path +
-                                " is paged (over the texture limit or budget); the slicing "
-                                "methods need it whole, raycast draws it");
-      continue;
-    }
     volumeData.push_back(g);
     pageTables.push_back(voxels->pageTable);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
@@ -1169,8 +1158,8 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     f.depth = depth;
     f.opaqueDistance = opaqueDistance;
     for (size_t v = 0; v < volumeInstances.size(); ++v)
-      f.volumes.push_back(
-          {volumeInstances[v], volumeTextures[v][0], volumeTextures[v][1], volumeTextures[v][2]});
+      f.volumes.push_back({volumeInstances[v], volumeTextures[v][0], volumeTextures[v][1],
+                           volumeTextures[v][2], pageTables[v]});
     for (const DrawItem& item : translucent) f.translucent.push_back(item.batch);
     f.bindSurface = [&](GLuint program, size_t i) {
       MeshEntry* mesh = useBatch(translucent[i], program, diagnostics);

@@ -27,7 +27,7 @@ struct GlRenderOptions {
   bool preIntegrated = false;
   /// Bytes of voxel texture one volume may take (0: no limit but GL_MAX_3D_TEXTURE_SIZE);
   /// a volume over it is paged and only its pages that are non-empty under the current
-  /// classification are uploaded (raycast only).
+  /// classification are uploaded.
   uint64_t textureBudget = 0;
 };
 

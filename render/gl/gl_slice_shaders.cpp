@@ -17,17 +17,45 @@ void main() {
 }
 )glsl";
 
+// The line volume v is sampled along, shared by slices and rectangles.
+constexpr const char* volumeLineSource = R"glsl(
+uniform vec3 cameraPosition;
+uniform vec3 cameraForward;
+
+// The world line volume v is sampled along for the pixel ray `dir`, t keeping the ray's eye
+// depth: the ray itself, or for perspective FALSE the parallel ray through the ray's point at
+// the box centre's depth (SPEC §2), as raycast and the reference take it; `pathScale` is the
+// line's world length per unit t.
+void volumeLine(int v, vec3 dir, out vec3 origin, out vec3 direction, out float pathScale) {
+  origin = cameraPosition;
+  direction = dir;
+  pathScale = 1.0;
+#if PARALLEL
+  float cosine = dot(dir, cameraForward);
+  float centreDepth = dot(volumes[v].centre.xyz - cameraPosition, cameraForward);
+  if (volumes[v].centre.w == 0.0 && centreDepth > 0.0 && cosine > 0.0) {
+    origin = cameraPosition + dir * (centreDepth / cosine) - centreDepth * cameraForward;
+    direction = cosine * cameraForward;
+    pathScale = cosine;
+  }
+#endif
+}
+)glsl";
+
 constexpr const char* sliceSource = R"glsl(
 layout(binding = 1) uniform sampler2D opaqueDistance;
 uniform mat4 inverseViewProjection;
-uniform vec3 cameraPosition;
-uniform vec3 cameraForward;
 uniform vec3 stackAxis;
 uniform float nearDistance;
 uniform float farDistance;
 uniform vec2 viewportSize;
 flat in vec4 sliceParams;
 layout(location = 0) out vec4 fragColor;
+#if LAYERS > 1
+// Layers 0 … LAYERS-2 of the current interval between box faces, premultiplied; the last
+// layer goes straight into the output, behind them.
+layout(binding = 1, rgba32f) uniform coherent image2DArray layerImage;
+#endif
 
 // False where the brick around `index` (widened by its neighbours) has no opacity.
 bool occupied(int v, vec3 index) {
@@ -57,6 +85,13 @@ float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 colo
 }
 #endif
 
+// Premultiplied colour and opacity of optical depth `depth` with emission `emission` (σC
+// integrated over the same path).
+vec4 segmentOf(float depth, vec3 emission) {
+  float alpha = 1.0 - exp(-depth);
+  return vec4(emission / depth * alpha, alpha);
+}
+
 void main() {
   vec2 ndc = gl_FragCoord.xy / viewportSize * 2.0 - 1.0;
   vec4 farPoint = inverseViewProjection * vec4(ndc, 1.0, 1.0);
@@ -65,60 +100,184 @@ void main() {
   float surface = texelFetch(opaqueDistance, ivec2(gl_FragCoord.xy), 0).r;
   float tNear = nearDistance / cosine;
   float tEnd = surface >= 0.0 ? surface : farDistance / cosine;
-
-  // The ray's part inside the slice's interval, in front of the opaque surface.
-  float along = dot(dir, stackAxis);
-  bool crosses = abs(along) > 1e-6;
-  float t0 = -1e30, t1 = 1e30;
-  if (crosses) {
-    t0 = sliceParams.x / along;
-    t1 = sliceParams.y / along;
-    if (t0 > t1) {
-      float swap = t0;
-      t0 = t1;
-      t1 = swap;
-    }
-  } else if (sliceParams.x > 0.0 || sliceParams.y < 0.0) {
-    discard;
-  }
-  t0 = max(t0, tNear);
-  t1 = min(t1, tEnd);
-  if (t1 <= t0) discard;
   int flags = int(sliceParams.w);
-  bool atCentre = flags >= 256 && crosses;
-  float tCentre = crosses ? sliceParams.z / along : 0.0;
 
-  // One sample per volume over its own share of the interval; overlapping volumes add
-  // extinction and emission (SPEC §5).
-  float depth = 0.0;
-  vec3 emission = vec3(0.0);
+  // Per volume: its box along its line, in front of the opaque surface; the part of that in
+  // the slice's interval; and there one sample's extinction (per unit t) and colour.
+  float enter[VOLUME_COUNT], leave[VOLUME_COUNT], segA[VOLUME_COUNT], segB[VOLUME_COUNT];
+  float sigma[VOLUME_COUNT];
+  vec3 color[VOLUME_COUNT];
+  // The slice's interval on the lines of the volumes it samples.
+  float t0 = 1e30, t1 = -1e30;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
-    if ((flags & (1 << v)) == 0) continue;
-    vec3 origin = (volumes[v].worldToIndex * vec4(cameraPosition, 1.0)).xyz;
-    vec3 step = (volumes[v].worldToIndex * vec4(dir, 0.0)).xyz;
-    vec3 inv = 1.0 / step;
+    sigma[v] = 0.0;
+    segA[v] = 1e30;
+    segB[v] = -1e30;
+    vec3 worldOrigin, worldStep;
+    float pathScale;
+    volumeLine(v, dir, worldOrigin, worldStep, pathScale);
+    vec3 origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
+    vec3 step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
+    vec3 inv = mix(1.0 / step, vec3(1e30), equal(step, vec3(0.0)));
     vec3 e0 = (vec3(-0.5) - origin) * inv;
     vec3 e1 = (volumes[v].dims.xyz - 0.5 - origin) * inv;
     vec3 lo = min(e0, e1), hi = max(e0, e1);
-    float a = max(max(max(lo.x, lo.y), lo.z), t0);
-    float b = min(min(min(hi.x, hi.y), hi.z), t1);
+    enter[v] = max(max(max(lo.x, lo.y), lo.z), tNear);
+    leave[v] = min(min(min(hi.x, hi.y), hi.z), tEnd);
+    // A `slice k` volume is a rectangle drawn with the translucent surfaces.
+    if (volumes[v].order.z >= 0) leave[v] = -1e30;
+    if ((flags & (1 << v)) == 0 || leave[v] <= enter[v]) continue;
+    float offset = dot(stackAxis, worldOrigin - cameraPosition);
+    float along = dot(stackAxis, worldStep);
+    bool crosses = abs(along) > 1e-6;
+    float s0 = -1e30, s1 = 1e30;
+    if (crosses) {
+      s0 = (sliceParams.x - offset) / along;
+      s1 = (sliceParams.y - offset) / along;
+      if (s0 > s1) {
+        float swap = s0;
+        s0 = s1;
+        s1 = swap;
+      }
+    } else if (offset < sliceParams.x || offset > sliceParams.y) {
+      continue;
+    }
+    float a = max(enter[v], s0), b = min(leave[v], s1);
     if (b <= a) continue;
+    t0 = min(t0, max(s0, tNear));
+    t1 = max(t1, min(s1, tEnd));
     // Object-aligned slices sample on their plane; the others in the middle of the segment,
     // or across it when pre-integrated.
-    float t = atCentre ? clamp(tCentre, a, b) : 0.5 * (a + b);
-    vec3 world = cameraPosition + t * dir;
+    bool atCentre = flags >= 256 && crosses;
+    float t = atCentre ? clamp((sliceParams.z - offset) / along, a, b) : 0.5 * (a + b);
+    vec3 world = worldOrigin + t * worldStep;
     if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
     vec3 front = origin + (atCentre ? t : a) * step;
     vec3 back = origin + (atCentre ? t : b) * step;
     if (!occupied(v, front) && !occupied(v, back)) continue;
-    vec3 color;
-    float sigma = classify(v, front, back, world, dir, color) * (b - a);
-    depth += sigma;
-    emission += sigma * color;
+    sigma[v] = classify(v, front, back, world, normalize(worldStep), color[v]) * pathScale;
+    segA[v] = a;
+    segB[v] = b;
   }
+
+#if LAYERS > 1
+  // SPEC §2 sorted MultiVolume, as raycast and the reference composite it: the box faces cut
+  // the ray, and in each piece the k-th nearest member of a group present there is layer k,
+  // composited whole behind layers 0 … k-1 (volumes of no group are layer 0). Back to front:
+  // the layers of the piece being crossed gather in the layer image, and each face flushes
+  // them over what lies behind.
+  if (!(t1 > t0)) discard;
+  float cut[2 * VOLUME_COUNT + 2];
+  int cuts = 1;
+  cut[0] = t0;
+  for (int v = 0; v < VOLUME_COUNT; ++v)
+    if (leave[v] > enter[v]) {
+      if (enter[v] > t0 && enter[v] < t1) cut[cuts++] = enter[v];
+      if (leave[v] > t0 && leave[v] < t1) cut[cuts++] = leave[v];
+    }
+  cut[cuts] = t1;
+  for (int p = 0; p < 2 * VOLUME_COUNT; ++p)
+    for (int q = 1; q + 1 < cuts; ++q)
+      if (cut[q] > cut[q + 1]) {
+        float swap = cut[q];
+        cut[q] = cut[q + 1];
+        cut[q + 1] = swap;
+      }
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  vec4 held[LAYERS];
+  for (int l = 0; l + 1 < LAYERS; ++l) held[l] = imageLoad(layerImage, ivec3(pixel, l));
+  vec4 result = vec4(0.0);
+  for (int i = cuts - 1; i >= 0; --i) {
+    float lo = cut[i], hi = cut[i + 1], middle = 0.5 * (lo + hi);
+    int layer[VOLUME_COUNT];
+    for (int v = 0; v < VOLUME_COUNT; ++v) {
+      layer[v] = 0;
+      int group = volumes[v].order.x;
+      if (group < 0) continue;
+      for (int w = 0; w < VOLUME_COUNT; ++w)
+        if (volumes[w].order.x == group && volumes[w].order.y < volumes[v].order.y &&
+            middle >= enter[w] && middle < leave[w])
+          ++layer[v];
+    }
+    for (int l = 0; l < LAYERS && hi > lo; ++l) {
+      float depth = 0.0;
+      vec3 emission = vec3(0.0);
+      for (int v = 0; v < VOLUME_COUNT; ++v)
+        if (layer[v] == l && sigma[v] > 0.0 && middle >= segA[v] && middle < segB[v]) {
+          depth += sigma[v] * (hi - lo);
+          emission += sigma[v] * (hi - lo) * color[v];
+        }
+      if (depth <= 0.0) continue;
+      vec4 piece = segmentOf(depth, emission);
+      if (l + 1 == LAYERS) result = piece + (1.0 - piece.a) * result;
+      else held[l] = piece + (1.0 - piece.a) * held[l];
+    }
+    if (i > 0)
+      for (int l = LAYERS - 2; l >= 0; --l) {
+        result = held[l] + (1.0 - held[l].a) * result;
+        held[l] = vec4(0.0);
+      }
+  }
+  for (int l = 0; l + 1 < LAYERS; ++l) imageStore(layerImage, ivec3(pixel, l), held[l]);
+  fragColor = result;
+#else
+  // One sample per volume over its own share of the interval; overlapping volumes add
+  // extinction and emission (SPEC §5).
+  float depth = 0.0;
+  vec3 emission = vec3(0.0);
+  for (int v = 0; v < VOLUME_COUNT; ++v)
+    if (sigma[v] > 0.0) {
+      depth += sigma[v] * (segB[v] - segA[v]);
+      emission += sigma[v] * (segB[v] - segA[v]) * color[v];
+    }
   if (depth <= 0.0) discard;
-  float alpha = 1.0 - exp(-depth);
-  fragColor = vec4(emission / depth * alpha, alpha);
+  fragColor = segmentOf(depth, emission);
+#endif
+}
+)glsl";
+
+constexpr const char* rectangleVertexSource = R"glsl(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in float volume;
+uniform mat4 viewProjection;
+// The slab between two planes perpendicular to slabAxis, as distances along it from the
+// camera, as the translucent surfaces are clipped.
+uniform vec3 slabAxis;
+uniform vec2 slabBounds;
+uniform vec3 slabOrigin;
+out vec3 worldPosition;
+flat out int sliceVolume;
+void main() {
+  worldPosition = position;
+  sliceVolume = int(volume);
+  gl_Position = viewProjection * vec4(position, 1.0);
+  float along = dot(slabAxis, position - slabOrigin);
+  gl_ClipDistance[0] = along - slabBounds.x;
+  gl_ClipDistance[1] = slabBounds.y - along;
+}
+)glsl";
+
+// `slice k` (SPEC §2), as raycast's sliceFragments and the reference: the rectangle of voxel
+// centres k along the slice axis, classified, its opacity reached over one voxel.
+constexpr const char* rectangleSource = R"glsl(
+in vec3 worldPosition;
+flat in int sliceVolume;
+layout(location = 0) out vec4 fragColor;
+void main() {
+  int v = sliceVolume;
+  if (!clipKeeps(worldPosition, volumes[v].lists.z, volumes[v].lists.w)) discard;
+#if MARK
+  fragColor = vec4(1.0);
+#else
+  vec3 index = (volumes[v].worldToIndex * vec4(worldPosition, 1.0)).xyz;
+  index[volumes[v].order.w] = float(volumes[v].order.z);
+  vec3 coord = (index + 0.5) / volumes[v].dims.xyz;
+  vec4 c = transferAt(v, sampleValue(v, coord));
+  if (c.a > 0.0) c.rgb = shade(v, coord, worldPosition, normalize(cameraPosition - worldPosition), c.rgb);
+  float alpha = 1.0 - exp(-c.a * volumes[v].slab.x);
+  if (alpha <= 0.0) discard;
+  fragColor = vec4(c.rgb * alpha, alpha);
+#endif
 }
 )glsl";
 
@@ -129,9 +288,42 @@ void main() {
   vec4 c = surfaceColor();
   if (c.a <= 0.0) discard;
   c.a = clamp(c.a, 0.0, 1.0);
-  fragColor = vec4(c.rgb * c.a, c.a);
+  fragColor = MARK ? vec4(1.0) : vec4(c.rgb * c.a, c.a);
 }
 )glsl";
+
+constexpr const char* layerFlushSource = R"glsl(
+layout(binding = 1, rgba32f) uniform coherent image2DArray layerImage;
+layout(binding = 0) uniform sampler2D markTexture;
+layout(location = 0) out vec4 fragColor;
+void main() {
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  if (!EVERYWHERE && texelFetch(markTexture, pixel, 0).r <= 0.0) discard;
+  vec4 result = vec4(0.0);
+  for (int l = imageSize(layerImage).z - 1; l >= 0; --l) {
+    vec4 held = imageLoad(layerImage, ivec3(pixel, l));
+    result = held + (1.0 - held.a) * result;
+    imageStore(layerImage, ivec3(pixel, l), vec4(0.0));
+  }
+  fragColor = result;
+}
+)glsl";
+
+std::string define(const char* name, int value) {
+  return std::string("#define ") + name + " " + std::to_string(value) + "\n";
+}
+
+/// `source` with `defines` right after its #version line.
+std::string withDefines(std::string source, const std::string& defines) {
+  source.insert(source.find('\n') + 1, defines);
+  return source;
+}
+
+std::string volumeDefines(const SliceVariant& variant) {
+  return define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
+         define("PAGED", variant.paged ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
+         define("LAYERS", variant.layers);
+}
 
 }  // namespace
 
@@ -139,13 +331,32 @@ std::string sliceVertexShader() {
   return sliceVertexSource;
 }
 
-std::string sliceFragmentShader(int volumeCount, bool preIntegrated) {
-  return volumeShaderPrelude(volumeCount) + "#define PRE_INTEGRATED " +
-         (preIntegrated ? "1" : "0") + "\n" + volumeSamplingShader() + sliceSource;
+std::string sliceFragmentShader(const SliceVariant& variant) {
+  return withDefines(volumeShaderPrelude(variant.volumeCount) + volumeSamplingShader() +
+                         volumeLineSource + sliceSource,
+                     volumeDefines(variant));
 }
 
-std::string slabSurfaceFragmentShader() {
-  return surfaceFragmentShaderWithMain(slabSurfaceMainSource);
+std::string sliceRectangleVertexShader() {
+  return rectangleVertexSource;
+}
+
+std::string sliceRectangleFragmentShader(const SliceVariant& variant, bool mark) {
+  SliceVariant v = variant;
+  v.preIntegrated = false;
+  return withDefines(volumeShaderPrelude(v.volumeCount) + volumeSamplingShader() +
+                         volumeLineSource + rectangleSource,
+                     volumeDefines(v) + define("MARK", mark ? 1 : 0));
+}
+
+std::string slabSurfaceFragmentShader(bool mark) {
+  return withDefines(surfaceFragmentShaderWithMain(slabSurfaceMainSource),
+                     std::string("#define MARK ") + (mark ? "true" : "false") + "\n");
+}
+
+std::string layerFlushFragmentShader(bool everywhere) {
+  return std::string("#version 450 core\n#define EVERYWHERE ") + (everywhere ? "true" : "false") +
+         "\n" + layerFlushSource;
 }
 
 }  // namespace volscene::gl

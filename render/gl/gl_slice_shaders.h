@@ -6,14 +6,47 @@
 
 namespace volscene::gl {
 
+/// What a slice shader is specialised for: the frame's volume count, pre-integration, paged
+/// volumes, `perspective FALSE` volumes, and `layers`: the most members of one `sorted`
+/// MultiVolume group (0: none), which composite whole, nearest first (SPEC §2).
+struct SliceVariant {
+  int volumeCount = 0;
+  bool preIntegrated = false;
+  bool paged = false;
+  bool parallel = false;
+  int layers = 0;
+
+  /// A key that tells variants apart.
+  int key() const {
+    return volumeCount | (preIntegrated ? 256 : 0) | (paged ? 512 : 0) | (parallel ? 1024 : 0) |
+           (layers << 16);
+  }
+};
+
 /// Slice proxy vertex shader: positions in NDC, each vertex carrying its slice's interval.
 std::string sliceVertexShader();
-/// One slice: per volume, one classified sample with the ray's path length through the
-/// slice's interval, composited as premultiplied colour and opacity; `preIntegrated` looks
-/// the segment up by its front and back values in a table per volume. Texture units from 2:
-/// voxels, transfer functions, brick occupancy, pre-integration tables, one per volume each.
-std::string sliceFragmentShader(int volumeCount, bool preIntegrated);
-/// Translucent surface fragments as premultiplied colour, for "over" blending.
-std::string slabSurfaceFragmentShader();
+/// One slice: per volume, one classified sample with the path length of the line it is
+/// sampled along (the pixel's ray, or the parallel one of a `perspective FALSE` volume)
+/// through the slice's interval, composited as premultiplied colour and opacity;
+/// pre-integrated, the segment is looked up by its front and back values in a table per
+/// volume. Texture units from 2: voxels, transfer functions, brick occupancy,
+/// pre-integration tables, page tables, one per volume each. With sorted layers, the layers
+/// of the current interval between box faces are kept in the layer image (image unit 1) and
+/// flushed behind what lies in front at each face.
+std::string sliceFragmentShader(const SliceVariant& variant);
+/// Vertex shader of the `slice k` rectangles: world positions with their volume's index,
+/// clipped to the slab uniforms slabAxis, slabBounds, slabOrigin.
+std::string sliceRectangleVertexShader();
+/// A `slice k` rectangle's fragments: classified at the fragment, opacity over one voxel, as
+/// premultiplied colour; `mark` writes 1 where a fragment lies instead (for the flushes of
+/// sorted layers).
+std::string sliceRectangleFragmentShader(const SliceVariant& variant, bool mark);
+/// Translucent surface fragments as premultiplied colour, for "over" blending; `mark` writes
+/// 1 where a fragment lies instead.
+std::string slabSurfaceFragmentShader(bool mark = false);
+/// Full-screen pass that composites the sorted layers of the current interval over the
+/// output and clears them, where the mark texture (unit 1) is set, or everywhere when
+/// `everywhere`.
+std::string layerFlushFragmentShader(bool everywhere);
 
 }  // namespace volscene::gl

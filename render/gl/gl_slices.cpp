@@ -4,9 +4,9 @@
 #include <array>
 #include <cmath>
 #include <glm/gtc/type_ptr.hpp>
+#include <optional>
 
 #include "render/gl/gl_shaders.h"
-#include "render/gl/gl_slice_shaders.h"
 
 namespace volscene::gl {
 namespace {
@@ -44,6 +44,22 @@ Box boxOf(const VolumeInstance& v) {
     box[c] = glm::vec3(v.indexToWorld * glm::vec4(index, 1.0f));
   }
   return box;
+}
+
+/// A `slice k` volume: drawn as its rectangle, never integrated.
+bool isSlice(const VolumeInstance& v) {
+  return v.slice >= 0;
+}
+
+/// For a `perspective FALSE` volume in front of the camera, the eye depth of its box centre,
+/// where its parallel lines cross the pixel rays (SPEC §2).
+std::optional<float> parallelDepth(const Camera& camera, const VolumeInstance& v) {
+  if (v.perspective || isSlice(v)) return std::nullopt;
+  glm::vec3 centre(v.indexToWorld * glm::vec4(0.5f * glm::vec3(v.data->dims) - 0.5f, 1.0f));
+  float depth =
+      glm::dot(camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f), centre - camera.position);
+  if (!(depth > 0.0f)) return std::nullopt;
+  return depth;
 }
 
 float smallestSpacing(const VolumeInstance& v) {
@@ -95,16 +111,18 @@ std::vector<glm::vec2> convexHull(std::vector<glm::vec2> points) {
 }
 
 /// slices3d: planes perpendicular to the view direction, `spacing` apart in eye depth from
-/// the camera, through the union of the boxes in front of the near plane.
-Stack viewAlignedStack(const Camera& camera, const std::vector<Box>& boxes, float spacing,
-                       Diagnostics& diagnostics) {
+/// the camera, through the union of the boxes in front of the near plane. The slices through
+/// `slice k` volumes sample nothing of them: they only bound slabs, so that the rectangles
+/// sort with the translucent surfaces they cross to within a slab.
+Stack viewAlignedStack(const Camera& camera, const std::vector<SliceVolume>& volumes,
+                       const std::vector<Box>& boxes, float spacing, Diagnostics& diagnostics) {
   Stack stack;
   stack.axis = camera.orientation * glm::vec3(0.0f, 0.0f, -1.0f);
   std::vector<glm::vec2> ranges;
   glm::vec2 all(unbounded, -unbounded);
-  for (const Box& box : boxes) {
+  for (size_t v = 0; v < boxes.size(); ++v) {
     glm::vec2 r(unbounded, -unbounded);
-    for (const glm::vec3& p : box) {
+    for (const glm::vec3& p : boxes[v]) {
       float depth = glm::dot(stack.axis, p - camera.position);
       r = {std::min(r.x, depth), std::max(r.y, depth)};
     }
@@ -129,17 +147,22 @@ Stack viewAlignedStack(const Camera& camera, const std::vector<Box>& boxes, floa
     s.lo = std::max(static_cast<float>(k * spacing), all.x);
     s.hi = std::min(static_cast<float>((k + 1.0) * spacing), all.y);
     if (!(s.hi > s.lo)) continue;
+    bool crossed = false;
     for (size_t v = 0; v < ranges.size(); ++v)
-      if (ranges[v].x < s.hi && ranges[v].y > s.lo) s.mask |= 1u << v;
+      if (ranges[v].x < s.hi && ranges[v].y > s.lo) {
+        crossed = true;
+        if (!isSlice(*volumes[v].instance)) s.mask |= 1u << v;
+      }
     s.centre = 0.5f * (s.lo + s.hi);
-    if (s.mask != 0) stack.slices.push_back(s);
+    if (crossed) stack.slices.push_back(s);
   }
   return stack;
 }
 
 /// slices2d: per volume, the stack of slices perpendicular to the index axis most aligned
 /// with the view direction (the first volume's choice is the frame's stack axis), centred on
-/// the voxel centres along it (`step` > 1 merges slices, < 1 adds slices between them).
+/// the voxel centres along it (`step` > 1 merges slices, < 1 adds slices between them). A
+/// `slice k` volume's slices sample nothing, as in viewAlignedStack.
 Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& volumes,
                          const std::vector<Box>& boxes, float step, Diagnostics& diagnostics) {
   Stack stack;
@@ -172,7 +195,7 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
           1.0f - 1e-4f)
         aligned = i;
     size_t count = 0;
-    float first = 0.0f, width = 0.0f;
+    float start = 0.0f, width = 0.0f;
     std::function<float(float)> toAlong;  // stack coordinate → distance along the axis
     if (aligned >= 0) {
       glm::vec3 g = gradient[static_cast<size_t>(aligned)];
@@ -181,7 +204,7 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
       float cameraIndex = glm::dot(g, camera.position) + worldToIndex[3][aligned];
       float dims = static_cast<float>(volume.data->dims[aligned]);
       count = static_cast<size_t>(std::max(1.0f, std::round(dims / step)));
-      first = -0.5f;
+      start = -0.5f;
       width = dims / static_cast<float>(count);
       toAlong = [=](float index) { return sign * (index - cameraIndex) / length; };
     } else {
@@ -195,7 +218,7 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
       }
       float spacing = step * smallestSpacing(volume);
       count = static_cast<size_t>(std::max(1.0f, std::ceil((hi - lo) / spacing)));
-      first = lo;
+      start = lo;
       width = (hi - lo) / static_cast<float>(count);
       toAlong = [](float along) { return along; };
     }
@@ -208,13 +231,13 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
     }
     budget -= count;
     for (size_t m = 0; m < count; ++m) {
-      float a = toAlong(first + static_cast<float>(m) * width);
-      float b = toAlong(first + static_cast<float>(m + 1) * width);
+      float a = toAlong(start + static_cast<float>(m) * width);
+      float b = toAlong(start + static_cast<float>(m + 1) * width);
       Slice s;
       s.lo = std::min(a, b);
       s.hi = std::max(a, b);
-      s.centre = toAlong(first + (static_cast<float>(m) + 0.5f) * width);
-      s.mask = 1u << v;
+      s.centre = toAlong(start + (static_cast<float>(m) + 0.5f) * width);
+      s.mask = isSlice(volume) ? 0u : 1u << v;
       s.atCentre = aligned >= 0;
       stack.slices.push_back(s);
     }
@@ -311,14 +334,37 @@ std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, flo
   return table;
 }
 
-GLuint SliceRenderer::sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated) {
-  auto key = std::pair(volumeCount, preIntegrated);
-  auto it = slicePrograms_.find(key);
-  if (it != slicePrograms_.end()) return it->second;
-  GLuint p =
-      frame.compile(sliceVertexShader(), sliceFragmentShader(volumeCount, preIntegrated), "slice");
-  slicePrograms_.emplace(key, p);
-  return p;
+const SliceRenderer::Programs& SliceRenderer::programsFor(const SliceFrame& frame,
+                                                          const SliceVariant& variant) {
+  auto it = programs_.find(variant.key());
+  if (it != programs_.end()) return it->second;
+  Programs p;
+  p.slices = frame.compile(sliceVertexShader(), sliceFragmentShader(variant), "slice");
+  p.rectangles = frame.compile(sliceRectangleVertexShader(),
+                               sliceRectangleFragmentShader(variant, false), "slice rectangle");
+  if (variant.layers > 1)
+    p.rectangleMarks = frame.compile(sliceRectangleVertexShader(),
+                                     sliceRectangleFragmentShader(variant, true), "slice mark");
+  return programs_.emplace(variant.key(), p).first->second;
+}
+
+void SliceRenderer::prepareLayers(Functions& gl, glm::ivec2 size, int layers) {
+  glm::ivec3 wanted(size, layers - 1);
+  if (layerSize_ != wanted) {
+    gl.DeleteTextures(1, &layerImage_);
+    gl.DeleteTextures(1, &markTexture_);
+    gl.CreateTextures(GL_TEXTURE_2D_ARRAY, 1, &layerImage_);
+    gl.TextureStorage3D(layerImage_, 1, GL_RGBA32F, size.x, size.y, wanted.z);
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &markTexture_);
+    gl.TextureStorage2D(markTexture_, 1, GL_R8, size.x, size.y);
+    for (GLenum p : {GL_TEXTURE_MIN_FILTER, GL_TEXTURE_MAG_FILTER})
+      gl.TextureParameteri(markTexture_, p, GL_NEAREST);
+    if (markFramebuffer_ == 0) gl.CreateFramebuffers(1, &markFramebuffer_);
+    gl.NamedFramebufferTexture(markFramebuffer_, GL_COLOR_ATTACHMENT0, markTexture_, 0);
+    layerSize_ = wanted;
+  }
+  const float clear[] = {0.0f, 0.0f, 0.0f, 0.0f};
+  gl.ClearTexImage(layerImage_, 0, GL_RGBA, GL_FLOAT, clear);
 }
 
 GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, float thickness) {
@@ -345,24 +391,26 @@ GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, floa
   return t.texture;
 }
 
-GLuint SliceRenderer::surfaceProgram(const SliceFrame& frame) {
-  if (surfaceProgram_ == 0)
-    surfaceProgram_ =
-        frame.compile(slabSurfaceVertexShader(), slabSurfaceFragmentShader(), "slab surface");
-  return surfaceProgram_;
-}
-
 void SliceRenderer::release(Functions& gl) {
-  for (auto& [key, p] : slicePrograms_) gl.DeleteProgram(p);
-  slicePrograms_.clear();
+  for (auto& [key, p] : programs_)
+    for (GLuint program : {p.slices, p.rectangles, p.rectangleMarks}) gl.DeleteProgram(program);
+  programs_.clear();
   for (auto& [id, t] : tables_) gl.DeleteTextures(1, &t.texture);
   tables_.clear();
-  gl.DeleteProgram(surfaceProgram_);
-  gl.DeleteFramebuffers(1, &framebuffer_);
-  gl.DeleteVertexArrays(1, &vertexArray_);
-  GLuint buffers[] = {vertexBuffer_, indexBuffer_};
-  gl.DeleteBuffers(2, buffers);
-  surfaceProgram_ = framebuffer_ = vertexArray_ = vertexBuffer_ = indexBuffer_ = 0;
+  for (GLuint program : {surfaceProgram_, surfaceMarkProgram_, flushProgram_, flushAllProgram_})
+    gl.DeleteProgram(program);
+  GLuint framebuffers[] = {framebuffer_, markFramebuffer_};
+  gl.DeleteFramebuffers(2, framebuffers);
+  GLuint arrays[] = {vertexArray_, rectangleArray_, emptyArray_};
+  gl.DeleteVertexArrays(3, arrays);
+  GLuint buffers[] = {vertexBuffer_, indexBuffer_, rectangleBuffer_};
+  gl.DeleteBuffers(3, buffers);
+  GLuint textures[] = {layerImage_, markTexture_};
+  gl.DeleteTextures(2, textures);
+  surfaceProgram_ = surfaceMarkProgram_ = flushProgram_ = flushAllProgram_ = 0;
+  framebuffer_ = markFramebuffer_ = vertexArray_ = rectangleArray_ = emptyArray_ = 0;
+  vertexBuffer_ = indexBuffer_ = rectangleBuffer_ = layerImage_ = markTexture_ = 0;
+  layerSize_ = glm::ivec3(0);
 }
 
 void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& diagnostics) {
@@ -376,19 +424,44 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
                          "GL: slices2d has no pre-integration; post-classification is used");
   if (framebuffer_ == 0) {
     gl.CreateFramebuffers(1, &framebuffer_);
-    gl.CreateVertexArrays(1, &vertexArray_);
-    GLuint buffers[2];
-    gl.CreateBuffers(2, buffers);
+    GLuint arrays[3];
+    gl.CreateVertexArrays(3, arrays);
+    vertexArray_ = arrays[0];
+    rectangleArray_ = arrays[1];
+    emptyArray_ = arrays[2];
+    GLuint buffers[3];
+    gl.CreateBuffers(3, buffers);
     vertexBuffer_ = buffers[0];
     indexBuffer_ = buffers[1];
+    rectangleBuffer_ = buffers[2];
     gl.VertexArrayVertexBuffer(vertexArray_, 0, vertexBuffer_, 0, 7 * sizeof(float));
     gl.VertexArrayAttribFormat(vertexArray_, 0, 3, GL_FLOAT, GL_FALSE, 0);
     gl.VertexArrayAttribFormat(vertexArray_, 1, 4, GL_FLOAT, GL_FALSE, 3 * sizeof(float));
-    for (GLuint a : {0u, 1u}) {
-      gl.VertexArrayAttribBinding(vertexArray_, a, 0);
-      gl.EnableVertexArrayAttrib(vertexArray_, a);
-    }
+    gl.VertexArrayVertexBuffer(rectangleArray_, 0, rectangleBuffer_, 0, 4 * sizeof(float));
+    gl.VertexArrayAttribFormat(rectangleArray_, 0, 3, GL_FLOAT, GL_FALSE, 0);
+    gl.VertexArrayAttribFormat(rectangleArray_, 1, 1, GL_FLOAT, GL_FALSE, 3 * sizeof(float));
+    for (GLuint array : {vertexArray_, rectangleArray_})
+      for (GLuint a : {0u, 1u}) {
+        gl.VertexArrayAttribBinding(array, a, 0);
+        gl.EnableVertexArrayAttrib(array, a);
+      }
+    gl.VertexArrayElementBuffer(rectangleArray_, indexBuffer_);
   }
+
+  // What the shaders are specialised for; a sorted group's members are layered.
+  SliceVariant variant;
+  variant.volumeCount = volumeCount;
+  variant.preIntegrated = preIntegrated;
+  std::map<int32_t, int> groupSizes;
+  for (const SliceVolume& v : frame.volumes) {
+    const VolumeInstance& volume = *v.instance;
+    variant.paged = variant.paged || v.pageTable != 0;
+    variant.parallel = variant.parallel || (!volume.perspective && !isSlice(volume));
+    if (volume.sortedGroup >= 0 && !isSlice(volume))
+      variant.layers = std::max(variant.layers, ++groupSizes[volume.sortedGroup]);
+  }
+  if (variant.layers < 2) variant.layers = 0;
+  bool layered = variant.layers > 1;
 
   // The stack of slices, in ascending order along its axis.
   std::vector<Box> boxes;
@@ -402,7 +475,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   if (volumeCount > 0)
     stack = frame.method == GlMethod::slices2d
                 ? objectAlignedStack(camera, frame.volumes, boxes, frame.step, diagnostics)
-                : viewAlignedStack(camera, boxes, frame.step * spacing, diagnostics);
+                : viewAlignedStack(camera, frame.volumes, boxes, frame.step * spacing, diagnostics);
   std::stable_sort(stack.slices.begin(), stack.slices.end(),
                    [](const Slice& a, const Slice& b) { return a.centre < b.centre; });
   std::vector<float> bounds;
@@ -410,6 +483,34 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   size_t slabCount = bounds.size() + 1;
   auto slabLo = [&](size_t j) { return j == 0 ? -unbounded : bounds[j - 1]; };
   auto slabHi = [&](size_t j) { return j == bounds.size() ? unbounded : bounds[j]; };
+
+  // The `slice k` rectangles (the voxel centres k along the slice axis, to the box faces
+  // across it) as one batch of translucent triangles, each vertex with its volume's index.
+  auto rectangleMesh = std::make_shared<Mesh>();
+  std::vector<float> rectangleVertices;
+  for (size_t v = 0; v < frame.volumes.size(); ++v) {
+    const VolumeInstance& volume = *frame.volumes[v].instance;
+    int axis = std::clamp(volume.sliceAxis, 0, 2);
+    if (!isSlice(volume) || volume.slice >= volume.data->dims[axis]) continue;
+    auto base = static_cast<uint32_t>(rectangleMesh->positions.size());
+    glm::vec3 far = glm::vec3(volume.data->dims) - 0.5f;
+    int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    for (int corner : {0, 1, 3, 2}) {
+      glm::vec3 index(static_cast<float>(volume.slice));
+      index[u] = (corner & 1) ? far[u] : -0.5f;
+      index[w] = (corner & 2) ? far[w] : -0.5f;
+      glm::vec3 p(volume.indexToWorld * glm::vec4(index, 1.0f));
+      rectangleMesh->positions.push_back(p);
+      rectangleVertices.insert(rectangleVertices.end(), {p.x, p.y, p.z, static_cast<float>(v)});
+    }
+    for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) rectangleMesh->indices.push_back(base + i);
+  }
+  rectangleMesh->solid = false;
+  SurfaceBatch rectangles;
+  rectangles.mesh = rectangleMesh;
+  std::vector<const SurfaceBatch*> items = frame.translucent;
+  const size_t rectangleItem = items.size();
+  if (!rectangleMesh->indices.empty()) items.push_back(&rectangles);
 
   // Back to front: every slice and slab by its distance from the camera along the axis. A
   // ray meets parallel planes in the order of that distance on its side of the camera, and
@@ -432,8 +533,8 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
 
   // Translucent primitives into the slabs their extent along the axis crosses.
   std::vector<Piece> pieces;
-  for (size_t i = 0; i < frame.translucent.size(); ++i) {
-    const SurfaceBatch& batch = *frame.translucent[i];
+  for (size_t i = 0; i < items.size(); ++i) {
+    const SurfaceBatch& batch = *items[i];
     if (!batch.mesh) continue;
     const Mesh& mesh = *batch.mesh;
     std::vector<float> along(mesh.positions.size());
@@ -480,7 +581,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
     slabRuns[slab].first = runs.size();
     for (; k < pieces.size() && pieces[k].slab == slab; ++k) {
       const Piece& piece = pieces[k];
-      const Mesh& mesh = *frame.translucent[piece.item]->mesh;
+      const Mesh& mesh = *items[piece.item]->mesh;
       uint32_t per = primitiveSize(mesh.primitive);
       if (runs.size() == slabRuns[slab].first || runs.back().item != piece.item ||
           runs.back().clipped != piece.clipped)
@@ -492,9 +593,13 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
     slabRuns[slab].second = runs.size();
   }
 
-  // Each slice's proxy: the convex hull on screen of its slab ∩ the boxes it samples,
-  // or the whole screen where that reaches behind the camera. Laid out in event order, so
-  // consecutive slices draw with one call (blending follows primitive order).
+  // Each slice's proxy: the convex hull on screen of its slab ∩ the boxes it samples (moved
+  // along the view direction to the box centre's depth for a parallel volume, where its
+  // lines cross the pixel rays), or the whole screen where that reaches behind the camera.
+  // Laid out in event order, so consecutive slices draw with one call (blending follows
+  // primitive order).
+  std::vector<std::optional<float>> parallel;
+  for (const SliceVolume& v : frame.volumes) parallel.push_back(parallelDepth(camera, *v.instance));
   std::vector<float> vertices;
   std::vector<std::pair<GLint, GLsizei>> sliceVertices(stack.slices.size(), {0, 0});
   std::vector<glm::vec3> points;
@@ -504,9 +609,14 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
     if (e.slab) continue;
     const Slice& s = stack.slices[e.index];
     points.clear();
-    for (size_t v = 0; v < boxes.size(); ++v)
-      if (s.mask & (1u << v))
-        slabBoxVertices(boxes[v], stack.axis, camera.position, s.lo, s.hi, points);
+    for (size_t v = 0; v < boxes.size(); ++v) {
+      if (!(s.mask & (1u << v))) continue;
+      size_t first = points.size();
+      slabBoxVertices(boxes[v], stack.axis, camera.position, s.lo, s.hi, points);
+      if (parallel[v])
+        for (size_t p = first; p < points.size(); ++p)
+          points[p] -= (glm::dot(forward, points[p] - camera.position) - *parallel[v]) * forward;
+    }
     screen.clear();
     bool whole = false;
     for (const glm::vec3& p : points) {
@@ -525,15 +635,36 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   }
   if (vertices.empty() && pieces.empty()) return;
 
-  GLuint slices = volumeCount > 0 ? sliceProgram(frame, volumeCount, preIntegrated) : 0;
-  GLuint surfaces = pieces.empty() ? 0 : surfaceProgram(frame);
-  if ((volumeCount > 0 && slices == 0) || (!pieces.empty() && surfaces == 0)) return;
+  auto program = [&](GLuint& p, const std::string& vertex, const std::string& fragment,
+                     const char* what) {
+    if (p == 0) p = frame.compile(vertex, fragment, what);
+    return p != 0;
+  };
+  const Programs* volumePrograms = volumeCount > 0 ? &programsFor(frame, variant) : nullptr;
+  bool surfaces = pieces.size() > 0 && !frame.translucent.empty();
+  bool ready =
+      (volumeCount == 0 || (volumePrograms->slices != 0 && volumePrograms->rectangles != 0 &&
+                            (!layered || volumePrograms->rectangleMarks != 0))) &&
+      (!surfaces || program(surfaceProgram_, slabSurfaceVertexShader(),
+                            slabSurfaceFragmentShader(false), "slab surface")) &&
+      (!layered || !surfaces ||
+       program(surfaceMarkProgram_, slabSurfaceVertexShader(), slabSurfaceFragmentShader(true),
+               "slab surface mark")) &&
+      (!layered || (program(flushProgram_, fullscreenVertexShader(),
+                            layerFlushFragmentShader(false), "layer flush") &&
+                    program(flushAllProgram_, fullscreenVertexShader(),
+                            layerFlushFragmentShader(true), "layer flush")));
+  if (!ready) return;
+  GLuint slices = volumePrograms ? volumePrograms->slices : 0;
   auto bytes = [](const auto& v) {
     return static_cast<GLsizeiptr>(std::max<size_t>(v.size(), 1) * sizeof(v[0]));
   };
   gl.NamedBufferData(vertexBuffer_, bytes(vertices), vertices.empty() ? nullptr : vertices.data(),
                      GL_STREAM_DRAW);
   gl.NamedBufferData(indexBuffer_, bytes(indices), indices.empty() ? nullptr : indices.data(),
+                     GL_STREAM_DRAW);
+  gl.NamedBufferData(rectangleBuffer_, bytes(rectangleVertices),
+                     rectangleVertices.empty() ? nullptr : rectangleVertices.data(),
                      GL_STREAM_DRAW);
 
   gl.NamedFramebufferTexture(framebuffer_, GL_COLOR_ATTACHMENT0, frame.output, 0);
@@ -544,14 +675,17 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   gl.BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over", back to front
   gl.DepthMask(GL_FALSE);
   gl.DepthFunc(GL_LESS);
+  if (layered) {
+    prepareLayers(gl, frame.size, variant.layers);
+    gl.NamedFramebufferTexture(markFramebuffer_, GL_DEPTH_ATTACHMENT, frame.depth, 0);
+    gl.BindImageTexture(1, layerImage_, 0, GL_TRUE, 0, GL_READ_WRITE, GL_RGBA32F);
+  }
 
   if (slices != 0) {
     glm::mat4 inverseViewProjection = glm::inverse(frame.viewProjection);
     auto loc = [&](const char* name) { return gl.GetUniformLocation(slices, name); };
     gl.ProgramUniformMatrix4fv(slices, loc("inverseViewProjection"), 1, GL_FALSE,
                                glm::value_ptr(inverseViewProjection));
-    gl.ProgramUniform3fv(slices, loc("cameraPosition"), 1, glm::value_ptr(camera.position));
-    gl.ProgramUniform3fv(slices, loc("cameraForward"), 1, glm::value_ptr(forward));
     gl.ProgramUniform3fv(slices, loc("stackAxis"), 1, glm::value_ptr(stack.axis));
     gl.ProgramUniform1f(slices, loc("nearDistance"), camera.nearDistance);
     gl.ProgramUniform1f(slices, loc("farDistance"), camera.farDistance);
@@ -559,75 +693,124 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
                         static_cast<float>(frame.size.y));
     gl.BindTextureUnit(1, frame.opaqueDistance);
     for (int v = 0; v < volumeCount; ++v) {
-      gl.BindTextureUnit(static_cast<GLuint>(2 + v), frame.volumes[static_cast<size_t>(v)].voxels);
-      gl.BindTextureUnit(static_cast<GLuint>(2 + volumeCount + v),
-                         frame.volumes[static_cast<size_t>(v)].transfer);
-      gl.BindTextureUnit(static_cast<GLuint>(2 + 2 * volumeCount + v),
-                         frame.volumes[static_cast<size_t>(v)].occupancy);
+      const SliceVolume& volume = frame.volumes[static_cast<size_t>(v)];
+      gl.BindTextureUnit(static_cast<GLuint>(2 + v), volume.voxels);
+      gl.BindTextureUnit(static_cast<GLuint>(2 + volumeCount + v), volume.transfer);
+      gl.BindTextureUnit(static_cast<GLuint>(2 + 2 * volumeCount + v), volume.occupancy);
       if (preIntegrated)
-        gl.BindTextureUnit(
-            static_cast<GLuint>(2 + 3 * volumeCount + v),
-            tableFor(gl, *frame.volumes[static_cast<size_t>(v)].instance, stack.spacing));
+        gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount + v),
+                           tableFor(gl, *volume.instance, stack.spacing));
+      if (variant.paged)
+        gl.BindTextureUnit(static_cast<GLuint>(2 + 4 * volumeCount + v), volume.pageTable);
     }
     if (preIntegrated) gl.ProgramUniform1f(slices, loc("slabThickness"), stack.spacing);
   }
-  if (surfaces != 0) {
-    auto loc = [&](const char* name) { return gl.GetUniformLocation(surfaces, name); };
-    gl.ProgramUniformMatrix4fv(surfaces, loc("viewProjection"), 1, GL_FALSE,
-                               glm::value_ptr(frame.viewProjection));
-    gl.ProgramUniform3fv(surfaces, loc("cameraPosition"), 1, glm::value_ptr(camera.position));
-    gl.ProgramUniform3fv(surfaces, loc("slabOrigin"), 1, glm::value_ptr(camera.position));
-    gl.ProgramUniform3fv(surfaces, loc("slabAxis"), 1, glm::value_ptr(stack.axis));
+  // The uniforms the slice, rectangle and surface programs share.
+  std::vector<GLuint> slabPrograms = {slices, surfaceProgram_, surfaceMarkProgram_};
+  if (volumePrograms) {
+    slabPrograms.push_back(volumePrograms->rectangles);
+    slabPrograms.push_back(volumePrograms->rectangleMarks);
   }
-  GLint slabBounds = surfaces != 0 ? gl.GetUniformLocation(surfaces, "slabBounds") : -1;
+  for (GLuint p : slabPrograms) {
+    if (p == 0) continue;
+    auto loc = [&](const char* name) { return gl.GetUniformLocation(p, name); };
+    gl.ProgramUniformMatrix4fv(p, loc("viewProjection"), 1, GL_FALSE,
+                               glm::value_ptr(frame.viewProjection));
+    gl.ProgramUniform3fv(p, loc("cameraPosition"), 1, glm::value_ptr(camera.position));
+    gl.ProgramUniform3fv(p, loc("cameraForward"), 1, glm::value_ptr(forward));
+    gl.ProgramUniform3fv(p, loc("slabOrigin"), 1, glm::value_ptr(camera.position));
+    gl.ProgramUniform3fv(p, loc("slabAxis"), 1, glm::value_ptr(stack.axis));
+  }
 
   // Slices are drawn without the depth test: each sample's interval already ends at the
-  // opaque surface, and the slice straddling it keeps its front part.
-  GLint pendingFirst = 0;
-  GLsizei pendingCount = 0;
+  // opaque surface, and the slice straddling it keeps its front part. With sorted layers
+  // each slice is drawn on its own, after the previous one's layer image stores.
+  std::vector<std::pair<GLint, GLsizei>> pending;
   auto flushSlices = [&] {
-    if (pendingCount == 0) return;
+    if (pending.empty()) return;
     gl.UseProgram(slices);
     gl.Disable(GL_DEPTH_TEST);
     gl.Disable(GL_CULL_FACE);
     gl.BindVertexArray(vertexArray_);
-    gl.DrawArrays(GL_TRIANGLES, pendingFirst, pendingCount);
-    pendingCount = 0;
+    if (!layered) {
+      gl.DrawArrays(GL_TRIANGLES, pending.front().first,
+                    pending.back().first + pending.back().second - pending.front().first);
+    } else {
+      for (auto [first, count] : pending) {
+        gl.DrawArrays(GL_TRIANGLES, first, count);
+        gl.MemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+      }
+    }
+    pending.clear();
+  };
+  // The layers held for the current piece of ray, composited over the output and cleared:
+  // where the mark texture is set, or everywhere.
+  auto flushLayers = [&](bool everywhere) {
+    gl.UseProgram(everywhere ? flushAllProgram_ : flushProgram_);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    gl.Disable(GL_CLIP_DISTANCE0);
+    gl.Disable(GL_CLIP_DISTANCE1);
+    gl.BindTextureUnit(0, markTexture_);
+    gl.BindVertexArray(emptyArray_);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+    gl.MemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
   };
   std::vector<SurfaceBinding> borrowed(frame.translucent.size());
-  for (const Event& e : events) {
-    if (!e.slab) {
-      auto [first, count] = sliceVertices[e.index];
-      if (count == 0) continue;
-      if (pendingCount == 0) pendingFirst = first;
-      pendingCount += count;
-      continue;
-    }
-    auto [begin, end] = slabRuns[e.index];
-    if (begin == end) continue;
-    flushSlices();
-    gl.UseProgram(surfaces);
+  // One slab's translucent runs, as colour or (`mark`) as the mark of where they lie.
+  auto drawRuns = [&](size_t slab, bool mark) {
     gl.Enable(GL_DEPTH_TEST);
-    for (size_t r = begin; r < end; ++r) {
+    for (size_t r = slabRuns[slab].first; r < slabRuns[slab].second; ++r) {
       const Run& run = runs[r];
-      SurfaceBinding binding = frame.bindSurface(surfaces, run.item);
-      if (binding.vertexArray == 0) continue;
-      borrowed[run.item] = binding;
-      gl.VertexArrayElementBuffer(binding.vertexArray, indexBuffer_);
-      float lo = run.clipped ? slabLo(e.index) : -unbounded;
-      float hi = run.clipped ? slabHi(e.index) : unbounded;
-      gl.ProgramUniform2f(surfaces, slabBounds, lo, hi);
+      bool rectangle = run.item == rectangleItem;
+      GLuint p = rectangle ? (mark ? volumePrograms->rectangleMarks : volumePrograms->rectangles)
+                           : (mark ? surfaceMarkProgram_ : surfaceProgram_);
+      gl.UseProgram(p);
+      if (rectangle) {
+        gl.Disable(GL_CULL_FACE);
+        gl.BindVertexArray(rectangleArray_);
+      } else {
+        SurfaceBinding binding = frame.bindSurface(p, run.item);
+        if (binding.vertexArray == 0) continue;
+        borrowed[run.item] = binding;
+        gl.VertexArrayElementBuffer(binding.vertexArray, indexBuffer_);
+      }
+      float lo = run.clipped ? slabLo(slab) : -unbounded;
+      float hi = run.clipped ? slabHi(slab) : unbounded;
+      gl.ProgramUniform2f(p, gl.GetUniformLocation(p, "slabBounds"), lo, hi);
       for (GLenum plane : {GL_CLIP_DISTANCE0, GL_CLIP_DISTANCE1})
         run.clipped ? gl.Enable(plane) : gl.Disable(plane);
-      gl.DrawElements(drawMode(frame.translucent[run.item]->mesh->primitive), run.count,
-                      GL_UNSIGNED_INT,
+      gl.DrawElements(drawMode(items[run.item]->mesh->primitive), run.count, GL_UNSIGNED_INT,
                       reinterpret_cast<const void*>(run.offset * sizeof(uint32_t)));
     }
+  };
+  for (const Event& e : events) {
+    if (!e.slab) {
+      if (sliceVertices[e.index].second > 0) pending.push_back(sliceVertices[e.index]);
+      continue;
+    }
+    if (slabRuns[e.index].first == slabRuns[e.index].second) continue;
+    flushSlices();
+    if (layered) {
+      // The slab's fragments cut the ray where they lie: the layers held behind them are
+      // flushed there first.
+      const float zero[] = {0.0f, 0.0f, 0.0f, 0.0f};
+      gl.ClearTexImage(markTexture_, 0, GL_RGBA, GL_FLOAT, zero);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, markFramebuffer_);
+      gl.Disable(GL_BLEND);
+      drawRuns(e.index, true);
+      gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+      gl.Enable(GL_BLEND);
+      flushLayers(false);
+    }
+    drawRuns(e.index, false);
   }
   flushSlices();
+  if (layered) flushLayers(true);
 
-  for (const SurfaceBinding& b : borrowed)
-    if (b.vertexArray != 0) gl.VertexArrayElementBuffer(b.vertexArray, b.elementBuffer);
+  for (size_t i = 0; i < borrowed.size(); ++i)
+    if (borrowed[i].vertexArray != 0)
+      gl.VertexArrayElementBuffer(borrowed[i].vertexArray, borrowed[i].elementBuffer);
   gl.Disable(GL_CLIP_DISTANCE0);
   gl.Disable(GL_CLIP_DISTANCE1);
   gl.Disable(GL_CULL_FACE);

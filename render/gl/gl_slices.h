@@ -8,9 +8,14 @@
 // [lo, hi] of distance along the axis from the camera, composited back to front as one
 // sample per ray and volume with the ray's own path length through the interval (so the
 // opacity is corrected for the slab thickness and for the oblique path under perspective).
-// Translucent primitives are binned by their extent along the axis into the slabs between
-// consecutive slice centres, clipped to each slab with gl_ClipDistance and drawn between the
-// slices that bound it, back to front.
+// Translucent primitives, and the rectangles of `slice k` volumes, are binned by their extent
+// along the axis into the slabs between consecutive slice centres, clipped to each slab with
+// gl_ClipDistance and drawn between the slices that bound it, back to front.
+//
+// A `perspective FALSE` volume is sampled along lines parallel to the view direction, as
+// raycast and the reference sample it. Members of a `sorted` MultiVolume composite whole, in
+// rank order, between the box faces (and fragments) that cut a ray: each slice keeps the
+// layers of the piece of ray it is in in a per-pixel layer image, flushed at each cut.
 
 #include <cstdint>
 #include <functional>
@@ -22,6 +27,7 @@
 #include "parser/diagnostics.h"
 #include "render/gl/gl_functions.h"
 #include "render/gl/gl_renderer.h"
+#include "render/gl/gl_slice_shaders.h"
 #include "runtime/render_list.h"
 
 namespace volscene::gl {
@@ -34,6 +40,8 @@ struct SliceVolume {
   GLuint transfer = 0;
   /// Per brick of VolumeData::dims.w voxels: non-zero where a sample may have opacity.
   GLuint occupancy = 0;
+  /// A paged volume's page table (0: one whole texture).
+  GLuint pageTable = 0;
 };
 
 /// A translucent batch bound for drawing: the renderer's vertex array for its mesh and that
@@ -93,14 +101,24 @@ class SliceRenderer {
     uint64_t lastFrame = 0;
   };
 
-  GLuint sliceProgram(const SliceFrame& frame, int volumeCount, bool preIntegrated);
-  GLuint surfaceProgram(const SliceFrame& frame);
+  /// The programs of one variant: slices, `slice k` rectangles and their marks.
+  struct Programs {
+    GLuint slices = 0, rectangles = 0, rectangleMarks = 0;
+  };
 
-  std::map<std::pair<int, bool>, GLuint> slicePrograms_;
+  const Programs& programsFor(const SliceFrame& frame, const SliceVariant& variant);
+  /// The layer image and mark texture of sorted groups, made for the frame's size.
+  void prepareLayers(Functions& gl, glm::ivec2 size, int layers);
+
+  std::map<int, Programs> programs_;  // by SliceVariant::key()
   std::unordered_map<uint64_t, Table> tables_;
   uint64_t frame_ = 0;
-  GLuint surfaceProgram_ = 0;
+  GLuint surfaceProgram_ = 0, surfaceMarkProgram_ = 0;
+  GLuint flushProgram_ = 0, flushAllProgram_ = 0;
   GLuint framebuffer_ = 0, vertexArray_ = 0, vertexBuffer_ = 0, indexBuffer_ = 0;
+  GLuint rectangleArray_ = 0, rectangleBuffer_ = 0, emptyArray_ = 0;
+  GLuint layerImage_ = 0, markTexture_ = 0, markFramebuffer_ = 0;
+  glm::ivec3 layerSize_{0};
 };
 
 }  // namespace volscene::gl
