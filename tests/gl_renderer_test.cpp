@@ -107,9 +107,11 @@ class GlRendererTest : public ::testing::Test {
     renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
     ASSERT_NE(renderer, nullptr) << diagnostics.str();
   }
-  glm::vec4 centre(const RenderList& list, float step = 1.0f) {
+  glm::vec4 centre(const RenderList& list, float step = 1.0f,
+                   GlMethod method = GlMethod::raycast) {
     GlRenderOptions options;
     options.step = step;
+    options.method = method;
     GlImage image = renderer->render(list, options, diagnostics);
     EXPECT_FALSE(diagnostics.hasErrors()) << diagnostics.str();
     EXPECT_EQ(image.width, imageSize);
@@ -224,7 +226,7 @@ TEST_F(GlRendererTest, OverlappingVolumesAddExtinctionAndEmission) {
 
 TEST_F(GlRendererTest, SortedGroupCompositesTheNearerVolumeWhole) {
   // The boxes of the test above in one `sorted` MultiVolume: where they overlap, B (the
-  // nearer centre) is integrated first and A behind it.
+  // nearer centre) is integrated first and A behind it, by every method.
   glm::vec3 colorA(1.0f, 0.2f, 0.0f), colorB(0.0f, 0.4f, 1.0f);
   float sa = sigmaOf(0.4f), sb = sigmaOf(0.7f);
   RenderList list;
@@ -240,9 +242,12 @@ TEST_F(GlRendererTest, SortedGroupCompositesTheNearerVolumeWhole) {
   };
   segment(sb, colorB, 2.0f);
   segment(sa, colorA, 2.0f);
-  glm::vec4 c = centre(list, 0.5f);
-  expectColor(c, expected);
-  EXPECT_NEAR(c.a, 1.0f - t, tolerance);
+  for (GlMethod method : {GlMethod::raycast, GlMethod::slices3d, GlMethod::slices2d}) {
+    SCOPED_TRACE(static_cast<int>(method));
+    glm::vec4 c = centre(list, 0.5f, method);
+    expectColor(c, expected);
+    EXPECT_NEAR(c.a, 1.0f - t, tolerance);
+  }
 }
 
 TEST_F(GlRendererTest, OpaqueQuadEndsTheIntegral) {

@@ -414,29 +414,125 @@ TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
   v.material = SurfaceMaterial{};
   list.volumes.push_back(v);
   list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
-  GlImage whole = render(list, GlMethod::raycast, 0.5f);
-  uint64_t wholeBytes = renderer->stats().volumeBytes;
-  EXPECT_EQ(wholeBytes, 64u * 64u * 64u);
-  // The ball is drawn: the centre is far from the sky colour.
-  glm::vec4 middle = whole.at(imageSize / 2, imageSize / 2);
-  EXPECT_GT(glm::length(glm::vec3(middle) - glm::vec3(0.1f, 0.1f, 0.15f)), 0.2f);
-
   Diagnostics pagedDiagnostics;
   auto paged = GlRenderer::createHeadless(imageSize, imageSize, pagedDiagnostics);
   ASSERT_NE(paged, nullptr);
-  GlRenderOptions options;
-  options.step = 0.5f;
-  options.textureBudget = 64u * 64u * 64u * 3 / 4;
-  GlImage image = paged->render(list, options, pagedDiagnostics);
-  EXPECT_FALSE(pagedDiagnostics.hasErrors()) << pagedDiagnostics.str();
-  EXPECT_EQ(pagedDiagnostics.str(), "");
-  uint64_t pagedBytes = paged->stats().volumeBytes;
-  double db = psnr(toImage(image), toImage(whole));
-  std::printf("GlSlices paged volume: %llu bytes uploaded against %llu whole, %.1f dB\n",
-              static_cast<unsigned long long>(pagedBytes),
-              static_cast<unsigned long long>(wholeBytes), db);
-  EXPECT_EQ(pagedBytes, 8u * 20u * 20u * 20u);
-  EXPECT_GE(db, 60.0);
+  // Every method draws the paged volume from the same atlas, uploaded once. Floors: raycast
+  // and slices2d give the whole texture's image to the bit on llvmpipe; slices3d's samples
+  // differ in isolated pixels, by a level or two (49 dB).
+  for (auto [method, floor] :
+       {std::pair(GlMethod::raycast, 60.0), std::pair(GlMethod::slices3d, 45.0),
+        std::pair(GlMethod::slices2d, 60.0)}) {
+    GlImage whole = render(list, method, 0.5f);
+    uint64_t wholeBytes = renderer->stats().volumeBytes;
+    EXPECT_EQ(wholeBytes, 64u * 64u * 64u);
+    // The ball is drawn: the centre is far from the sky colour.
+    glm::vec4 middle = whole.at(imageSize / 2, imageSize / 2);
+    EXPECT_GT(glm::length(glm::vec3(middle) - glm::vec3(0.1f, 0.1f, 0.15f)), 0.2f)
+        << methodName(method);
+
+    GlRenderOptions options;
+    options.method = method;
+    options.step = 0.5f;
+    options.textureBudget = 64u * 64u * 64u * 3 / 4;
+    GlImage image = paged->render(list, options, pagedDiagnostics);
+    EXPECT_FALSE(pagedDiagnostics.hasErrors()) << pagedDiagnostics.str();
+    EXPECT_EQ(pagedDiagnostics.str(), "");
+    uint64_t pagedBytes = paged->stats().volumeBytes;
+    double db = psnr(toImage(image), toImage(whole));
+    std::printf("GlSlices paged volume %s: %llu bytes uploaded against %llu whole, %.1f dB\n",
+                methodName(method), static_cast<unsigned long long>(pagedBytes),
+                static_cast<unsigned long long>(wholeBytes), db);
+    EXPECT_EQ(pagedBytes, 8u * 20u * 20u * 20u);
+    EXPECT_GE(db, floor) << methodName(method);
+  }
+}
+
+/// A constant box of `n`³ voxels, centre ± half, with colour `color` and opacity `alpha` per
+/// world unit.
+VolumeInstance constantBox(uint64_t id, int n, glm::vec3 centre, float half, glm::vec3 color,
+                           float alpha) {
+  VolumeInstance v = generated(id, GeneratedVolume::sphereDistance, n);
+  v.indexToWorld = glm::translate(glm::mat4(1.0f), centre) *
+                   glm::scale(glm::mat4(1.0f), glm::vec3(half)) * v.indexToWorld;
+  v.transfer.key = {0.0f, 1.0f};
+  v.transfer.color = {color, color};
+  v.transfer.opacity = {alpha, alpha};
+  v.unitDistanceWorld = 1.0f;
+  return v;
+}
+
+/// Two overlapping constant boxes in one `sorted` MultiVolume, the smaller one in front of
+/// the other's centre, and a translucent quad through both.
+RenderList sortedBoxesWorld() {
+  RenderList list = withCamera(orbit(25.0f, -15.0f, 4.5f));
+  list.volumes.push_back(constantBox(1, 24, glm::vec3(0.0f), 1.0f, glm::vec3(1, 0.4f, 0.1f), 0.6f));
+  list.volumes.push_back(
+      constantBox(2, 16, glm::vec3(0.3f, 0.2f, 0.5f), 0.45f, glm::vec3(0.1f, 0.5f, 1), 0.8f));
+  for (VolumeInstance& v : list.volumes) v.sortedGroup = 0;
+  list.surfaces.push_back(quad(3, 0.7f, glm::vec4(1.0f, 1.0f, 1.0f, 0.3f),
+                               glm::rotate(glm::mat4(1.0f), 0.3f, glm::vec3(0, 1, 0))));
+  return list;
+}
+
+TEST_F(GlSlices, SortedGroupCompositesEachMemberWholeBetweenCuts) {
+  // Where the small box lies, it is composited in front of the large one's part beside it
+  // (the part in front of the small box's entry face, and the quad, cut the ray first).
+  // Floors: slices3d reaches 71 dB on llvmpipe (its slices share the cuts exactly); slices2d
+  // 50, its two stacks being offset by part of a voxel, so that a cut falls inside a slice
+  // of the other volume.
+  RenderList list = sortedBoxesWorld();
+  expectPsnr("sorted", list, {{GlMethod::slices3d, 1.0f, 60.0}, {GlMethod::slices2d, 1.0f, 44.0}});
+  // Interleaved, the boxes mix where they overlap: far from the sorted reference.
+  RgbaImage reference = renderReference(list, imageSize, imageSize);
+  for (VolumeInstance& v : list.volumes) v.sortedGroup = -1;
+  for (GlMethod method : {GlMethod::slices3d, GlMethod::slices2d}) {
+    double db = psnr(toImage(render(list, method)), reference);
+    std::printf("GlSlices sorted, drawn interleaved %s: %.1f dB\n", methodName(method), db);
+    EXPECT_LT(db, 35.0);
+  }
+}
+
+TEST_F(GlSlices, PerspectiveFalseSamplesParallelLines) {
+  // A wide field of view, the volume off the view axis: its parallel image differs from the
+  // perspective one by far more than the floors.
+  Camera camera = orbit(30.0f, -20.0f, 2.6f, glm::vec3(0.5f, 0.3f, 0.0f));
+  camera.fieldOfView = 1.3f;
+  RenderList list = withCamera(camera);
+  VolumeInstance v = generated(1, GeneratedVolume::sheppLogan, 48);
+  v.perspective = false;
+  list.volumes.push_back(v);
+  list.surfaces.push_back(litSphere(2, 0.4f, 0.5f, glm::vec3(0.2f, 0.1f, 0.3f)));
+  expectBothMethods("parallel", list);
+  RgbaImage reference = renderReference(list, imageSize, imageSize);
+  list.volumes[0].perspective = true;
+  for (GlMethod method : {GlMethod::slices3d, GlMethod::slices2d}) {
+    double db = psnr(toImage(render(list, method)), reference);
+    std::printf("GlSlices parallel, drawn in perspective %s: %.1f dB\n", methodName(method), db);
+    EXPECT_LT(db, 29.0);
+  }
+}
+
+TEST_F(GlSlices, SliceRectangleSortsWithVolumeAndQuad) {
+  // A lit slice across y of one volume through another volume, and a translucent quad
+  // crossing both: each covers the others on one side of their crossings.
+  RenderList list = withCamera(orbit(20.0f, -35.0f, 4.5f));
+  VolumeInstance slice = generated(1, GeneratedVolume::blobs, 32);
+  slice.slice = 13;
+  slice.sliceAxis = 1;
+  slice.transfer.opacity = {0.0f, 0.3f, 0.6f, 0.9f};
+  slice.material = SurfaceMaterial{};
+  list.volumes.push_back(slice);
+  list.volumes.push_back(generated(2, GeneratedVolume::sheppLogan, 40, glm::vec3(0.4f, 0.3f, 0)));
+  list.surfaces.push_back(quad(3, 0.8f, glm::vec4(0.9f, 0.2f, 0.2f, 0.5f),
+                               glm::rotate(glm::mat4(1.0f), 1.2f, glm::vec3(1, 0, 0))));
+  expectBothMethods("slice", list);
+  // The slice is a rectangle, not the integrated volume.
+  RgbaImage reference = renderReference(list, imageSize, imageSize);
+  list.volumes[0].slice = -1;
+  double db = psnr(toImage(render(list, GlMethod::slices3d)), reference);
+  std::printf("GlSlices slice, drawn whole: %.1f dB\n", db);
+  EXPECT_LT(db, 35.0);
 }
 
 TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {
