@@ -195,7 +195,7 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
           1.0f - 1e-4f)
         aligned = i;
     size_t count = 0;
-    float start = 0.0f, width = 0.0f;
+    float first = 0.0f, width = 0.0f;
     std::function<float(float)> toAlong;  // stack coordinate → distance along the axis
     if (aligned >= 0) {
       glm::vec3 g = gradient[static_cast<size_t>(aligned)];
@@ -204,7 +204,7 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
       float cameraIndex = glm::dot(g, camera.position) + worldToIndex[3][aligned];
       float dims = static_cast<float>(volume.data->dims[aligned]);
       count = static_cast<size_t>(std::max(1.0f, std::round(dims / step)));
-      start = -0.5f;
+      first = -0.5f;
       width = dims / static_cast<float>(count);
       toAlong = [=](float index) { return sign * (index - cameraIndex) / length; };
     } else {
@@ -218,7 +218,7 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
       }
       float spacing = step * smallestSpacing(volume);
       count = static_cast<size_t>(std::max(1.0f, std::ceil((hi - lo) / spacing)));
-      start = lo;
+      first = lo;
       width = (hi - lo) / static_cast<float>(count);
       toAlong = [](float along) { return along; };
     }
@@ -231,12 +231,12 @@ Stack objectAlignedStack(const Camera& camera, const std::vector<SliceVolume>& v
     }
     budget -= count;
     for (size_t m = 0; m < count; ++m) {
-      float a = toAlong(start + static_cast<float>(m) * width);
-      float b = toAlong(start + static_cast<float>(m + 1) * width);
+      float a = toAlong(first + static_cast<float>(m) * width);
+      float b = toAlong(first + static_cast<float>(m + 1) * width);
       Slice s;
       s.lo = std::min(a, b);
       s.hi = std::max(a, b);
-      s.centre = toAlong(start + (static_cast<float>(m) + 0.5f) * width);
+      s.centre = toAlong(first + (static_cast<float>(m) + 0.5f) * width);
       s.mask = isSlice(volume) ? 0u : 1u << v;
       s.atCentre = aligned >= 0;
       stack.slices.push_back(s);
@@ -635,25 +635,30 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   }
   if (vertices.empty() && pieces.empty()) return;
 
+  // The programs this frame needs, compiled once each (a failure is reported and the frame's
+  // volumes and translucent surfaces are not drawn).
   auto program = [&](GLuint& p, const std::string& vertex, const std::string& fragment,
                      const char* what) {
     if (p == 0) p = frame.compile(vertex, fragment, what);
     return p != 0;
   };
   const Programs* volumePrograms = volumeCount > 0 ? &programsFor(frame, variant) : nullptr;
-  bool surfaces = pieces.size() > 0 && !frame.translucent.empty();
-  bool ready =
-      (volumeCount == 0 || (volumePrograms->slices != 0 && volumePrograms->rectangles != 0 &&
-                            (!layered || volumePrograms->rectangleMarks != 0))) &&
-      (!surfaces || program(surfaceProgram_, slabSurfaceVertexShader(),
-                            slabSurfaceFragmentShader(false), "slab surface")) &&
-      (!layered || !surfaces ||
-       program(surfaceMarkProgram_, slabSurfaceVertexShader(), slabSurfaceFragmentShader(true),
-               "slab surface mark")) &&
-      (!layered || (program(flushProgram_, fullscreenVertexShader(),
-                            layerFlushFragmentShader(false), "layer flush") &&
-                    program(flushAllProgram_, fullscreenVertexShader(),
-                            layerFlushFragmentShader(true), "layer flush")));
+  bool ready = volumePrograms == nullptr ||
+               (volumePrograms->slices != 0 && volumePrograms->rectangles != 0 &&
+                (!layered || volumePrograms->rectangleMarks != 0));
+  if (!frame.translucent.empty()) {
+    ready = ready && program(surfaceProgram_, slabSurfaceVertexShader(),
+                             slabSurfaceFragmentShader(false), "slab surface");
+    if (layered)
+      ready = ready && program(surfaceMarkProgram_, slabSurfaceVertexShader(),
+                               slabSurfaceFragmentShader(true), "slab surface mark");
+  }
+  if (layered)
+    ready = ready &&
+            program(flushProgram_, fullscreenVertexShader(), layerFlushFragmentShader(false),
+                    "layer flush") &&
+            program(flushAllProgram_, fullscreenVertexShader(), layerFlushFragmentShader(true),
+                    "layer flush");
   if (!ready) return;
   GLuint slices = volumePrograms ? volumePrograms->slices : 0;
   auto bytes = [](const auto& v) {
