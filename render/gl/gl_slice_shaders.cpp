@@ -103,16 +103,28 @@ void main() {
   int flags = int(sliceParams.w);
 
   // Per volume: its box along its line, in front of the opaque surface; the part of that in
-  // the slice's interval; and there one sample's extinction (per unit t) and colour.
+  // the slice's interval; and there one sample's extinction (per unit t) and colour. Sorted
+  // layers keep them all, and the boxes of the volumes the slice does not sample.
+#if LAYERS > 1
   float enter[VOLUME_COUNT], leave[VOLUME_COUNT], segA[VOLUME_COUNT], segB[VOLUME_COUNT];
   float sigma[VOLUME_COUNT];
   vec3 color[VOLUME_COUNT];
   // The slice's interval on the lines of the volumes it samples.
   float t0 = 1e30, t1 = -1e30;
+#else
+  // One sample per volume over its own share of the interval; overlapping volumes add
+  // extinction and emission (SPEC §5).
+  float depth = 0.0;
+  vec3 emission = vec3(0.0);
+#endif
   for (int v = 0; v < VOLUME_COUNT; ++v) {
+#if LAYERS > 1
     sigma[v] = 0.0;
     segA[v] = 1e30;
     segB[v] = -1e30;
+#else
+    if ((flags & (1 << v)) == 0) continue;
+#endif
     vec3 worldOrigin, worldStep;
     float pathScale;
     volumeLine(v, dir, worldOrigin, worldStep, pathScale);
@@ -122,11 +134,15 @@ void main() {
     vec3 e0 = (vec3(-0.5) - origin) * inv;
     vec3 e1 = (volumes[v].dims.xyz - 0.5 - origin) * inv;
     vec3 lo = min(e0, e1), hi = max(e0, e1);
-    enter[v] = max(max(max(lo.x, lo.y), lo.z), tNear);
-    leave[v] = min(min(min(hi.x, hi.y), hi.z), tEnd);
+    float boxEnter = max(max(max(lo.x, lo.y), lo.z), tNear);
+    float boxExit = min(min(min(hi.x, hi.y), hi.z), tEnd);
     // A `slice k` volume is a rectangle drawn with the translucent surfaces.
-    if (volumes[v].order.z >= 0) leave[v] = -1e30;
-    if ((flags & (1 << v)) == 0 || leave[v] <= enter[v]) continue;
+    if (volumes[v].order.z >= 0) boxExit = -1e30;
+#if LAYERS > 1
+    enter[v] = boxEnter;
+    leave[v] = boxExit;
+#endif
+    if ((flags & (1 << v)) == 0 || boxExit <= boxEnter) continue;
     float offset = dot(stackAxis, worldOrigin - cameraPosition);
     float along = dot(stackAxis, worldStep);
     bool crosses = abs(along) > 1e-6;
@@ -142,10 +158,12 @@ void main() {
     } else if (offset < sliceParams.x || offset > sliceParams.y) {
       continue;
     }
-    float a = max(enter[v], s0), b = min(leave[v], s1);
+    float a = max(boxEnter, s0), b = min(boxExit, s1);
     if (b <= a) continue;
+#if LAYERS > 1
     t0 = min(t0, max(s0, tNear));
     t1 = max(t1, min(s1, tEnd));
+#endif
     // Object-aligned slices sample on their plane; the others in the middle of the segment,
     // or across it when pre-integrated.
     bool atCentre = flags >= 256 && crosses;
@@ -155,9 +173,17 @@ void main() {
     vec3 front = origin + (atCentre ? t : a) * step;
     vec3 back = origin + (atCentre ? t : b) * step;
     if (!occupied(v, front) && !occupied(v, back)) continue;
-    sigma[v] = classify(v, front, back, world, normalize(worldStep), color[v]) * pathScale;
+    vec3 c;
+    float s = classify(v, front, back, world, normalize(worldStep), c) * pathScale;
+#if LAYERS > 1
+    sigma[v] = s;
+    color[v] = c;
     segA[v] = a;
     segB[v] = b;
+#else
+    depth += s * (b - a);
+    emission += s * (b - a) * c;
+#endif
   }
 
 #if LAYERS > 1
@@ -221,15 +247,6 @@ void main() {
   for (int l = 0; l + 1 < LAYERS; ++l) imageStore(layerImage, ivec3(pixel, l), held[l]);
   fragColor = result;
 #else
-  // One sample per volume over its own share of the interval; overlapping volumes add
-  // extinction and emission (SPEC §5).
-  float depth = 0.0;
-  vec3 emission = vec3(0.0);
-  for (int v = 0; v < VOLUME_COUNT; ++v)
-    if (sigma[v] > 0.0) {
-      depth += sigma[v] * (segB[v] - segA[v]);
-      emission += sigma[v] * (segB[v] - segA[v]) * color[v];
-    }
   if (depth <= 0.0) discard;
   fragColor = segmentOf(depth, emission);
 #endif
