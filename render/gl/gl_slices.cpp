@@ -335,17 +335,20 @@ std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, flo
 }
 
 const SliceRenderer::Programs& SliceRenderer::programsFor(const SliceFrame& frame,
-                                                          const SliceVariant& variant) {
-  auto it = programs_.find(variant.key());
-  if (it != programs_.end()) return it->second;
-  Programs p;
-  p.slices = frame.compile(sliceVertexShader(), sliceFragmentShader(variant), "slice");
-  p.rectangles = frame.compile(sliceRectangleVertexShader(),
-                               sliceRectangleFragmentShader(variant, false), "slice rectangle");
-  if (variant.layers > 1)
-    p.rectangleMarks = frame.compile(sliceRectangleVertexShader(),
-                                     sliceRectangleFragmentShader(variant, true), "slice mark");
-  return programs_.emplace(variant.key(), p).first->second;
+                                                          const SliceVariant& variant,
+                                                          bool rectangles) {
+  auto [it, added] = programs_.try_emplace(variant.key());
+  Programs& p = it->second;
+  if (added) p.slices = frame.compile(sliceVertexShader(), sliceFragmentShader(variant), "slice");
+  if (rectangles && !p.rectanglesTried) {
+    p.rectanglesTried = true;
+    p.rectangles = frame.compile(sliceRectangleVertexShader(),
+                                 sliceRectangleFragmentShader(variant, false), "slice rectangle");
+    if (variant.layers > 1)
+      p.rectangleMarks = frame.compile(sliceRectangleVertexShader(),
+                                       sliceRectangleFragmentShader(variant, true), "slice mark");
+  }
+  return p;
 }
 
 void SliceRenderer::prepareLayers(Functions& gl, glm::ivec2 size, int layers) {
@@ -642,10 +645,13 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
     if (p == 0) p = frame.compile(vertex, fragment, what);
     return p != 0;
   };
-  const Programs* volumePrograms = volumeCount > 0 ? &programsFor(frame, variant) : nullptr;
+  bool hasRectangles = items.size() > frame.translucent.size();
+  const Programs* volumePrograms =
+      volumeCount > 0 ? &programsFor(frame, variant, hasRectangles) : nullptr;
   bool ready = volumePrograms == nullptr ||
-               (volumePrograms->slices != 0 && volumePrograms->rectangles != 0 &&
-                (!layered || volumePrograms->rectangleMarks != 0));
+               (volumePrograms->slices != 0 &&
+                (!hasRectangles || (volumePrograms->rectangles != 0 &&
+                                    (!layered || volumePrograms->rectangleMarks != 0))));
   if (!frame.translucent.empty()) {
     ready = ready && program(surfaceProgram_, slabSurfaceVertexShader(),
                              slabSurfaceFragmentShader(false), "slab surface");

@@ -104,9 +104,13 @@ class SliceRenderer {
   /// The programs of one variant: slices, `slice k` rectangles and their marks.
   struct Programs {
     GLuint slices = 0, rectangles = 0, rectangleMarks = 0;
+    bool rectanglesTried = false;
   };
 
-  const Programs& programsFor(const SliceFrame& frame, const SliceVariant& variant);
+  /// `variant`'s programs, compiled once (0 where that failed), the rectangles' once a frame
+  /// has `rectangles`.
+  const Programs& programsFor(const SliceFrame& frame, const SliceVariant& variant,
+                              bool rectangles);
   /// The layer image and mark texture of sorted groups, made for the frame's size.
   void prepareLayers(Functions& gl, glm::ivec2 size, int layers);
 
