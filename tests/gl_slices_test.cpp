@@ -396,7 +396,8 @@ TEST_F(GlSlices, RaycastPreIntegrationBeatsPostClassificationAtStepTwo) {
       "GlSlices thin shell raycast step 2: %.1f dB post-classified, %.1f dB pre-integrated;"
       " step 0.5 pre-integrated %.1f dB\n",
       post, pre, fine);
-  // Measured on llvmpipe (Mesa 22.3): 36, 51 and 57 dB.
+  // Measured on llvmpipe (Mesa 22.3): 36, 54 and 53 dB (the chord between samples gave 36, 51
+  // and 57: at step 0.5 it follows the grazing rays' peak value better than minmod's flat slab).
   EXPECT_GE(pre, post + 10.0);
   EXPECT_GE(pre, 46.0);
   EXPECT_GE(fine, 52.0);
@@ -439,6 +440,46 @@ TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
   EXPECT_GE(db, 60.0);
 }
 
+// Shepp–Logan's skull is a shell one or two voxels thick with hard edges: between two samples
+// a voxel apart the data rises to its peak and falls again. Pre-integrating the chord between
+// the samples cut the peak down (44 dB against post-classification's 52 on the hybrid bench
+// world at step 1); the slab centred on each sample with a limited slope keeps it.
+TEST_F(GlSlices, PreIntegrationKeepsTheHardEdgedShellThatPostClassificationSees) {
+  RenderList list = withCamera(orbit(25.0f, -15.0f, 3.6f));
+  VolumeInstance v = generated(1, GeneratedVolume::sheppLogan, 64);
+  v.transfer.key = {0.0f, 0.05f, 0.25f, 0.5f, 1.0f};
+  v.transfer.color = {glm::vec3(0.0f), glm::vec3(0.3f, 0.3f, 0.4f), glm::vec3(0.9f, 0.6f, 0.5f),
+                      glm::vec3(1.0f, 0.9f, 0.8f), glm::vec3(1.0f)};
+  v.transfer.opacity = {0.0f, 0.02f, 0.08f, 0.3f, 0.6f};
+  v.unitDistanceWorld = 0.1f;
+  list.volumes.push_back(v);
+  RgbaImage reference = renderReference(list, imageSize, imageSize);
+  for (GlMethod method : {GlMethod::raycast, GlMethod::slices3d}) {
+    double post = psnr(toImage(render(list, method, 1.0f)), reference);
+    double pre = psnr(toImage(render(list, method, 1.0f, true)), reference);
+    std::printf(
+        "GlSlices hard-edged shell %s step 1: %.1f dB post-classified, %.1f pre-integrated\n",
+        methodName(method), post, pre);
+    EXPECT_GE(pre, post - 0.5) << methodName(method);
+  }
+}
+
+/// A table entry as the slab it stands for, `thickness` world units thick.
+struct Slab {
+  glm::vec3 color;  // premultiplied
+  float opacity;
+};
+
+Slab slabOf(glm::vec4 entry, float thickness) {
+  float opacity = 1.0f - std::exp(-entry.a * thickness);
+  return {entry.a > 0.0f ? glm::vec3(entry) / entry.a * opacity : glm::vec3(0.0f), opacity};
+}
+
+/// Extinction per world unit of a transfer entry's opacity.
+float extinctionOf(float opacity, float extinction) {
+  return -std::log(1.0f - opacity) * extinction;
+}
+
 TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {
   TransferFunction tf;
   tf.key = {0.0f, 0.5f, 1.0f};
@@ -450,29 +491,87 @@ TEST(GlSlicesPreIntegration, EqualValuesGiveTheConstantSlab) {
   ASSERT_EQ(table.size(), static_cast<size_t>(size * size));
   for (int i : {0, 10, 31, 32, 50, 63}) {
     glm::vec4 c = tf.evaluate(static_cast<float>(i) / (size - 1));
-    float alpha = 1.0f - std::exp(std::log(1.0f - c.a) * extinction * thickness);
     glm::vec4 entry = table[static_cast<size_t>(i * size + i)];
-    EXPECT_NEAR(entry.a, alpha, 1e-5f) << i;
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(entry[k], c[k] * alpha, 1e-5f) << i;
+    float sigma = extinctionOf(c.a, extinction);
+    EXPECT_NEAR(entry.a, sigma, 1e-4f * sigma + 1e-6f) << i;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(entry[k], c[k] * sigma, 1e-4f) << i;
   }
 }
 
-TEST(GlSlicesPreIntegration, OpacityDependsOnTheValuesNotTheirOrder) {
+TEST(GlSlicesPreIntegration, ARampOfOpacityIntegratesInClosedForm) {
+  // Opacity a·v with one colour: along a slab from value f to b the extinction per unit is
+  // the mean of -ln(1 - a·v) over [f, b], ∫ -ln(1 - a·v) dv = ((1 - a·v)·ln(1 - a·v) + a·v) / a.
+  const float a = 0.9f, extinction = 3.0f, thickness = 0.4f;
   TransferFunction tf;
-  tf.key = {0.0f, 0.3f, 0.31f, 1.0f};
-  tf.color = {glm::vec3(1), glm::vec3(1), glm::vec3(0.5f), glm::vec3(0.2f)};
-  tf.opacity = {0.0f, 0.0f, 0.8f, 0.8f};  // a step: post-classification misses it between samples
-  const int size = 32;
-  std::vector<glm::vec4> table = gl::preIntegrationTable(tf, 1.0f, 1.0f, size);
-  auto at = [&](int front, int back) { return table[static_cast<size_t>(back * size + front)]; };
-  // The table's values are entry / 31; linear between entries, the step lies at entry ~9.5.
-  float sigma = -std::log(0.2f);
-  EXPECT_NEAR(at(0, 31).a, 1.0f - std::exp(-sigma * (31.0f - 9.5f) / 31.0f), 0.02f);
-  EXPECT_NEAR(at(0, 31).a, at(31, 0).a, 1e-5f);
-  // The middle value (entry 9) is transparent, yet the slab crosses the step.
-  EXPECT_NEAR(at(0, 18).a, 1.0f - std::exp(-sigma * (18.0f - 9.5f) / 18.0f), 0.02f);
-  // Rising values put the bright (0.5) part of the opaque range in front; falling, the dim.
-  EXPECT_GT(at(0, 31).r, at(31, 0).r + 0.02f);
+  tf.key = {0.0f, 1.0f};
+  tf.color = {glm::vec3(0.2f, 0.6f, 0.9f), glm::vec3(0.2f, 0.6f, 0.9f)};
+  tf.opacity = {0.0f, a};
+  const int size = 41;
+  std::vector<glm::vec4> table = gl::preIntegrationTable(tf, extinction, thickness, size);
+  auto primitive = [&](double v) { return ((1.0 - a * v) * std::log(1.0 - a * v) + a * v) / a; };
+  for (auto [front, back] : {std::pair(0, 40), std::pair(40, 0), std::pair(10, 30),
+                             std::pair(35, 5), std::pair(20, 21)}) {
+    double f = front / 40.0, b = back / 40.0;
+    auto sigma = static_cast<float>(extinction * (primitive(b) - primitive(f)) / (b - f));
+    glm::vec4 entry = table[static_cast<size_t>(back * size + front)];
+    EXPECT_NEAR(entry.a, sigma, 1e-3f * sigma) << front << " to " << back;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(entry[k] / entry.a, tf.color[0][k], 1e-5f) << front << " to " << back;
+  }
+}
+
+TEST(GlSlicesPreIntegration, AStepInClassificationAttenuatesTheSlabsBackByItsFront) {
+  // Red and thin below 0.5, blue and dense above: a slab crossing the step halfway is a red
+  // half and a blue half, the nearer one dimming the farther (Engel's self-attenuation).
+  TransferFunction tf;
+  tf.key = {0.0f, 0.5f, 0.5f, 1.0f};
+  tf.color = {glm::vec3(1, 0, 0), glm::vec3(1, 0, 0), glm::vec3(0, 0, 1), glm::vec3(0, 0, 1)};
+  tf.opacity = {0.3f, 0.3f, 0.8f, 0.8f};
+  const int size = 33;  // the step at entry 16
+  const float thickness = 1.0f;
+  std::vector<glm::vec4> table = gl::preIntegrationTable(tf, 1.0f, thickness, size);
+  float red = std::exp(-0.5f * extinctionOf(0.3f, 1.0f) * thickness);
+  float blue = std::exp(-0.5f * extinctionOf(0.8f, 1.0f) * thickness);
+  for (auto [front, back] : {std::pair(0, 32), std::pair(8, 24)}) {
+    Slab rising = slabOf(table[static_cast<size_t>(back * size + front)], thickness);
+    Slab falling = slabOf(table[static_cast<size_t>(front * size + back)], thickness);
+    EXPECT_NEAR(rising.opacity, 1.0f - red * blue, 2e-3f);
+    EXPECT_NEAR(falling.opacity, rising.opacity, 1e-5f);
+    EXPECT_NEAR(rising.color.r, 1.0f - red, 2e-3f);
+    EXPECT_NEAR(rising.color.b, red * (1.0f - blue), 2e-3f);
+    EXPECT_NEAR(falling.color.b, 1.0f - blue, 2e-3f);
+    EXPECT_NEAR(falling.color.r, blue * (1.0f - red), 2e-3f);
+  }
+}
+
+TEST(GlSlicesPreIntegration, MatchesABruteForceIntegrationOfTheSlab) {
+  // The hybrid bench world's classification over slabs up to optical depth 3, against
+  // 20000 post-classified sub-steps of the slab.
+  TransferFunction tf;
+  tf.key = {0.0f, 0.05f, 0.25f, 0.5f, 1.0f};
+  tf.color = {glm::vec3(0.0f), glm::vec3(0.3f, 0.3f, 0.4f), glm::vec3(0.9f, 0.6f, 0.5f),
+              glm::vec3(1.0f, 0.9f, 0.8f), glm::vec3(1.0f)};
+  tf.opacity = {0.0f, 0.02f, 0.08f, 0.3f, 0.6f};
+  const int size = 256;
+  const float extinction = 10.0f, thickness = 0.33f;
+  std::vector<glm::vec4> table = gl::preIntegrationTable(tf, extinction, thickness, size);
+  for (auto [front, back] : {std::pair(0, 255), std::pair(255, 0), std::pair(3, 40),
+                             std::pair(200, 60), std::pair(120, 130), std::pair(250, 251)}) {
+    constexpr int steps = 20000;
+    double length = static_cast<double>(thickness) / steps, transmittance = 1.0;
+    glm::dvec3 color(0.0);
+    for (int k = 0; k < steps; ++k) {
+      double u = (k + 0.5) / steps;
+      glm::vec4 c = tf.evaluate(static_cast<float>((front + (back - front) * u) / (size - 1)));
+      double alpha = 1.0 - std::exp(-extinctionOf(c.a, extinction) * length);
+      color += transmittance * alpha * glm::dvec3(c);
+      transmittance *= 1.0 - alpha;
+    }
+    Slab slab = slabOf(table[static_cast<size_t>(back * size + front)], thickness);
+    EXPECT_NEAR(slab.opacity, 1.0 - transmittance, 1e-4) << front << " to " << back;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(slab.color[k], color[k], 1e-3) << front << " to " << back;
+  }
 }
 
 }  // namespace

@@ -15,8 +15,8 @@ struct Command {
 constexpr Command commands[] = {
     {"check", volscene::runCheck, "[--print] WORLD... parse and validate; exit 1 on errors"},
     {"render", volscene::runRender,
-     "WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S] [--frames N "
-     "[--orbit DEG]] [--depth OUT.exr] [--threads N]"},
+     "WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S] [--preintegrated] "
+     "[--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]"},
     {"view", volscene::runView,
      "WORLD [--method M] [--step S] [--size WxH] [--viewpoint NAME|N] [--screenshot FILE "
      "[--after N]] [--replay FILE] [--record FILE]   interactive window"},

@@ -1,5 +1,6 @@
 // `volscene render WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S]
-//  [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]` (SPEC §7).
+//  [--preintegrated] [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]`
+//  (SPEC §7).
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -25,8 +26,8 @@ std::string framePath(const std::string& pattern, int frame) {
 int usage(const char* message) {
   std::fprintf(stderr,
                "volscene render: %s\nusage: volscene render WORLD -o OUT [--size WxH] "
-               "[--viewpoint NAME|N] [--method M] [--step S] [--time T] [--frames N [--orbit DEG]] "
-               "[--depth OUT.exr] [--threads N]\n",
+               "[--viewpoint NAME|N] [--method M] [--step S] [--preintegrated] [--time T] "
+               "[--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]\n",
                message);
   return 2;
 }
@@ -43,6 +44,10 @@ int runRender(int argc, char** argv) {
     std::string_view arg = argv[i];
     bool hasValue = i + 1 < argc;
     std::string_view value = hasValue ? argv[i + 1] : "";
+    if (arg == "--preintegrated") {  // the one switch without a value
+      settings.preIntegrated = true;
+      continue;
+    }
     if (arg.starts_with("--") || arg == "-o") {
       if (!hasValue) return usage(("missing value after " + std::string(arg)).c_str());
       ++i;

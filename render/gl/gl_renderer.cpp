@@ -1122,7 +1122,6 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     for (int v = 0; v < volumeCount; ++v)
       gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount + v),
                          slices.tableFor(gl, *volumeInstances[static_cast<size_t>(v)], stepLength));
-    gl.ProgramUniform1f(raycast, loc(raycast, "tableThickness"), stepLength);
   }
   gl.UseProgram(raycast);
   glm::mat4 inverseViewProjection = glm::inverse(viewProjection);

@@ -363,12 +363,23 @@ vec3 shade(int v, vec3 coord, vec3 world, vec3 view, vec3 color) {
 
 #if PRE_INTEGRATED
 // Engel et al.: colour (rgb) and extinction per world unit (a) of a slab along which the
-// value runs from `front` to `back`, from the table built for slabs `thickness` thick;
-// other path lengths scale its optical depth.
-vec4 preIntegratedSlab(int v, float front, float back, float thickness) {
+// value runs from `front` to `back` (the table holds emission and extinction per unit).
+vec4 preIntegratedSlab(int v, float front, float back) {
   vec4 e = textureLod(preIntegration[v], (vec2(front, back) * (TABLE_SIZE - 1.0) + 0.5) / TABLE_SIZE, 0.0);
-  float alpha = min(e.a, 0.999999);
-  return vec4(alpha > 0.0 ? e.rgb / alpha : vec3(0.0), -log(1.0 - alpha) / thickness);
+  return vec4(e.a > 0.0 ? e.rgb / e.a : vec3(0.0), e.a);
+}
+
+// The slab of a step from texture coordinate `front` to `back` through its middle `middle`.
+// Its value runs linearly, through the middle's value, with the smaller slope of the step's
+// two halves, and is flat where the middle is an extremum (minmod, as in MUSCL schemes): the
+// chord from front to back would cut a thin peak in the data down (the hard-edged skull of
+// Shepp-Logan lost 8 dB to post-classification so), while a ramp across a sharp feature of
+// the transfer function is still integrated whole.
+vec4 preIntegratedSample(int v, vec3 front, vec3 middle, vec3 back) {
+  float here = sampleValue(v, middle);
+  float down = here - sampleValue(v, front), up = sampleValue(v, back) - here;
+  float rise = down * up > 0.0 ? sign(up) * min(abs(up), abs(down)) : 0.0;
+  return preIntegratedSlab(v, clamp(here - rise, 0.0, 1.0), clamp(here + rise, 0.0, 1.0));
 }
 #endif
 #endif
@@ -444,11 +455,6 @@ vec3 coordOrigin[VOLUME_COUNT];
 vec3 coordStep[VOLUME_COUNT];
 vec4 classify[VOLUME_COUNT];
 float pathScale[VOLUME_COUNT];  // world path per unit t
-#if PRE_INTEGRATED
-uniform float tableThickness;  // the world slab the pre-integration tables are built for
-float carried[VOLUME_COUNT];   // the last step's back value, at carriedT
-float carriedT[VOLUME_COUNT];
-#endif
 ivec3 lastBrick[VOLUME_COUNT];
 ivec3 currentBrick[VOLUME_COUNT];  // the brick brickOccupied was fetched for
 bool brickOccupied[VOLUME_COUNT];
@@ -465,9 +471,6 @@ void setupVolumes(vec3 dir, float tNear, float tFar) {
     worldStep[v] = dir;
     classify[v] = volumes[v].classify;
     pathScale[v] = 1.0;
-#if PRE_INTEGRATED
-    carriedT[v] = -1e30;
-#endif
 #if PARALLEL
     float cosine = dot(dir, cameraForward);
     float centreDepth = dot(volumes[v].centre.xyz - cameraPosition, cameraForward);
@@ -634,16 +637,12 @@ void integrateVolumes(float a, float b, uint include) {
 #endif
       vec3 view = -normalize(worldStep[v]);
 #if PRE_INTEGRATED
-      // The values at the step's ends; a step's back is the next one's front.
-      float tFront = t - 0.5 * delta, tBack = t + 0.5 * delta;
-      float front = abs(carriedT[v] - tFront) <= 1e-5 * delta
-                        ? carried[v]
-                        : sampleValue(v, coordOrigin[v] + tFront * coordStep[v]);
-      carried[v] = sampleValue(v, coordOrigin[v] + tBack * coordStep[v]);
-      carriedT[v] = tBack;
-      vec4 c = preIntegratedSlab(v, front, carried[v], tableThickness);
+      // Three fetches a step: carrying the back value to the next step's front cost more
+      // than the fetch it saved (llvmpipe).
+      vec3 coord = coordOrigin[v] + t * coordStep[v], halfStep = 0.5 * delta * coordStep[v];
+      vec4 c = preIntegratedSample(v, coord - halfStep, coord, coord + halfStep);
       float s = c.a * pathScale[v];
-      if (s > 0.0) c.rgb = shade(v, coordOrigin[v] + t * coordStep[v], world, view, c.rgb);
+      if (s > 0.0) c.rgb = shade(v, coord, world, view, c.rgb);
 #else
       vec4 c = classifySample(v, coordOrigin[v] + t * coordStep[v], world, view);
       float s = c.a * classify[v].z;

@@ -37,13 +37,11 @@ bool occupied(int v, vec3 index) {
 vec3 coordOf(int v, vec3 index) { return (index + 0.5) / volumes[v].dims.xyz; }
 
 #if PRE_INTEGRATED
-uniform float slabThickness;
-
-// The slab's colour and extinction from the values at its front and back.
+// The slab's colour and extinction from the values at its front, middle and back.
 float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 color) {
-  vec4 e = preIntegratedSlab(v, sampleValue(v, coordOf(v, front)), sampleValue(v, coordOf(v, back)),
-                             slabThickness);
-  color = e.a > 0.0 ? shade(v, coordOf(v, 0.5 * (front + back)), world, -dir, e.rgb) : e.rgb;
+  vec3 middle = coordOf(v, 0.5 * (front + back));
+  vec4 e = preIntegratedSample(v, coordOf(v, front), middle, coordOf(v, back));
+  color = e.a > 0.0 ? shade(v, middle, world, -dir, e.rgb) : e.rgb;
   return e.a;
 }
 #else

@@ -258,55 +258,69 @@ float extinctionScale(const VolumeInstance& v) {
 
 std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, float extinction,
                                            float thickness, int size) {
-  // Extinction σ and emission σC at `size` values, linear between them as the GPU's lookup
-  // is, and their integrals over the value (in table entries) from the first entry.
-  size_t n = static_cast<size_t>(std::max(size, 2));
-  std::vector<float> sigma(n), sigmaIntegral(n, 0.0f);
-  std::vector<glm::vec3> emission(n), emissionIntegral(n, glm::vec3(0.0f));
-  for (size_t i = 0; i < n; ++i) {
-    glm::vec4 c = transfer.evaluate(static_cast<float>(i) / static_cast<float>(n - 1));
-    sigma[i] = -std::log(1.0f - std::min(c.a, 0.999999f)) * extinction;
-    emission[i] = sigma[i] * glm::vec3(c);
+  // Extinction σ and emission σC sampled `fine` times finer than the table (the transfer
+  // function's kinks need not fall on an entry), linear between the samples, and their
+  // integrals over the value (in fine samples) from the first; in double, as an entry is the
+  // difference of two such integrals.
+  constexpr int fine = 16;
+  size_t n = static_cast<size_t>(std::max(size, 2)), m = (n - 1) * fine + 1;
+  std::vector<double> sigma(m), sigmaIntegral(m, 0.0);
+  std::vector<glm::dvec3> emission(m), emissionIntegral(m, glm::dvec3(0.0));
+  for (size_t i = 0; i < m; ++i) {
+    glm::vec4 c = transfer.evaluate(static_cast<float>(i) / static_cast<float>(m - 1));
+    sigma[i] = -std::log(1.0 - std::min(static_cast<double>(c.a), 0.999999)) * extinction;
+    emission[i] = sigma[i] * glm::dvec3(c);
     if (i > 0) {
-      sigmaIntegral[i] = sigmaIntegral[i - 1] + 0.5f * (sigma[i - 1] + sigma[i]);
-      emissionIntegral[i] = emissionIntegral[i - 1] + 0.5f * (emission[i - 1] + emission[i]);
+      sigmaIntegral[i] = sigmaIntegral[i - 1] + 0.5 * (sigma[i - 1] + sigma[i]);
+      emissionIntegral[i] = emissionIntegral[i - 1] + 0.5 * (emission[i - 1] + emission[i]);
     }
   }
-  auto integral = [&](const auto& f, const auto& F, float x) {
-    size_t i = std::min(static_cast<size_t>(x), n - 2);
-    float u = x - static_cast<float>(i);
-    return F[i] + f[i] * u + (f[i + 1] - f[i]) * (0.5f * u * u);
+  auto integral = [&](const auto& f, const auto& F, double x) {
+    size_t i = std::min(static_cast<size_t>(x), m - 2);
+    double u = x - static_cast<double>(i);
+    return F[i] + f[i] * u + (f[i + 1] - f[i]) * (0.5 * u * u);
   };
-  auto at = [&](const auto& f, float x) {
-    size_t i = std::min(static_cast<size_t>(x), n - 2);
-    return glm::mix(f[i], f[i + 1], x - static_cast<float>(i));
+  auto at = [&](const auto& f, double x) {
+    size_t i = std::min(static_cast<size_t>(x), m - 2);
+    double u = x - static_cast<double>(i);
+    return f[i] * (1.0 - u) + f[i + 1] * u;
   };
-  // A segment of `length` along which the value runs linearly from a to b: its mean
-  // extinction and emission are the integrals over the value divided by b - a. The slab is
-  // two such halves composited, so that the colour of its front attenuates its back.
-  auto segment = [&](float a, float b, float length) {
-    float meanSigma;
-    glm::vec3 meanEmission;
-    if (std::abs(b - a) < 1e-4f) {
-      meanSigma = at(sigma, 0.5f * (a + b));
-      meanEmission = at(emission, 0.5f * (a + b));
-    } else {
-      meanSigma = (integral(sigma, sigmaIntegral, b) - integral(sigma, sigmaIntegral, a)) / (b - a);
-      meanEmission =
-          (integral(emission, emissionIntegral, b) - integral(emission, emissionIntegral, a)) /
-          (b - a);
-    }
-    float alpha = 1.0f - std::exp(-meanSigma * length);
-    glm::vec3 color = meanSigma > 0.0f ? meanEmission / meanSigma : glm::vec3(0.0f);
-    return glm::vec4(color * alpha, alpha);
-  };
+  // Engel's integral with the attenuation inside the slab: the slab is cut into `pieces`
+  // along which the value runs linearly from a to b (in fine samples); each piece has its
+  // mean extinction and emission (the integrals over the value divided by b - a) and is
+  // composited behind the pieces in front of it.
+  constexpr int pieces = 8;
+  const double length = static_cast<double>(thickness) / pieces;
   std::vector<glm::vec4> table(n * n);
   for (size_t back = 0; back < n; ++back)
     for (size_t front = 0; front < n; ++front) {
-      float a = static_cast<float>(front), b = static_cast<float>(back), m = 0.5f * (a + b);
-      glm::vec4 near = segment(a, m, 0.5f * thickness), far = segment(m, b, 0.5f * thickness);
-      table[back * n + front] = glm::vec4(glm::vec3(near) + (1.0f - near.a) * glm::vec3(far),
-                                          1.0f - (1.0f - near.a) * (1.0f - far.a));
+      double a = static_cast<double>(front * fine), b = static_cast<double>(back * fine);
+      glm::dvec3 color(0.0);
+      double transmittance = 1.0;
+      for (int j = 0; j < pieces; ++j) {
+        double x0 = a + (b - a) * j / pieces, x1 = a + (b - a) * (j + 1) / pieces;
+        double meanSigma =
+            std::abs(x1 - x0) < 1e-6
+                ? at(sigma, x0)
+                : (integral(sigma, sigmaIntegral, x1) - integral(sigma, sigmaIntegral, x0)) /
+                      (x1 - x0);
+        glm::dvec3 meanEmission = std::abs(x1 - x0) < 1e-6
+                                      ? at(emission, x0)
+                                      : (integral(emission, emissionIntegral, x1) -
+                                         integral(emission, emissionIntegral, x0)) /
+                                            (x1 - x0);
+        if (meanSigma <= 0.0) continue;
+        double pieceTransmittance = std::exp(-meanSigma * length);
+        color += transmittance * (1.0 - pieceTransmittance) * (meanEmission / meanSigma);
+        transmittance *= pieceTransmittance;
+      }
+      // Per unit length, so that a step of any length scales the slab's optical depth, and
+      // so that the lookup interpolates extinction, and emission weighted by it.
+      double opacity = std::min(1.0 - transmittance, 0.999999);
+      double sigmaSlab = -std::log(1.0 - opacity) / static_cast<double>(thickness);
+      table[back * n + front] = opacity > 0.0
+                                    ? glm::vec4(glm::dvec4(color / opacity * sigmaSlab, sigmaSlab))
+                                    : glm::vec4(0.0f);
     }
   return table;
 }
@@ -569,7 +583,6 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
             static_cast<GLuint>(2 + 3 * volumeCount + v),
             tableFor(gl, *frame.volumes[static_cast<size_t>(v)].instance, stack.spacing));
     }
-    if (preIntegrated) gl.ProgramUniform1f(slices, loc("slabThickness"), stack.spacing);
   }
   if (surfaces != 0) {
     auto loc = [&](const char* name) { return gl.GetUniformLocation(surfaces, name); };

@@ -65,11 +65,11 @@ struct SliceFrame {
 };
 
 /// Pre-integrated classification (Engel et al.) for slabs of `thickness` world units: entry
-/// (front, back) of the size × size table, row `back`, holds the premultiplied colour and
-/// opacity of a slab along which the normalised value runs linearly from front/(size-1) to
-/// back/(size-1), for extinction -ln(1 - opacity) · `extinction` per world unit. Opacity is
-/// exact for the piecewise-linear lookup; colour composites the slab's two halves, each with
-/// its mean emission (no self-attenuation within a half).
+/// (front, back) of the size × size table, row `back`, describes a slab along which the
+/// normalised value runs linearly from front/(size-1) to back/(size-1), for extinction
+/// -ln(1 - opacity) · `extinction` per world unit: rgb its emission and a its extinction,
+/// both per world unit (the slab's opacity is 1 - exp(-a · thickness), its colour rgb / a).
+/// The colour integral attenuates the slab's back by its front.
 std::vector<glm::vec4> preIntegrationTable(const TransferFunction& transfer, float extinction,
                                            float thickness, int size);
 
