@@ -396,8 +396,7 @@ TEST_F(GlSlices, RaycastPreIntegrationBeatsPostClassificationAtStepTwo) {
       "GlSlices thin shell raycast step 2: %.1f dB post-classified, %.1f dB pre-integrated;"
       " step 0.5 pre-integrated %.1f dB\n",
       post, pre, fine);
-  // Measured on llvmpipe (Mesa 22.3): 36, 54 and 53 dB (the chord between samples gave 36, 51
-  // and 57: at step 0.5 it follows the grazing rays' peak value better than minmod's flat slab).
+  // Measured on llvmpipe (Mesa 22.3): 36, 56 and 57 dB (one chord a step: 36, 51 and 57).
   EXPECT_GE(pre, post + 10.0);
   EXPECT_GE(pre, 46.0);
   EXPECT_GE(fine, 52.0);
@@ -443,7 +442,7 @@ TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
 // Shepp–Logan's skull is a shell one or two voxels thick with hard edges: between two samples
 // a voxel apart the data rises to its peak and falls again. Pre-integrating the chord between
 // the samples cut the peak down (44 dB against post-classification's 52 on the hybrid bench
-// world at step 1); the slab centred on each sample with a limited slope keeps it.
+// world at step 1); two slabs through the step's middle sample keep it.
 TEST_F(GlSlices, PreIntegrationKeepsTheHardEdgedShellThatPostClassificationSees) {
   RenderList list = withCamera(orbit(25.0f, -15.0f, 3.6f));
   VolumeInstance v = generated(1, GeneratedVolume::sheppLogan, 64);
@@ -460,7 +459,7 @@ TEST_F(GlSlices, PreIntegrationKeepsTheHardEdgedShellThatPostClassificationSees)
     std::printf(
         "GlSlices hard-edged shell %s step 1: %.1f dB post-classified, %.1f pre-integrated\n",
         methodName(method), post, pre);
-    EXPECT_GE(pre, post - 0.5) << methodName(method);
+    EXPECT_GE(pre, post + 1.0) << methodName(method);
   }
 }
 

@@ -1119,9 +1119,11 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
       gl.BindTextureUnit(static_cast<GLuint>(2 + 4 * volumeCount + v),
                          pageTables[static_cast<size_t>(v)]);
   if (variant.preIntegrated) {
+    // A step is two slabs (preIntegratedSample).
     for (int v = 0; v < volumeCount; ++v)
-      gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount + v),
-                         slices.tableFor(gl, *volumeInstances[static_cast<size_t>(v)], stepLength));
+      gl.BindTextureUnit(
+          static_cast<GLuint>(2 + 3 * volumeCount + v),
+          slices.tableFor(gl, *volumeInstances[static_cast<size_t>(v)], 0.5f * stepLength));
   }
   gl.UseProgram(raycast);
   glm::mat4 inverseViewProjection = glm::inverse(viewProjection);

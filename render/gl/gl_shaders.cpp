@@ -369,17 +369,20 @@ vec4 preIntegratedSlab(int v, float front, float back) {
   return vec4(e.a > 0.0 ? e.rgb / e.a : vec3(0.0), e.a);
 }
 
-// The slab of a step from texture coordinate `front` to `back` through its middle `middle`.
-// Its value runs linearly, through the middle's value, with the smaller slope of the step's
-// two halves, and is flat where the middle is an extremum (minmod, as in MUSCL schemes): the
-// chord from front to back would cut a thin peak in the data down (the hard-edged skull of
-// Shepp-Logan lost 8 dB to post-classification so), while a ramp across a sharp feature of
-// the transfer function is still integrated whole.
-vec4 preIntegratedSample(int v, vec3 front, vec3 middle, vec3 back) {
+// A step `length` world units long from texture coordinate `front` to `back`, as two slabs
+// that meet at its middle `middle`, the far one attenuated by the near: colour and mean
+// extinction per world unit. One chord from front to back cut thin peaks in the data down
+// (Shepp-Logan's skull, a voxel or two thick with hard edges: 8 dB below post-classification
+// at step 1); through the middle sample, which post-classification takes too, a step
+// misses no more of the data than post-classification does.
+vec4 preIntegratedSample(int v, vec3 front, vec3 middle, vec3 back, float length) {
   float here = sampleValue(v, middle);
-  float down = here - sampleValue(v, front), up = sampleValue(v, back) - here;
-  float rise = down * up > 0.0 ? sign(up) * min(abs(up), abs(down)) : 0.0;
-  return preIntegratedSlab(v, clamp(here - rise, 0.0, 1.0), clamp(here + rise, 0.0, 1.0));
+  vec4 near = preIntegratedSlab(v, sampleValue(v, front), here);
+  vec4 far = preIntegratedSlab(v, here, sampleValue(v, back));
+  float nearT = exp(-0.5 * length * near.a), farT = exp(-0.5 * length * far.a);
+  vec3 premultiplied = (1.0 - nearT) * near.rgb + nearT * (1.0 - farT) * far.rgb;
+  float opacity = 1.0 - nearT * farT;
+  return vec4(opacity > 0.0 ? premultiplied / opacity : vec3(0.0), 0.5 * (near.a + far.a));
 }
 #endif
 #endif
@@ -637,10 +640,10 @@ void integrateVolumes(float a, float b, uint include) {
 #endif
       vec3 view = -normalize(worldStep[v]);
 #if PRE_INTEGRATED
-      // Three fetches a step: carrying the back value to the next step's front cost more
-      // than the fetch it saved (llvmpipe).
+      // Three fetches a step (the tables are built for half steps): carrying the back value
+      // to the next step's front cost more than the fetch it saved (llvmpipe).
       vec3 coord = coordOrigin[v] + t * coordStep[v], halfStep = 0.5 * delta * coordStep[v];
-      vec4 c = preIntegratedSample(v, coord - halfStep, coord, coord + halfStep);
+      vec4 c = preIntegratedSample(v, coord - halfStep, coord, coord + halfStep, delta * pathScale[v]);
       float s = c.a * pathScale[v];
       if (s > 0.0) c.rgb = shade(v, coord, world, view, c.rgb);
 #else

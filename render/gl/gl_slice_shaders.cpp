@@ -38,15 +38,15 @@ vec3 coordOf(int v, vec3 index) { return (index + 0.5) / volumes[v].dims.xyz; }
 
 #if PRE_INTEGRATED
 // The slab's colour and extinction from the values at its front, middle and back.
-float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 color) {
+float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, float length, out vec3 color) {
   vec3 middle = coordOf(v, 0.5 * (front + back));
-  vec4 e = preIntegratedSample(v, coordOf(v, front), middle, coordOf(v, back));
+  vec4 e = preIntegratedSample(v, coordOf(v, front), middle, coordOf(v, back), length);
   color = e.a > 0.0 ? shade(v, middle, world, -dir, e.rgb) : e.rgb;
   return e.a;
 }
 #else
 // SPEC §5: extinction and colour of the sample in the middle of the segment.
-float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 color) {
+float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, float length, out vec3 color) {
   vec3 coord = coordOf(v, 0.5 * (front + back));
   vec4 c = transferAt(v, sampleValue(v, coord));
   float sigma = c.a * volumes[v].classify.z;
@@ -110,7 +110,7 @@ void main() {
     vec3 back = origin + (atCentre ? t : b) * step;
     if (!occupied(v, front) && !occupied(v, back)) continue;
     vec3 color;
-    float sigma = classify(v, front, back, world, dir, color) * (b - a);
+    float sigma = classify(v, front, back, world, dir, b - a, color) * (b - a);
     depth += sigma;
     emission += sigma * color;
   }

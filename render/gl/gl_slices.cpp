@@ -578,10 +578,10 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
                          frame.volumes[static_cast<size_t>(v)].transfer);
       gl.BindTextureUnit(static_cast<GLuint>(2 + 2 * volumeCount + v),
                          frame.volumes[static_cast<size_t>(v)].occupancy);
-      if (preIntegrated)
+      if (preIntegrated)  // a slab's segment is two table slabs (preIntegratedSample)
         gl.BindTextureUnit(
             static_cast<GLuint>(2 + 3 * volumeCount + v),
-            tableFor(gl, *frame.volumes[static_cast<size_t>(v)].instance, stack.spacing));
+            tableFor(gl, *frame.volumes[static_cast<size_t>(v)].instance, 0.5f * stack.spacing));
     }
   }
   if (surfaces != 0) {
