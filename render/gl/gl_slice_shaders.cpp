@@ -66,18 +66,16 @@ bool occupied(int v, vec3 index) {
 vec3 coordOf(int v, vec3 index) { return (index + 0.5) / volumes[v].dims.xyz; }
 
 #if PRE_INTEGRATED
-uniform float slabThickness;
-
-// The slab's colour and extinction from the values at its front and back.
-float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 color) {
-  vec4 e = preIntegratedSlab(v, sampleValue(v, coordOf(v, front)), sampleValue(v, coordOf(v, back)),
-                             slabThickness);
-  color = e.a > 0.0 ? shade(v, coordOf(v, 0.5 * (front + back)), world, -dir, e.rgb) : e.rgb;
+// The slab's colour and extinction from the values at its front, middle and back.
+float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, float length, out vec3 color) {
+  vec3 middle = coordOf(v, 0.5 * (front + back));
+  vec4 e = preIntegratedSample(v, coordOf(v, front), middle, coordOf(v, back), length);
+  color = e.a > 0.0 ? shade(v, middle, world, -dir, e.rgb) : e.rgb;
   return e.a;
 }
 #else
 // SPEC §5: extinction and colour of the sample in the middle of the segment.
-float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, out vec3 color) {
+float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, float length, out vec3 color) {
   vec3 coord = coordOf(v, 0.5 * (front + back));
   vec4 c = transferAt(v, sampleValue(v, coord));
   float sigma = c.a * volumes[v].classify.z;
@@ -175,7 +173,8 @@ void main() {
     vec3 back = origin + (atCentre ? t : b) * step;
     if (!occupied(v, front) && !occupied(v, back)) continue;
     vec3 c;
-    float s = classify(v, front, back, world, normalize(worldStep), c) * pathScale;
+    float s = classify(v, front, back, world, normalize(worldStep), (b - a) * pathScale, c) *
+              pathScale;
     c = fogged(c, distance(world, cameraPosition));
 #if LAYERS > 1
     sigma[v] = s;
