@@ -74,17 +74,26 @@ struct VoxelEntry {
   glm::ivec3 bricks{0};
   std::vector<glm::vec2> brickRange;  // min, max stored value, neighbours included
   uint64_t budget = 0;                // the texture budget it was made under
-  // Paged (over the 3D texture limit or the budget): `texture` is an atlas of slots of
-  // (pageSize + 2·pageApron)³ texels; a page is uploaded when a classification first finds
-  // it non-empty, from the converted texels kept here. pageTable holds each page's atlas
-  // origin (w = 1 when resident).
+  uint64_t serial = 0;                // tells this upload from an earlier one of the same buffer
+  // Paged (over the 3D texture limit or the budget): `texture` is an atlas of `capacity`
+  // slots of (pageSize + 2·pageApron)³ texels, at most the budget. Each frame the pages that
+  // some instance may sample (non-empty under its classification, in the view frustum, not
+  // clipped away) are made resident, nearest first, in free slots or in those of the least
+  // recently needed pages, from the converted texels kept here. pageTable holds each page's
+  // atlas origin (w = 1 when resident); `residency` changes whenever a page comes or goes.
   int pageSize = 0;
   glm::ivec3 pages{0}, slots{0};
-  int usedSlots = 0;
+  int capacity = 0;
+  uint64_t slotBytes = 0;
   GLenum format = GL_RED, type = GL_UNSIGNED_BYTE;
   size_t texelBytes = 1;
   std::vector<std::byte> texels;
   std::vector<glm::ivec4> pageOrigin;
+  std::vector<int> slotPage;         // the page in each slot, -1 when free
+  std::vector<uint64_t> pageNeeded;  // the last frame that needed each page
+  std::vector<float> need;           // this frame: camera distance of each needed page, or ∞
+  uint64_t needFrame = 0;
+  uint64_t residency = 0;
   GLuint pageTable = 0;
   uint64_t lastFrame = 0;
 };
@@ -95,6 +104,12 @@ struct ClassEntry {
   glm::vec2 normalise{0.0f};  // stored value -> [0,1]: value * x + y
   GLuint transferTexture = 0;
   GLuint occupancyTexture = 0;
+  uint64_t voxelSerial = 0;
+  /// Per brick: 255 where the classification may give opacity; per page of a paged volume:
+  /// 1 where one of its bricks is so. The texture holds `occupied` with the bricks of pages
+  /// that are not resident cleared, as of the voxels' `residency` in `maskedFor`.
+  std::vector<uint8_t> occupied, pageOccupied;
+  uint64_t maskedFor = 0;
   uint64_t lastFrame = 0;
 };
 
@@ -123,6 +138,109 @@ void brickRanges(const T* data, glm::ivec3 dims, glm::ivec3 bricks, std::vector<
     }
 }
 
+using BoxCorners = std::array<glm::vec3, 8>;
+
+/// The corners of the box [lo, hi] placed by `m`.
+BoxCorners cornersOf(glm::vec3 lo, glm::vec3 hi, const glm::mat4& m) {
+  BoxCorners c;
+  for (int i = 0; i < 8; ++i)
+    c[static_cast<size_t>(i)] =
+        glm::vec3(m * glm::vec4(i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z, 1));
+  return c;
+}
+
+/// Whether the convex hull of `world` lies wholly beyond one plane of the view frustum
+/// (near and far included): all its corners outside the same clip-space bound.
+bool outsideFrustum(const BoxCorners& world, const glm::mat4& viewProjection) {
+  std::array<glm::vec4, 8> c;
+  for (size_t i = 0; i < 8; ++i) c[i] = viewProjection * glm::vec4(world[i], 1.0f);
+  for (int axis = 0; axis < 3; ++axis) {
+    bool below = true, above = true;
+    for (const glm::vec4& p : c) {
+      below = below && p[axis] < -p.w;
+      above = above && p[axis] > p.w;
+    }
+    if (below || above) return true;
+  }
+  return false;
+}
+
+/// Whether the shape-frame point `p` lies in `shape` (a convex kind; as gl_shaders.cpp's
+/// insideShape).
+bool insideConvex(const ClipShape& shape, glm::vec3 p) {
+  switch (shape.kind) {
+    case ClipShape::Kind::box:
+      return glm::all(glm::lessThanEqual(glm::abs(p), 0.5f * shape.size));
+    case ClipShape::Kind::sphere:
+      return glm::dot(p, p) <= shape.radius * shape.radius;
+    case ClipShape::Kind::cylinder:
+    case ClipShape::Kind::cone: {
+      float r = shape.kind == ClipShape::Kind::cone ? shape.radius * (0.5f - p.y / shape.height)
+                                                    : shape.radius;
+      return std::abs(p.y) <= 0.5f * shape.height && p.x * p.x + p.z * p.z <= r * r;
+    }
+    case ClipShape::Kind::halfSpace:
+      return glm::dot(glm::vec3(shape.plane), p) + shape.plane.w >= 0.0f;
+    case ClipShape::Kind::mesh:
+      return false;
+  }
+  return false;
+}
+
+/// Whether `shape` may hold a point of the convex box with corners `world`: its bounds meet
+/// the box's bounds in the shape's frame (a half-space: some corner is kept).
+bool mayMeet(const ClipShape& shape, const BoxCorners& world) {
+  glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+  bool kept = false;
+  for (const glm::vec3& w : world) {
+    glm::vec3 p(shape.worldToShape * glm::vec4(w, 1.0f));
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+    kept = kept || (shape.kind == ClipShape::Kind::halfSpace && insideConvex(shape, p));
+  }
+  glm::vec3 half;
+  switch (shape.kind) {
+    case ClipShape::Kind::halfSpace:
+      return kept;
+    case ClipShape::Kind::sphere: {
+      glm::vec3 nearest = glm::clamp(glm::vec3(0.0f), lo, hi);
+      return glm::dot(nearest, nearest) <= shape.radius * shape.radius;
+    }
+    case ClipShape::Kind::mesh: {
+      if (!shape.mesh || shape.mesh->positions.empty()) return true;
+      glm::vec3 mlo(std::numeric_limits<float>::max()), mhi(-std::numeric_limits<float>::max());
+      for (const glm::vec3& p : shape.mesh->positions) {
+        mlo = glm::min(mlo, p);
+        mhi = glm::max(mhi, p);
+      }
+      return glm::all(glm::lessThanEqual(mlo, hi)) && glm::all(glm::lessThanEqual(lo, mhi));
+    }
+    case ClipShape::Kind::box:
+      half = 0.5f * shape.size;
+      break;
+    case ClipShape::Kind::cylinder:
+    case ClipShape::Kind::cone:
+      half = glm::vec3(shape.radius, 0.5f * shape.height, shape.radius);
+      break;
+  }
+  return glm::all(glm::lessThanEqual(-half, hi)) && glm::all(glm::lessThanEqual(lo, half));
+}
+
+/// Whether `region` removes every point of the convex box with corners `world`; false when
+/// it may keep some (the test is conservative).
+bool removesAll(const ClipRegion& region, const BoxCorners& world) {
+  if (region.mode == ClipRegion::Mode::inside)
+    return std::none_of(region.shapes.begin(), region.shapes.end(),
+                        [&](const ClipShape& s) { return mayMeet(s, world); });
+  // Kept outside: removed only where one convex shape holds all of it.
+  return std::any_of(region.shapes.begin(), region.shapes.end(), [&](const ClipShape& s) {
+    return s.kind != ClipShape::Kind::mesh &&
+           std::all_of(world.begin(), world.end(), [&](const glm::vec3& w) {
+             return insideConvex(s, glm::vec3(s.worldToShape * glm::vec4(w, 1.0f)));
+           });
+  });
+}
+
 }  // namespace
 
 struct GlRenderer::Impl {
@@ -132,6 +250,8 @@ struct GlRenderer::Impl {
   GlStats stats;
   glm::ivec2 size{0};
   uint64_t frame = 0;
+  /// Source of VoxelEntry::serial and ::residency values.
+  uint64_t serials = 0;
 
   GLuint surfaceProgram = 0, captureProgram = 0;
   std::map<int, GLuint> raycastPrograms;  // by RaycastVariant::key()
@@ -183,81 +303,139 @@ struct GlRenderer::Impl {
     gl.DeleteTextures(1, &e.texture);
     gl.DeleteTextures(1, &e.pageTable);
   }
-  /// Makes the pages of a paged volume that hold an occupied brick resident; bricks of the
-  /// pages that find no free slot are marked empty (a warning says so).
-  void residePages(VoxelEntry& e, std::vector<uint8_t>& occupied, Diagnostics& diagnostics) {
-    int side = e.pageSize + 2 * pageApron;
-    int per = e.pageSize / brickSize;
-    auto pageOf = [&](glm::ivec3 b) { return b / per; };
-    auto pageIndex = [&](glm::ivec3 p) {
-      return (static_cast<size_t>(p.z) * static_cast<size_t>(e.pages.y) +
-              static_cast<size_t>(p.y)) *
-                 static_cast<size_t>(e.pages.x) +
-             static_cast<size_t>(p.x);
-    };
+  /// Makes this frame's needed pages of a paged volume resident, nearest first: into free
+  /// slots, then into those of the pages no longer needed, least recently needed first. When
+  /// more pages are needed than the atlas holds, the farthest are left out (a warning says so).
+  void residePages(VoxelEntry& e, Diagnostics& diagnostics) {
+    std::vector<size_t> needed;
+    for (size_t p = 0; p < e.need.size(); ++p)
+      if (e.needFrame == frame && std::isfinite(e.need[p])) needed.push_back(p);
+    std::sort(needed.begin(), needed.end(), [&](size_t a, size_t b) {
+      return e.need[a] < e.need[b] || (e.need[a] == e.need[b] && a < b);
+    });
+    if (needed.size() > static_cast<size_t>(e.capacity)) {
+      diagnostics.warnOnce("gl-texture-budget", {},
+                           "GL: a frame needs more pages of a paged volume than its texture "
+                           "budget holds; the farthest are not drawn");
+      needed.resize(static_cast<size_t>(e.capacity));
+    }
     std::vector<uint8_t> wanted(e.pageOrigin.size(), 0);
+    for (size_t p : needed) {
+      wanted[p] = 1;
+      e.pageNeeded[p] = frame;
+    }
+    // Free slots first, then by the frame their page was last needed.
+    std::vector<int> spare;
+    for (int s = 0; s < e.capacity; ++s) {
+      int page = e.slotPage[static_cast<size_t>(s)];
+      if (page < 0 || !wanted[static_cast<size_t>(page)]) spare.push_back(s);
+    }
+    auto age = [&](int s) {
+      int page = e.slotPage[static_cast<size_t>(s)];
+      return page < 0 ? 0 : e.pageNeeded[static_cast<size_t>(page)] + 1;
+    };
+    std::stable_sort(spare.begin(), spare.end(), [&](int a, int b) { return age(a) < age(b); });
+    int side = e.pageSize + 2 * pageApron;
+    std::vector<std::byte> block(static_cast<size_t>(e.slotBytes));
+    size_t next = 0;
+    bool changed = false;
+    for (size_t p : needed) {
+      if (e.pageOrigin[p].w != 0) continue;
+      int slot = spare[next++];
+      int& held = e.slotPage[static_cast<size_t>(slot)];
+      if (held >= 0) {
+        e.pageOrigin[static_cast<size_t>(held)] = glm::ivec4(0);
+        ++stats.pageEvictions;
+      }
+      held = static_cast<int>(p);
+      e.pageOrigin[p] = glm::ivec4(slot % e.slots.x, (slot / e.slots.x) % e.slots.y,
+                                   slot / (e.slots.x * e.slots.y), 0) *
+                            side +
+                        glm::ivec4(0, 0, 0, 1);
+      glm::ivec4 origin = e.pageOrigin[p];
+      glm::ivec3 page(
+          static_cast<int>(p % static_cast<size_t>(e.pages.x)),
+          static_cast<int>(p / static_cast<size_t>(e.pages.x) % static_cast<size_t>(e.pages.y)),
+          static_cast<int>(p / static_cast<size_t>(e.pages.x * e.pages.y)));
+      // The page's voxels with an apron on each side, clamped to the volume's edge as the
+      // whole texture would sample them.
+      glm::ivec3 first = page * e.pageSize - pageApron;
+      std::byte* out = block.data();
+      for (int k = 0; k < side; ++k)
+        for (int j = 0; j < side; ++j)
+          for (int i = 0; i < side; ++i) {
+            glm::ivec3 v = glm::clamp(first + glm::ivec3(i, j, k), glm::ivec3(0), e.dims - 1);
+            size_t at = (static_cast<size_t>(v.z) * static_cast<size_t>(e.dims.y) +
+                         static_cast<size_t>(v.y)) *
+                            static_cast<size_t>(e.dims.x) +
+                        static_cast<size_t>(v.x);
+            std::memcpy(out, e.texels.data() + at * e.texelBytes, e.texelBytes);
+            out += e.texelBytes;
+          }
+      gl.TextureSubImage3D(e.texture, 0, origin.x, origin.y, origin.z, side, side, side, e.format,
+                           e.type, block.data());
+      stats.volumeBytes += block.size();
+      ++stats.pageUploads;
+      changed = true;
+    }
+    if (!changed) return;
+    gl.TextureSubImage3D(e.pageTable, 0, 0, 0, 0, e.pages.x, e.pages.y, e.pages.z, GL_RGBA_INTEGER,
+                         GL_INT, e.pageOrigin.data());
+    e.residency = ++serials;
+  }
+  /// Uploads `c`'s occupancy of paged `e` with the bricks of its pages that are not
+  /// resident cleared, so that rays skip them, when the residency or the classification
+  /// changed since the last upload.
+  void maskOccupancy(const VoxelEntry& e, ClassEntry& c) {
+    if (c.maskedFor == e.residency) return;
+    int per = e.pageSize / brickSize;
+    std::vector<uint8_t> masked = c.occupied;
+    size_t b = 0;
     for (int z = 0; z < e.bricks.z; ++z)
       for (int y = 0; y < e.bricks.y; ++y)
-        for (int x = 0; x < e.bricks.x; ++x) {
-          size_t b =
-              (static_cast<size_t>(z) * static_cast<size_t>(e.bricks.y) + static_cast<size_t>(y)) *
-                  static_cast<size_t>(e.bricks.x) +
-              static_cast<size_t>(x);
-          if (occupied[b] != 0) wanted[pageIndex(pageOf({x, y, z}))] = 1;
+        for (int x = 0; x < e.bricks.x; ++x, ++b) {
+          glm::ivec3 p = glm::ivec3(x, y, z) / per;
+          size_t page = (static_cast<size_t>(p.z) * static_cast<size_t>(e.pages.y) +
+                         static_cast<size_t>(p.y)) *
+                            static_cast<size_t>(e.pages.x) +
+                        static_cast<size_t>(p.x);
+          if (e.pageOrigin[page].w == 0) masked[b] = 0;
         }
-    bool changed = false, full = false;
-    std::vector<std::byte> block(static_cast<size_t>(side) * static_cast<size_t>(side) *
-                                 static_cast<size_t>(side) * e.texelBytes);
+    gl.TextureSubImage3D(c.occupancyTexture, 0, 0, 0, 0, e.bricks.x, e.bricks.y, e.bricks.z, GL_RED,
+                         GL_UNSIGNED_BYTE, masked.data());
+    c.maskedFor = e.residency;
+    ++stats.occupancyUpdates;
+  }
+  /// Notes the pages of paged `e` that instance `v` (classified as `c`) may sample this
+  /// frame: those with a non-empty brick, some of them in the view frustum (rays parallel to
+  /// the view direction are not culled) and not wholly removed by the instance's clip
+  /// regions; each gets its centre's distance from the camera.
+  void notePages(VoxelEntry& e, const ClassEntry& c, const VolumeInstance& v,
+                 const RenderList& list, const glm::mat4& viewProjection) {
+    if (e.needFrame != frame) {
+      std::fill(e.need.begin(), e.need.end(), std::numeric_limits<float>::infinity());
+      e.needFrame = frame;
+    }
+    // Samples that float rounding puts just across a page boundary still count.
+    constexpr float margin = 0.01f;
+    bool culled = v.perspective || v.slice >= 0;
+    size_t p = 0;
     for (int z = 0; z < e.pages.z; ++z)
       for (int y = 0; y < e.pages.y; ++y)
-        for (int x = 0; x < e.pages.x; ++x) {
-          glm::ivec4& origin = e.pageOrigin[pageIndex({x, y, z})];
-          if (!wanted[pageIndex({x, y, z})] || origin.w != 0) continue;
-          if (e.usedSlots >= e.slots.x * e.slots.y * e.slots.z) {
-            full = true;
+        for (int x = 0; x < e.pages.x; ++x, ++p) {
+          if (c.pageOccupied[p] == 0) continue;
+          glm::ivec3 first = glm::ivec3(x, y, z) * e.pageSize;
+          glm::vec3 lo = glm::vec3(first) - 0.5f - margin;
+          glm::vec3 hi = glm::vec3(glm::min(first + e.pageSize, e.dims)) - 0.5f + margin;
+          BoxCorners world = cornersOf(lo, hi, v.indexToWorld);
+          if (culled && outsideFrustum(world, viewProjection)) continue;
+          if (std::any_of(v.clipRegions.begin(), v.clipRegions.end(), [&](uint32_t r) {
+                return r < list.clipRegions.size() && removesAll(list.clipRegions[r], world);
+              }))
             continue;
-          }
-          int slot = e.usedSlots++;
-          origin = glm::ivec4(slot % e.slots.x, (slot / e.slots.x) % e.slots.y,
-                              slot / (e.slots.x * e.slots.y), 0) *
-                       side +
-                   glm::ivec4(0, 0, 0, 1);
-          // The page's voxels with an apron on each side, clamped to the volume's edge as
-          // the whole texture would sample them.
-          glm::ivec3 first = glm::ivec3(x, y, z) * e.pageSize - pageApron;
-          std::byte* out = block.data();
-          for (int k = 0; k < side; ++k)
-            for (int j = 0; j < side; ++j)
-              for (int i = 0; i < side; ++i) {
-                glm::ivec3 v = glm::clamp(first + glm::ivec3(i, j, k), glm::ivec3(0), e.dims - 1);
-                size_t at = (static_cast<size_t>(v.z) * static_cast<size_t>(e.dims.y) +
-                             static_cast<size_t>(v.y)) *
-                                static_cast<size_t>(e.dims.x) +
-                            static_cast<size_t>(v.x);
-                std::memcpy(out, e.texels.data() + at * e.texelBytes, e.texelBytes);
-                out += e.texelBytes;
-              }
-          gl.TextureSubImage3D(e.texture, 0, origin.x, origin.y, origin.z, side, side, side,
-                               e.format, e.type, block.data());
-          stats.volumeBytes += block.size();
-          changed = true;
+          glm::vec3 centre(v.indexToWorld * glm::vec4(0.5f * (lo + hi), 1.0f));
+          e.need[p] = std::min(e.need[p], glm::distance(centre, list.camera.position));
         }
-    if (changed)
-      gl.TextureSubImage3D(e.pageTable, 0, 0, 0, 0, e.pages.x, e.pages.y, e.pages.z,
-                           GL_RGBA_INTEGER, GL_INT, e.pageOrigin.data());
-    if (full) {
-      diagnostics.warnOnce("gl-texture-budget", {},
-                           "GL: the texture budget holds too few pages of a volume; the others "
-                           "are not drawn");
-      for (int z = 0; z < e.bricks.z; ++z)
-        for (int y = 0; y < e.bricks.y; ++y)
-          for (int x = 0; x < e.bricks.x; ++x)
-            if (e.pageOrigin[pageIndex(pageOf({x, y, z}))].w == 0)
-              occupied[(static_cast<size_t>(z) * static_cast<size_t>(e.bricks.y) +
-                        static_cast<size_t>(y)) *
-                           static_cast<size_t>(e.bricks.x) +
-                       static_cast<size_t>(x)] = 0;
-    }
   }
   void releaseClass(ClassEntry& e) {
     gl.DeleteTextures(1, &e.transferTexture);
@@ -507,6 +685,8 @@ struct GlRenderer::Impl {
     e.lastFrame = frame;
     e.dims = d;
     e.budget = budget;
+    e.serial = ++serials;
+    e.residency = e.serial;
     e.bricks = (d + brickSize - 1) / brickSize;
     e.texelBytes = data.type == VoxelType::uint8 || data.type == VoxelType::int8     ? 1
                    : data.type == VoxelType::uint16 || data.type == VoxelType::int16 ? 2
@@ -533,15 +713,17 @@ struct GlRenderer::Impl {
                            static_cast<uint64_t>(e.pages.z);
       uint64_t capacity =
           std::clamp<uint64_t>(budget > 0 ? budget / slotBytes : pageCount, 1, pageCount);
-      int across = std::max(max3dTexture / side, 1);
-      e.slots.x = static_cast<int>(std::min<uint64_t>(capacity, static_cast<uint64_t>(across)));
-      e.slots.y = static_cast<int>(std::min<uint64_t>(
-          (capacity + static_cast<uint64_t>(e.slots.x) - 1) / static_cast<uint64_t>(e.slots.x),
-          static_cast<uint64_t>(across)));
-      e.slots.z = static_cast<int>(
-          std::min<uint64_t>((capacity + static_cast<uint64_t>(e.slots.x * e.slots.y) - 1) /
-                                 static_cast<uint64_t>(e.slots.x * e.slots.y),
-                             static_cast<uint64_t>(across)));
+      // Whole rows and layers of slots only, so that the atlas stays within the budget.
+      uint64_t across = static_cast<uint64_t>(std::max(max3dTexture / side, 1));
+      uint64_t sx = std::min(capacity, across);
+      uint64_t sy = std::min(capacity / sx, across);
+      uint64_t sz = std::min(capacity / (sx * sy), across);
+      e.slots = glm::ivec3(static_cast<int>(sx), static_cast<int>(sy), static_cast<int>(sz));
+      e.capacity = static_cast<int>(sx * sy * sz);
+      e.slotBytes = slotBytes;
+      e.slotPage.assign(static_cast<size_t>(e.capacity), -1);
+      e.pageNeeded.assign(static_cast<size_t>(pageCount), 0);
+      e.need.assign(static_cast<size_t>(pageCount), std::numeric_limits<float>::infinity());
       e.pageOrigin.assign(static_cast<size_t>(pageCount), glm::ivec4(0));
       gl.CreateTextures(GL_TEXTURE_3D, 1, &e.pageTable);
       gl.TextureStorage3D(e.pageTable, 1, GL_RGBA32I, e.pages.x, e.pages.y, e.pages.z);
@@ -649,12 +831,13 @@ struct GlRenderer::Impl {
     return &voxelTextures.emplace(key, std::move(e)).first->second;
   }
 
-  ClassEntry& classFor(const VolumeInstance& volume, VoxelEntry& voxels, glm::vec2 normalise,
-                       Diagnostics& diagnostics) {
+  ClassEntry& classFor(const VolumeInstance& volume, const VoxelEntry& voxels,
+                       glm::vec2 normalise) {
     ClassEntry& e = classes[volume.id];
     e.lastFrame = frame;
     bool transferChanged = e.transferTexture == 0 || e.transfer != volume.transfer;
-    bool rangeChanged = e.voxels != volume.data->voxels.get() || e.normalise != normalise;
+    bool rangeChanged = e.voxels != volume.data->voxels.get() || e.voxelSerial != voxels.serial ||
+                        e.normalise != normalise;
     std::vector<float> opacity(transferSize);
     if (transferChanged || rangeChanged || e.occupancyTexture == 0) {
       // Colour and extinction per unitDistance, so that no sample takes a logarithm.
@@ -685,7 +868,8 @@ struct GlRenderer::Impl {
       for (int i = 0; i < transferSize; ++i)
         nonZero[static_cast<size_t>(i) + 1] =
             nonZero[static_cast<size_t>(i)] + (opacity[static_cast<size_t>(i)] > 0.0f ? 1 : 0);
-      std::vector<uint8_t> occupied(voxels.brickRange.size());
+      std::vector<uint8_t>& occupied = e.occupied;
+      occupied.assign(voxels.brickRange.size(), 0);
       for (size_t b = 0; b < occupied.size(); ++b) {
         float v0 = voxels.brickRange[b].x * normalise.x + normalise.y;
         float v1 = voxels.brickRange[b].y * normalise.x + normalise.y;
@@ -697,7 +881,6 @@ struct GlRenderer::Impl {
         occupied[b] =
             nonZero[static_cast<size_t>(hi) + 1] - nonZero[static_cast<size_t>(lo)] > 0 ? 255 : 0;
       }
-      if (voxels.pageSize > 0) residePages(voxels, occupied, diagnostics);
       if (e.occupancyTexture == 0 || rangeChanged) {
         gl.DeleteTextures(1, &e.occupancyTexture);
         gl.CreateTextures(GL_TEXTURE_3D, 1, &e.occupancyTexture);
@@ -706,11 +889,28 @@ struct GlRenderer::Impl {
         gl.TextureParameteri(e.occupancyTexture, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         gl.TextureParameteri(e.occupancyTexture, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       }
-      gl.TextureSubImage3D(e.occupancyTexture, 0, 0, 0, 0, voxels.bricks.x, voxels.bricks.y,
-                           voxels.bricks.z, GL_RED, GL_UNSIGNED_BYTE, occupied.data());
+      e.pageOccupied.assign(voxels.pageOrigin.size(), 0);
+      if (voxels.pageSize > 0) {
+        // Uploaded by maskOccupancy once this frame's pages are resident.
+        int per = voxels.pageSize / brickSize;
+        size_t b = 0;
+        for (int z = 0; z < voxels.bricks.z; ++z)
+          for (int y = 0; y < voxels.bricks.y; ++y)
+            for (int x = 0; x < voxels.bricks.x; ++x, ++b)
+              if (occupied[b] != 0)
+                e.pageOccupied[(static_cast<size_t>(z / per) * static_cast<size_t>(voxels.pages.y) +
+                                static_cast<size_t>(y / per)) *
+                                   static_cast<size_t>(voxels.pages.x) +
+                               static_cast<size_t>(x / per)] = 1;
+        e.maskedFor = 0;
+      } else {
+        gl.TextureSubImage3D(e.occupancyTexture, 0, 0, 0, 0, voxels.bricks.x, voxels.bricks.y,
+                             voxels.bricks.z, GL_RED, GL_UNSIGNED_BYTE, occupied.data());
+        ++stats.occupancyUpdates;
+      }
       e.voxels = volume.data->voxels.get();
+      e.voxelSerial = voxels.serial;
       e.normalise = normalise;
-      ++stats.occupancyUpdates;
     }
     return e;
   }
@@ -936,6 +1136,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   std::vector<std::array<GLuint, 3>> volumeTextures;
   std::vector<const VolumeInstance*> volumeInstances;
   std::vector<GLuint> pageTables;
+  std::vector<std::pair<VoxelEntry*, ClassEntry*>> paged;
   float smallestSpacing = std::numeric_limits<float>::max();
   for (const VolumeInstance& v : list.volumes) {
     if (!v.data || !v.data->voxels) continue;
@@ -966,8 +1167,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     glm::vec2 texelToValue(normalise.x * texelScale,
                            normalise.x * static_cast<float>(voxels->texelOffset) + normalise.y);
     // Brick ranges are in texel × texelScale units.
-    ClassEntry& cls =
-        classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y), diagnostics);
+    ClassEntry& cls = classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y));
     glm::mat3 axes(v.indexToWorld);
     float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
     smallestSpacing = std::min(smallestSpacing, spacing);
@@ -998,11 +1198,28 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
                                 "methods need it whole, raycast draws it");
       continue;
     }
+    if (voxels->pageSize > 0) {
+      notePages(*voxels, cls, v, list, viewProjection);
+      paged.push_back({voxels, &cls});
+    }
     volumeData.push_back(g);
     pageTables.push_back(voxels->pageTable);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
     volumeInstances.push_back(&v);
   }
+  // Each paged volume's pages once all its instances have said what they need, then the
+  // occupancy of each instance as far as its pages are resident.
+  for (auto [voxels, cls] : paged)
+    if (voxels->needFrame == frame) {
+      residePages(*voxels, diagnostics);
+      voxels->needFrame = 0;
+    }
+  for (auto [voxels, cls] : paged) maskOccupancy(*voxels, *cls);
+  stats.residentPageBytes = 0;
+  for (const auto& [key, e] : voxelTextures)
+    stats.residentPageBytes +=
+        e.slotBytes * static_cast<uint64_t>(std::count_if(e.slotPage.begin(), e.slotPage.end(),
+                                                          [](int page) { return page >= 0; }));
   int volumeCount = slicing ? 0 : static_cast<int>(volumeData.size());
   gl::RaycastVariant variant;
   variant.volumeCount = volumeCount;

@@ -56,6 +56,12 @@ struct GlStats {
   uint64_t volumeUploads = 0;
   /// Bytes of voxels uploaded, in whole volumes or pages.
   uint64_t volumeBytes = 0;
+  /// Pages of paged volumes uploaded, and pages evicted to make room for others.
+  uint64_t pageUploads = 0;
+  uint64_t pageEvictions = 0;
+  /// Bytes of the pages resident after the last frame, over all paged volumes (slots of
+  /// (page + apron)³ texels).
+  uint64_t residentPageBytes = 0;
   uint64_t transferUploads = 0;
   uint64_t occupancyUpdates = 0;
   /// Uploads of the meshed clip shapes' mask atlas.

@@ -1,0 +1,233 @@
+// Paged volumes in the GL renderer (raycast): pages culled by the view and the clip regions,
+// evicted least recently needed first under a budget, and the images they give against the
+// same volume uploaded whole.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <glm/gtc/matrix_transform.hpp>
+#include <string>
+
+#include "render/gl/gl_renderer.h"
+#include "render/image.h"
+#include "runtime/volume_generate.h"
+
+namespace volscene {
+namespace {
+
+constexpr int imageSize = 64;
+// A 64³ uint8 volume: 262,144 bytes whole; under a smaller budget it is paged in pages of
+// 16³ voxels, slots of 20³ = 8,000 texels with the apron, 4³ = 64 pages.
+constexpr int volumeSide = 64;
+constexpr uint64_t wholeBytes = 64u * 64u * 64u;
+constexpr uint64_t slotBytes = 20u * 20u * 20u;
+// Paged and whole images agree within 1e-5 on llvmpipe (Mesa 22.3: over 100 dB, often to the
+// bit); the atlas coordinates round differently from the whole texture's.
+constexpr double samePsnr = 60.0;
+
+/// A camera at `position` looking at `target`, y up.
+Camera lookAt(glm::vec3 position, glm::vec3 target, float fieldOfView = 0.785398f) {
+  Camera c;
+  c.position = position;
+  c.orientation = glm::quatLookAt(glm::normalize(target - position), glm::vec3(0, 1, 0));
+  c.fieldOfView = fieldOfView;
+  return c;
+}
+
+/// `kind` generated at 64³ over the world box [-1, 1]³ with a colour ramp whose opacity rises
+/// with the value from `threshold` on.
+VolumeInstance volume(GeneratedVolume kind, float threshold = 0.0f) {
+  VolumeInstance v;
+  v.id = 1;
+  v.data = generateVolume(kind, glm::ivec3(volumeSide));
+  v.indexToWorld = glm::mat4(v.data->indexToLocal());
+  v.valueRange = {0.0f, 255.0f};
+  v.transfer.key = {0.0f, threshold, std::min(threshold + 0.1f, 1.0f), 1.0f};
+  v.transfer.color = {glm::vec3(0.0f), glm::vec3(0.9f, 0.3f, 0.1f), glm::vec3(0.2f, 0.8f, 0.4f),
+                      glm::vec3(1.0f)};
+  v.transfer.opacity = {0.0f, 0.0f, 0.1f, 0.4f};
+  v.unitDistanceWorld = 2.0f / static_cast<float>(volumeSide);
+  return v;
+}
+
+RenderList listOf(const Camera& camera, const VolumeInstance& v) {
+  RenderList list;
+  list.camera = camera;
+  list.background.skyColor = {glm::vec3(0.1f, 0.1f, 0.15f)};
+  list.volumes.push_back(v);
+  return list;
+}
+
+RgbaImage toImage(const GlImage& frame) {
+  RgbaImage image(frame.width, frame.height);
+  for (int y = 0; y < frame.height; ++y)
+    for (int x = 0; x < frame.width; ++x) image.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1);
+  return image;
+}
+
+/// How far the image's farthest pixel lies from the sky colour.
+float largestChange(const RgbaImage& image) {
+  float most = 0.0f;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x)
+      most = std::max(most, glm::length(glm::vec3(image.at(x, y)) - glm::vec3(0.1f, 0.1f, 0.15f)));
+  return most;
+}
+
+/// A renderer for the whole texture and one that pages under `budget`.
+class GlPaging : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    whole = GlRenderer::createHeadless(imageSize, imageSize, wholeDiagnostics);
+    ASSERT_NE(whole, nullptr) << wholeDiagnostics.str();
+    paged = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+    ASSERT_NE(paged, nullptr) << diagnostics.str();
+  }
+
+  RgbaImage renderWhole(const RenderList& list) {
+    GlImage image = whole->render(list, {}, wholeDiagnostics);
+    EXPECT_EQ(wholeDiagnostics.str(), "");
+    return toImage(image);
+  }
+  RgbaImage renderPaged(const RenderList& list, uint64_t budget) {
+    GlRenderOptions options;
+    options.textureBudget = budget;
+    GlImage image = paged->render(list, options, diagnostics);
+    EXPECT_FALSE(diagnostics.hasErrors()) << diagnostics.str();
+    return toImage(image);
+  }
+
+  Diagnostics wholeDiagnostics, diagnostics;
+  std::unique_ptr<GlRenderer> whole, paged;
+};
+
+TEST_F(GlPaging, AViewOfOneCornerUploadsOnlyThePagesInTheFrustum) {
+  // Marschner–Lobb has opacity in every page; a narrow view down -z past the x = y = 1 edge
+  // sees only the column of pages at the largest x and y: 4 pages of the 64.
+  VolumeInstance v = volume(GeneratedVolume::marschnerLobb);
+  RenderList list = listOf(lookAt({1.2f, 1.2f, 3.5f}, {1.2f, 1.2f, 0.0f}, 0.3f), v);
+  RgbaImage reference = renderWhole(list);
+  EXPECT_EQ(whole->stats().volumeBytes, wholeBytes);
+  EXPECT_GT(largestChange(reference), 0.2f);
+  RgbaImage image = renderPaged(list, wholeBytes / 2);
+  EXPECT_EQ(diagnostics.str(), "");
+  const GlStats& s = paged->stats();
+  double db = psnr(image, reference);
+  std::printf("GlPaging corner view: %llu pages, %llu bytes uploaded against %llu whole, %.1f dB\n",
+              static_cast<unsigned long long>(s.pageUploads),
+              static_cast<unsigned long long>(s.volumeBytes),
+              static_cast<unsigned long long>(wholeBytes), db);
+  EXPECT_EQ(s.pageUploads, 4u);
+  EXPECT_EQ(s.volumeBytes, 4 * slotBytes);
+  EXPECT_GE(db, samePsnr);
+}
+
+TEST_F(GlPaging, ClipRegionsThatRemovePagesKeepThemFromResidence) {
+  // A ball of radius 0.2 about the centre is non-empty in the 8 pages around it; each clip
+  // region removes some of them, and those are never uploaded.
+  VolumeInstance v = volume(GeneratedVolume::sphereDistance, 0.8f);
+  v.clipRegions = {0};
+  RenderList list = listOf(lookAt({1.5f, 2.0f, 3.0f}, glm::vec3(0.0f)), v);
+  auto shape = [](ClipShape::Kind kind, glm::vec3 centre) {
+    ClipShape s;
+    s.kind = kind;
+    s.worldToShape = glm::translate(glm::mat4(1.0f), -centre);
+    return s;
+  };
+  struct Case {
+    const char* name;
+    ClipRegion region;
+    uint64_t pages;
+  };
+  std::vector<Case> cases;
+  // Kept for x > 0.05: the 4 pages at x > 0.
+  ClipShape box = shape(ClipShape::Kind::box, {0.8f, 0.0f, 0.0f});
+  box.size = {1.5f, 4.0f, 4.0f};
+  cases.push_back({"inside box", {ClipRegion::Mode::inside, {box}}, 4});
+  // Kept for y >= 0.05.
+  ClipShape plane = shape(ClipShape::Kind::halfSpace, {0.0f, 0.05f, 0.0f});
+  cases.push_back({"half-space", {ClipRegion::Mode::inside, {plane}}, 4});
+  // Removed for z <= 0.05: the pages at z < 0 lie wholly inside.
+  ClipShape slab = shape(ClipShape::Kind::box, {0.0f, 0.0f, -1.0f});
+  slab.size = {4.0f, 4.0f, 2.1f};
+  cases.push_back({"outside box", {ClipRegion::Mode::outside, {slab}}, 4});
+  // A sphere inside the page at x, y, z > 0.
+  ClipShape sphere = shape(ClipShape::Kind::sphere, glm::vec3(0.15f));
+  sphere.radius = 0.1f;
+  cases.push_back({"inside sphere", {ClipRegion::Mode::inside, {sphere}}, 1});
+  // A cylinder and a cone along y through the pages at x, z > 0: two pages each.
+  for (ClipShape::Kind kind : {ClipShape::Kind::cylinder, ClipShape::Kind::cone}) {
+    ClipShape s = shape(kind, {0.15f, 0.0f, 0.15f});
+    s.radius = 0.1f;
+    s.height = 1.0f;
+    cases.push_back({kind == ClipShape::Kind::cone ? "inside cone" : "inside cylinder",
+                     {ClipRegion::Mode::inside, {s}},
+                     2});
+  }
+  list.clipRegions = {ClipRegion{}};
+  RgbaImage unclipped =
+      renderWhole(listOf(list.camera, volume(GeneratedVolume::sphereDistance, 0.8f)));
+  for (const Case& c : cases) {
+    list.clipRegions[0] = c.region;
+    RgbaImage reference = renderWhole(list);
+    auto renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+    ASSERT_NE(renderer, nullptr);
+    GlRenderOptions options;
+    options.textureBudget = wholeBytes / 2;
+    RgbaImage image = toImage(renderer->render(list, options, diagnostics));
+    double db = psnr(image, reference);
+    std::printf("GlPaging %-15s: %llu of 8 pages resident, %.1f dB\n", c.name,
+                static_cast<unsigned long long>(renderer->stats().pageUploads), db);
+    EXPECT_EQ(renderer->stats().pageUploads, c.pages) << c.name;
+    EXPECT_EQ(renderer->stats().residentPageBytes, c.pages * slotBytes) << c.name;
+    EXPECT_GE(db, samePsnr) << c.name;
+    // The clip regions do remove something visible.
+    EXPECT_LT(psnr(reference, unclipped), 40.0) << c.name;
+  }
+  EXPECT_EQ(diagnostics.str(), "");
+}
+
+TEST_F(GlPaging, AnOrbitInsideTheVolumeEvictsPagesAndMatchesEveryFrame) {
+  // From the volume's centre each view sees a wedge of its 64 pages; the budget holds 24.
+  VolumeInstance v = volume(GeneratedVolume::marschnerLobb);
+  constexpr uint64_t budget = 24 * slotBytes;
+  for (int frame = 0; frame < 8; ++frame) {
+    float yaw = glm::radians(50.0f * static_cast<float>(frame));
+    glm::vec3 eye(0.05f, 0.02f, 0.03f);
+    RenderList list = listOf(lookAt(eye, eye + glm::vec3(std::sin(yaw), -0.2f, std::cos(yaw))), v);
+    RgbaImage reference = renderWhole(list);
+    RgbaImage image = renderPaged(list, budget);
+    double db = psnr(image, reference);
+    const GlStats& s = paged->stats();
+    std::printf(
+        "GlPaging orbit frame %d: %llu pages uploaded, %llu evicted, %llu bytes resident, "
+        "%.1f dB\n",
+        frame, static_cast<unsigned long long>(s.pageUploads),
+        static_cast<unsigned long long>(s.pageEvictions),
+        static_cast<unsigned long long>(s.residentPageBytes), db);
+    EXPECT_GE(db, samePsnr) << "frame " << frame;
+    EXPECT_LE(s.residentPageBytes, budget);
+  }
+  EXPECT_GT(paged->stats().pageEvictions, 0u);
+  EXPECT_EQ(diagnostics.str(), "");
+}
+
+TEST_F(GlPaging, AFrameThatNeedsMoreThanTheBudgetDrawsTheNearestPagesOnce) {
+  // All 64 pages are in view; the budget holds 8 of them: the 8 nearest the camera, the same
+  // ones every frame, with one warning.
+  VolumeInstance v = volume(GeneratedVolume::marschnerLobb);
+  RenderList list = listOf(lookAt({2.5f, 2.0f, 3.0f}, glm::vec3(0.0f)), v);
+  RgbaImage reference = renderWhole(list);
+  RgbaImage first = renderPaged(list, 8 * slotBytes);
+  RgbaImage second = renderPaged(list, 8 * slotBytes);
+  EXPECT_EQ(paged->stats().pageUploads, 8u);
+  EXPECT_EQ(paged->stats().residentPageBytes, 8 * slotBytes);
+  EXPECT_EQ(psnr(first, second), std::numeric_limits<double>::infinity());
+  EXPECT_LT(psnr(first, reference), 40.0);
+  ASSERT_EQ(diagnostics.warningCount(), 1u);
+  EXPECT_NE(diagnostics.str().find("more pages of a paged volume than its texture budget"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace volscene
