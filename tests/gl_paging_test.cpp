@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 #include <string>
@@ -227,6 +228,52 @@ TEST_F(GlPaging, AFrameThatNeedsMoreThanTheBudgetDrawsTheNearestPagesOnce) {
   ASSERT_EQ(diagnostics.warningCount(), 1u);
   EXPECT_NE(diagnostics.str().find("more pages of a paged volume than its texture budget"),
             std::string::npos);
+}
+
+TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
+  // The renderer's most volumes in one frame, one of them paged, pre-integrated, lit and
+  // clipped: the frame binds 3 samplers per volume, one for all pre-integration tables,
+  // one for all page tables, the opaque targets and the clip mask atlas (29 of the 32 a
+  // fragment shader may have), and gives the image the whole textures give.
+  RenderList list = listOf(lookAt({0.5f, 2.5f, 5.0f}, glm::vec3(0.0f)),
+                           volume(GeneratedVolume::sphereDistance, 0.8f));
+  list.volumes[0].material = SurfaceMaterial{};
+  list.volumes[0].clipRegions = {0};
+  Light light;
+  light.direction = glm::normalize(glm::vec3(-1.0f, -1.0f, -2.0f));
+  list.lights.push_back(light);
+  // Kept for x > -0.1: the ball's 4 pages at x > 0 and the rims of the other 4.
+  ClipShape box;
+  box.worldToShape = glm::translate(glm::mat4(1.0f), {-0.9f, 0.0f, 0.0f});
+  box.size = {2.0f, 4.0f, 4.0f};
+  list.clipRegions.push_back({ClipRegion::Mode::inside, {box}});
+  for (int i = 1; i < 8; ++i) {
+    VolumeInstance small = volume(GeneratedVolume::blobs, 0.2f);
+    small.id = static_cast<uint64_t>(i + 1);
+    small.data = generateVolume(GeneratedVolume::blobs, glm::ivec3(16));
+    float angle = glm::radians(360.0f / 7.0f * static_cast<float>(i));
+    small.indexToWorld =
+        glm::translate(glm::mat4(1.0f), {2.0f * std::cos(angle), 0.0f, 2.0f * std::sin(angle)}) *
+        glm::scale(glm::mat4(1.0f), glm::vec3(0.4f)) * glm::mat4(small.data->indexToLocal());
+    list.volumes.push_back(small);
+  }
+  GlRenderOptions options;
+  options.preIntegrated = true;
+  RgbaImage reference = toImage(whole->render(list, options, wholeDiagnostics));
+  EXPECT_EQ(wholeDiagnostics.str(), "");
+  options.textureBudget = wholeBytes * 3 / 4;
+  RgbaImage image = toImage(paged->render(list, options, diagnostics));
+  EXPECT_EQ(diagnostics.str(), "");
+  EXPECT_EQ(paged->stats().pageUploads, 8u);
+  // Only the big volume is paged: the small ones are uploaded whole.
+  EXPECT_EQ(paged->stats().volumeUploads, 8u);
+  EXPECT_GT(largestChange(reference), 0.2f);
+  double db = psnr(image, reference);
+  std::printf("GlPaging eight volumes, one paged: %.1f dB\n", db);
+  // Measured on llvmpipe (Mesa 22.3): 51 dB, one pixel at the clip plane's edge differing
+  // (unexplained; the paged volume alone, clipped, matches at 84 dB, unclipped with the seven
+  // others at 83 dB).
+  EXPECT_GE(db, 48.0);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ namespace {
 // one frame are an error (the first ones are drawn).
 constexpr int maxVolumes = 8;
 constexpr int transferSize = 4096;
+constexpr int tableSize = 256;  // TABLE_SIZE in gl_shaders.cpp
 constexpr int brickSize = 8;
 // Voxels a paged volume's pages carry beyond their own on each side: trilinear samples and
 // the central differences of the gradient around them stay inside the page.
@@ -79,8 +80,9 @@ struct VoxelEntry {
   // slots of (pageSize + 2·pageApron)³ texels, at most the budget. Each frame the pages that
   // some instance may sample (non-empty under its classification, in the view frustum, not
   // clipped away) are made resident, nearest first, in free slots or in those of the least
-  // recently needed pages, from the converted texels kept here. pageTable holds each page's
-  // atlas origin (w = 1 when resident); `residency` changes whenever a page comes or goes.
+  // recently needed pages, from the converted texels kept here. pageOrigin holds each page's
+  // atlas origin (w = 1 when resident), uploaded into the frame's shared page table at
+  // x = tableOffset; `residency` changes whenever a page comes or goes.
   int pageSize = 0;
   glm::ivec3 pages{0}, slots{0};
   int capacity = 0;
@@ -94,7 +96,9 @@ struct VoxelEntry {
   std::vector<float> need;           // this frame: camera distance of each needed page, or ∞
   uint64_t needFrame = 0;
   uint64_t residency = 0;
-  GLuint pageTable = 0;
+  int tableOffset = 0;
+  /// GL bytes held: the voxel texture or page atlas.
+  uint64_t bytes = 0;
   uint64_t lastFrame = 0;
 };
 /// One VolumeInstance's classification: transfer table and brick occupancy.
@@ -110,7 +114,19 @@ struct ClassEntry {
   /// that are not resident cleared, as of the voxels' `residency` in `maskedFor`.
   std::vector<uint8_t> occupied, pageOccupied;
   uint64_t maskedFor = 0;
+  /// Ray casting's pre-integration table (gl_slices.h) and what it was built for.
+  std::vector<glm::vec4> table;
+  TransferFunction tableTransfer;
+  float tableExtinction = 0.0f, tableThickness = 0.0f;
+  uint64_t tableSerial = 0;
   uint64_t lastFrame = 0;
+};
+
+/// A paged volume's instance in a frame: its voxels, classification and volume index.
+struct PagedUse {
+  VoxelEntry* voxels;
+  ClassEntry* classification;
+  size_t volume;
 };
 
 /// A surface batch with its light and clip lists (offset, count into the index buffer).
@@ -272,6 +288,15 @@ struct GlRenderer::Impl {
   std::unordered_map<const TextureImage*, TextureEntry> textures;
   std::unordered_map<const VoxelBuffer*, VoxelEntry> voxelTextures;
   std::unordered_map<uint64_t, ClassEntry> classes;
+  /// The frame's paged volumes' page tables side by side along x (VoxelEntry::tableOffset),
+  /// and the serial and residency of the volume whose table each x range holds.
+  GLuint pageTables = 0;
+  glm::ivec3 pageTablesExtent{0};
+  std::vector<std::array<uint64_t, 3>> pageTablesHeld;
+  /// Ray casting's pre-integration tables, volume v's in layer v, and the classification id
+  /// and table serial each layer holds.
+  GLuint tableLayers = 0;
+  std::array<std::pair<uint64_t, uint64_t>, maxVolumes> layerHeld{};
   gl::SliceRenderer slices;
   gl::ClipMaskAtlas clipMasks;
 
@@ -283,6 +308,8 @@ struct GlRenderer::Impl {
     for (auto& [key, e] : textures) gl.DeleteTextures(1, &e.texture);
     for (auto& [key, e] : voxelTextures) releaseVoxels(e);
     for (auto& [key, e] : classes) releaseClass(e);
+    gl.DeleteTextures(1, &pageTables);
+    gl.DeleteTextures(1, &tableLayers);
     for (auto& [key, p] : raycastPrograms) gl.DeleteProgram(p);
     gl.DeleteProgram(surfaceProgram);
     gl.DeleteProgram(captureProgram);
@@ -299,10 +326,7 @@ struct GlRenderer::Impl {
     gl.DeleteVertexArrays(1, &e.vao);
     gl.DeleteBuffers(static_cast<GLsizei>(e.buffers.size()), e.buffers.data());
   }
-  void releaseVoxels(VoxelEntry& e) {
-    gl.DeleteTextures(1, &e.texture);
-    gl.DeleteTextures(1, &e.pageTable);
-  }
+  void releaseVoxels(VoxelEntry& e) { gl.DeleteTextures(1, &e.texture); }
   /// Makes this frame's needed pages of a paged volume resident, nearest first: into free
   /// slots, then into those of the pages no longer needed, least recently needed first. When
   /// more pages are needed than the atlas holds, the farthest are left out (a warning says so).
@@ -378,10 +402,7 @@ struct GlRenderer::Impl {
       ++stats.pageUploads;
       changed = true;
     }
-    if (!changed) return;
-    gl.TextureSubImage3D(e.pageTable, 0, 0, 0, 0, e.pages.x, e.pages.y, e.pages.z, GL_RGBA_INTEGER,
-                         GL_INT, e.pageOrigin.data());
-    e.residency = ++serials;
+    if (changed) e.residency = ++serials;
   }
   /// Uploads `c`'s occupancy of paged `e` with the bricks of its pages that are not
   /// resident cleared, so that rays skip them, when the residency or the classification
@@ -436,6 +457,78 @@ struct GlRenderer::Impl {
           glm::vec3 centre(v.indexToWorld * glm::vec4(0.5f * (lo + hi), 1.0f));
           e.need[p] = std::min(e.need[p], glm::distance(centre, list.camera.position));
         }
+  }
+  /// Lays the page tables of the frame's paged volumes side by side in one texture (grown
+  /// when they do not fit), uploading those that changed; false with an error when they
+  /// exceed the 3D texture limit.
+  bool placePageTables(const std::vector<PagedUse>& paged, Diagnostics& diagnostics) {
+    std::vector<VoxelEntry*> tabled;
+    glm::ivec3 extent(0, 1, 1);
+    for (const PagedUse& use : paged) {
+      if (std::find(tabled.begin(), tabled.end(), use.voxels) != tabled.end()) continue;
+      tabled.push_back(use.voxels);
+      use.voxels->tableOffset = extent.x;
+      extent = glm::ivec3(extent.x + use.voxels->pages.x,
+                          glm::max(glm::ivec2(extent.y, extent.z),
+                                   glm::ivec2(use.voxels->pages.y, use.voxels->pages.z)));
+    }
+    if (tabled.empty()) return true;
+    if (glm::any(glm::greaterThan(extent, glm::ivec3(max3dTexture)))) {
+      diagnostics.error({},
+                        "GL: the page tables of the frame's paged volumes exceed "
+                        "GL_MAX_3D_TEXTURE_SIZE; the volumes are not drawn");
+      return false;
+    }
+    if (glm::any(glm::greaterThan(extent, pageTablesExtent))) {
+      gl.DeleteTextures(1, &pageTables);
+      pageTablesExtent = glm::max(extent, pageTablesExtent);
+      gl.CreateTextures(GL_TEXTURE_3D, 1, &pageTables);
+      gl.TextureStorage3D(pageTables, 1, GL_RGBA32I, pageTablesExtent.x, pageTablesExtent.y,
+                          pageTablesExtent.z);
+      // An integer texture is complete only with nearest filtering.
+      gl.TextureParameteri(pageTables, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+      gl.TextureParameteri(pageTables, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      pageTablesHeld.clear();
+    }
+    pageTablesHeld.resize(static_cast<size_t>(pageTablesExtent.x));
+    for (VoxelEntry* e : tabled) {
+      std::array<uint64_t, 3> held{e->serial, e->residency, static_cast<uint64_t>(e->pages.x)};
+      if (pageTablesHeld[static_cast<size_t>(e->tableOffset)] == held) continue;
+      std::fill_n(pageTablesHeld.begin() + e->tableOffset, e->pages.x, std::array<uint64_t, 3>{});
+      pageTablesHeld[static_cast<size_t>(e->tableOffset)] = held;
+      gl.TextureSubImage3D(pageTables, 0, e->tableOffset, 0, 0, e->pages.x, e->pages.y, e->pages.z,
+                           GL_RGBA_INTEGER, GL_INT, e->pageOrigin.data());
+    }
+    return true;
+  }
+  /// Puts `c`'s pre-integration table for slabs `thickness` thick into layer `layer`,
+  /// building it when its classification or the thickness changed.
+  void layTable(size_t layer, ClassEntry& c, const VolumeInstance& v, float thickness) {
+    glm::mat3 axes(v.indexToWorld);
+    float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
+    float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : spacing;
+    float extinction = (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
+    if (c.table.empty() || c.tableTransfer != v.transfer || c.tableExtinction != extinction ||
+        c.tableThickness != thickness) {
+      c.table = gl::preIntegrationTable(v.transfer, extinction, thickness, tableSize);
+      c.tableTransfer = v.transfer;
+      c.tableExtinction = extinction;
+      c.tableThickness = thickness;
+      c.tableSerial = ++serials;
+    }
+    if (tableLayers == 0) {
+      gl.CreateTextures(GL_TEXTURE_2D_ARRAY, 1, &tableLayers);
+      gl.TextureStorage3D(tableLayers, 1, GL_RGBA32F, tableSize, tableSize, maxVolumes);
+      gl.TextureParameteri(tableLayers, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      gl.TextureParameteri(tableLayers, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      gl.TextureParameteri(tableLayers, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      gl.TextureParameteri(tableLayers, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    }
+    std::pair<uint64_t, uint64_t> held(v.id, c.tableSerial);
+    if (layerHeld[layer] == held) return;
+    gl.TextureSubImage3D(tableLayers, 0, 0, 0, static_cast<GLint>(layer), tableSize, tableSize, 1,
+                         GL_RGBA, GL_FLOAT, c.table.data());
+    layerHeld[layer] = held;
   }
   void releaseClass(ClassEntry& e) {
     gl.DeleteTextures(1, &e.transferTexture);
@@ -725,13 +818,6 @@ struct GlRenderer::Impl {
       e.pageNeeded.assign(static_cast<size_t>(pageCount), 0);
       e.need.assign(static_cast<size_t>(pageCount), std::numeric_limits<float>::infinity());
       e.pageOrigin.assign(static_cast<size_t>(pageCount), glm::ivec4(0));
-      gl.CreateTextures(GL_TEXTURE_3D, 1, &e.pageTable);
-      gl.TextureStorage3D(e.pageTable, 1, GL_RGBA32I, e.pages.x, e.pages.y, e.pages.z);
-      // An integer texture is complete only with nearest filtering.
-      gl.TextureParameteri(e.pageTable, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-      gl.TextureParameteri(e.pageTable, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-      gl.TextureSubImage3D(e.pageTable, 0, 0, 0, 0, e.pages.x, e.pages.y, e.pages.z,
-                           GL_RGBA_INTEGER, GL_INT, e.pageOrigin.data());
     }
     std::vector<glm::vec2> own(
         static_cast<size_t>(e.bricks.x) * static_cast<size_t>(e.bricks.y) *
@@ -1135,8 +1221,8 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   std::vector<VolumeGpu> volumeData;
   std::vector<std::array<GLuint, 3>> volumeTextures;
   std::vector<const VolumeInstance*> volumeInstances;
-  std::vector<GLuint> pageTables;
-  std::vector<std::pair<VoxelEntry*, ClassEntry*>> paged;
+  std::vector<ClassEntry*> volumeClasses;
+  std::vector<PagedUse> paged;
   float smallestSpacing = std::numeric_limits<float>::max();
   for (const VolumeInstance& v : list.volumes) {
     if (!v.data || !v.data->voxels) continue;
@@ -1200,21 +1286,24 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     }
     if (voxels->pageSize > 0) {
       notePages(*voxels, cls, v, list, viewProjection);
-      paged.push_back({voxels, &cls});
+      paged.push_back({voxels, &cls, volumeData.size()});
     }
     volumeData.push_back(g);
-    pageTables.push_back(voxels->pageTable);
     volumeTextures.push_back({voxels->texture, cls.transferTexture, cls.occupancyTexture});
     volumeInstances.push_back(&v);
+    volumeClasses.push_back(&cls);
   }
   // Each paged volume's pages once all its instances have said what they need, then the
   // occupancy of each instance as far as its pages are resident.
-  for (auto [voxels, cls] : paged)
-    if (voxels->needFrame == frame) {
-      residePages(*voxels, diagnostics);
-      voxels->needFrame = 0;
+  for (const PagedUse& use : paged)
+    if (use.voxels->needFrame == frame) {
+      residePages(*use.voxels, diagnostics);
+      use.voxels->needFrame = 0;
     }
-  for (auto [voxels, cls] : paged) maskOccupancy(*voxels, *cls);
+  for (const PagedUse& use : paged) maskOccupancy(*use.voxels, *use.classification);
+  if (!placePageTables(paged, diagnostics)) return;
+  for (const PagedUse& use : paged)
+    volumeData[use.volume].paging.z = static_cast<float>(use.voxels->tableOffset);
   stats.residentPageBytes = 0;
   for (const auto& [key, e] : voxelTextures)
     stats.residentPageBytes +=
@@ -1331,14 +1420,11 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
       gl.BindTextureUnit(static_cast<GLuint>(2 + t * volumeCount + v),
                          volumeTextures[static_cast<size_t>(v)][static_cast<size_t>(t)]);
   float stepLength = step * (volumeCount > 0 ? smallestSpacing : 1.0f);
-  if (variant.paged)
-    for (int v = 0; v < volumeCount; ++v)
-      gl.BindTextureUnit(static_cast<GLuint>(2 + 4 * volumeCount + v),
-                         pageTables[static_cast<size_t>(v)]);
+  if (variant.paged) gl.BindTextureUnit(static_cast<GLuint>(3 + 3 * volumeCount), pageTables);
   if (variant.preIntegrated) {
-    for (int v = 0; v < volumeCount; ++v)
-      gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount + v),
-                         slices.tableFor(gl, *volumeInstances[static_cast<size_t>(v)], stepLength));
+    for (size_t v = 0; v < volumeInstances.size(); ++v)
+      layTable(v, *volumeClasses[v], *volumeInstances[v], stepLength);
+    gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount), tableLayers);
     gl.ProgramUniform1f(raycast, loc(raycast, "tableThickness"), stepLength);
   }
   gl.UseProgram(raycast);

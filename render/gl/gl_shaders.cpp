@@ -287,7 +287,8 @@ vec4 applyVolumeStyles(int v, vec4 c, vec3 gradient, vec3 world, vec3 toViewer) 
 
 // Sampling, classification and gradient shading of the frame's volumes, shared by ray
 // casting and slicing (which specialise it with LIT and PRE_INTEGRATED): volume v's voxels,
-// transfer table, brick occupancy and pre-integration table on units 2 + (0 … 3)·VOLUME_COUNT + v.
+// transfer table, brick occupancy and pre-integration table on units 2 + (0 … 3)·VOLUME_COUNT + v
+// (ray casting: all pre-integration tables on unit 2 + 3·VOLUME_COUNT, page tables on the next).
 constexpr const char* volumeSamplingSource = R"glsl(
 #if VOLUME_COUNT > 0
 #ifndef LIT
@@ -300,12 +301,18 @@ layout(binding = 2) uniform sampler3D voxels[VOLUME_COUNT];
 layout(binding = 2 + VOLUME_COUNT) uniform sampler1D transfer[VOLUME_COUNT];
 // Per brick of dims.w voxels: non-zero where a sample may have opacity.
 layout(binding = 2 + 2 * VOLUME_COUNT) uniform sampler3D occupancy[VOLUME_COUNT];
-#if PRE_INTEGRATED
+#if PRE_INTEGRATED && PRE_INTEGRATION_LAYERS
+// Ray casting: volume v's table in layer v of one array, one sampler for all the volumes.
+layout(binding = 2 + 3 * VOLUME_COUNT) uniform sampler2DArray preIntegrationLayers;
+#define PRE_INTEGRATION_TABLE(v, at) textureLod(preIntegrationLayers, vec3(at, float(v)), 0.0)
+#elif PRE_INTEGRATED
 layout(binding = 2 + 3 * VOLUME_COUNT) uniform sampler2D preIntegration[VOLUME_COUNT];
+#define PRE_INTEGRATION_TABLE(v, at) textureLod(preIntegration[v], at, 0.0)
 #endif
 #if PAGED
-// Per page of a paged volume: its slot's origin in the voxel atlas, w 1 when resident.
-layout(binding = 2 + 4 * VOLUME_COUNT) uniform isampler3D pageTable[VOLUME_COUNT];
+// Per page of a paged volume: its slot's origin in the voxel atlas, w 1 when resident. The
+// paged volumes' tables lie side by side along x, volume v's from x = paging.z on.
+layout(binding = 3 + 3 * VOLUME_COUNT) uniform isampler3D pageTables;
 #endif
 
 // Where volume v's texture coordinate `coord` lies in its voxel texture: the same place for
@@ -315,8 +322,9 @@ vec3 voxelCoord(int v, vec3 coord) {
   float size = volumes[v].paging.x;
   if (size > 0.0) {
     vec3 index = coord * volumes[v].dims.xyz - 0.5;
-    ivec3 page = clamp(ivec3(floor((index + 0.5) / size)), ivec3(0), textureSize(pageTable[v], 0) - 1);
-    vec3 origin = vec3(texelFetch(pageTable[v], page, 0).xyz);
+    ivec3 pages = (ivec3(volumes[v].dims.xyz) + int(size) - 1) / int(size);
+    ivec3 page = clamp(ivec3(floor((index + 0.5) / size)), ivec3(0), pages - 1);
+    vec3 origin = vec3(texelFetch(pageTables, page + ivec3(volumes[v].paging.z, 0, 0), 0).xyz);
     vec3 local = index - (vec3(page) * size - volumes[v].paging.y);
     return (origin + local + 0.5) / vec3(textureSize(voxels[v], 0));
   }
@@ -366,7 +374,7 @@ vec3 shade(int v, vec3 coord, vec3 world, vec3 view, vec3 color) {
 // value runs from `front` to `back`, from the table built for slabs `thickness` thick;
 // other path lengths scale its optical depth.
 vec4 preIntegratedSlab(int v, float front, float back, float thickness) {
-  vec4 e = textureLod(preIntegration[v], (vec2(front, back) * (TABLE_SIZE - 1.0) + 0.5) / TABLE_SIZE, 0.0);
+  vec4 e = PRE_INTEGRATION_TABLE(v, (vec2(front, back) * (TABLE_SIZE - 1.0) + 0.5) / TABLE_SIZE);
   float alpha = min(e.a, 0.999999);
   return vec4(alpha > 0.0 ? e.rgb / alpha : vec3(0.0), -log(1.0 - alpha) / thickness);
 }
@@ -881,8 +889,9 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
       define("FRAGMENTS", variant.fragments ? 1 : 0) + define("SLICES", variant.slices ? 1 : 0) +
           define("SORTED", variant.sorted ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
           define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
-          define("PAGED", variant.paged ? 1 : 0) + define("CLIPPED", variant.clipped ? 1 : 0) +
-          define("LIT", variant.lit ? 1 : 0) + define("STYLED", variant.styled ? 1 : 0) +
+          define("PRE_INTEGRATION_LAYERS", 1) + define("PAGED", variant.paged ? 1 : 0) +
+          define("CLIPPED", variant.clipped ? 1 : 0) + define("LIT", variant.lit ? 1 : 0) +
+          define("STYLED", variant.styled ? 1 : 0) +
           define("PROJECTED", variant.projected ? 1 : 0));
   return source;
 }
