@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <glm/gtc/matrix_transform.hpp>
 #include <string>
+#include <vector>
 
 #include "render/gl/gl_renderer.h"
 #include "render/image.h"
@@ -274,6 +275,51 @@ TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
   // (unexplained; the paged volume alone, clipped, matches at 84 dB, unclipped with the seven
   // others at 83 dB).
   EXPECT_GE(db, 48.0);
+}
+
+TEST(GlCache, HeldBytesStayWithinTheBudgetAcrossManyVolumes) {
+  // 40 frames, each with a volume and classification of its own (all kept alive, as a world
+  // switching between volumes keeps them): under a budget the renderer keeps only the most
+  // recent ones; without one it keeps all 40 until they go unused for 120 frames.
+  auto base = generateVolume(GeneratedVolume::blobs, glm::ivec3(32));
+  std::vector<VolumeInstance> volumes;
+  for (int i = 0; i < 40; ++i) {
+    VolumeInstance v = volume(GeneratedVolume::blobs, 0.1f);
+    v.id = static_cast<uint64_t>(i + 1);
+    auto data = std::make_shared<VolumeData>(*base);
+    data->voxels = makeOwnedVoxels(
+        std::vector<std::byte>(base->voxels->data(), base->voxels->data() + base->voxels->size()));
+    v.data = data;
+    v.indexToWorld = glm::mat4(data->indexToLocal());
+    v.transfer.opacity[3] = 0.2f + 0.01f * static_cast<float>(i);
+    volumes.push_back(v);
+  }
+  // A volume's entries: 32 KiB of voxels, 64 KiB of transfer table, 64 bytes of occupancy.
+  constexpr uint64_t perVolume = 32768 + 65536 + 64;
+  for (uint64_t budget : {uint64_t{4} * perVolume, uint64_t{0}}) {
+    Diagnostics diagnostics;
+    auto renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+    ASSERT_NE(renderer, nullptr);
+    GlRenderOptions options;
+    options.preIntegrated = true;
+    options.cacheBudget = budget;
+    for (const VolumeInstance& v : volumes) {
+      renderer->render(listOf(lookAt({0.0f, 0.0f, 4.0f}, glm::vec3(0.0f)), v), options,
+                       diagnostics);
+      if (budget > 0) {
+        EXPECT_LE(renderer->stats().cacheBytes, budget) << "volume " << v.id;
+      }
+    }
+    EXPECT_EQ(diagnostics.str(), "");
+    const GlStats& s = renderer->stats();
+    std::printf("GlCache budget %llu: %llu bytes cached, %llu held on the GL\n",
+                static_cast<unsigned long long>(budget),
+                static_cast<unsigned long long>(s.cacheBytes),
+                static_cast<unsigned long long>(s.gpuBytesHeld));
+    EXPECT_EQ(s.cacheBytes, budget > 0 ? 4 * perVolume : 40 * perVolume);
+    // Besides the cache, the 8 pre-integration layers of 256² RGBA floats.
+    EXPECT_EQ(s.gpuBytesHeld, s.cacheBytes + 8u * 256u * 256u * 16u);
+  }
 }
 
 }  // namespace

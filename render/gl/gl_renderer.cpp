@@ -7,6 +7,8 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <limits>
 #include <map>
+#include <tuple>
+#include <type_traits>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -58,11 +60,13 @@ struct MeshEntry {
   std::array<GLuint, 5> buffers{};  // positions, normals, colours, texCoords, indices
   GLsizei count = 0;
   bool hasNormals = false, hasColors = false, hasTexCoords = false, valid = true;
+  uint64_t bytes = 0;
   uint64_t lastFrame = 0;
 };
 struct TextureEntry {
   std::weak_ptr<const TextureImage> image;
   GLuint texture = 0;
+  uint64_t bytes = 0;
   uint64_t lastFrame = 0;
 };
 /// The voxels of one VolumeData on the GPU, with per-brick ranges of stored values.
@@ -119,6 +123,8 @@ struct ClassEntry {
   TransferFunction tableTransfer;
   float tableExtinction = 0.0f, tableThickness = 0.0f;
   uint64_t tableSerial = 0;
+  /// GL bytes held: transfer table and occupancy.
+  uint64_t bytes = 0;
   uint64_t lastFrame = 0;
 };
 
@@ -718,6 +724,10 @@ struct GlRenderer::Impl {
                        static_cast<GLsizeiptr>(mesh->indices.size() * sizeof(uint32_t)),
                        mesh->indices.data(), GL_STATIC_DRAW);
     gl.VertexArrayElementBuffer(e.vao, e.buffers[4]);
+    e.bytes =
+        n * (sizeof(glm::vec3) * (e.hasNormals ? 2 : 1) + (e.hasColors ? sizeof(glm::vec4) : 0) +
+             (e.hasTexCoords ? sizeof(glm::vec2) : 0)) +
+        mesh->indices.size() * sizeof(uint32_t);
     ++stats.meshUploads;
     return &meshes.emplace(mesh.get(), std::move(e)).first->second;
   }
@@ -745,6 +755,8 @@ struct GlRenderer::Impl {
                          image->repeatS ? GL_REPEAT : GL_CLAMP_TO_EDGE);
     gl.TextureParameteri(e.texture, GL_TEXTURE_WRAP_T,
                          image->repeatT ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+    e.bytes = static_cast<uint64_t>(image->width) * static_cast<uint64_t>(image->height) *
+              sizeof(glm::vec4);
     ++stats.textureUploads;
     return textures.emplace(image.get(), e).first->second.texture;
   }
@@ -913,6 +925,7 @@ struct GlRenderer::Impl {
       gl.TextureParameteri(e.texture, p, GL_CLAMP_TO_EDGE);
     gl.TextureParameteri(e.texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
     gl.TextureParameteri(e.texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    e.bytes = paged ? static_cast<uint64_t>(e.capacity) * e.slotBytes : bytes;
     ++stats.volumeUploads;
     return &voxelTextures.emplace(key, std::move(e)).first->second;
   }
@@ -994,6 +1007,7 @@ struct GlRenderer::Impl {
                              voxels.bricks.z, GL_RED, GL_UNSIGNED_BYTE, occupied.data());
         ++stats.occupancyUpdates;
       }
+      e.bytes = transferSize * sizeof(glm::vec4) + occupied.size();
       e.voxels = volume.data->voxels.get();
       e.voxelSerial = voxels.serial;
       e.normalise = normalise;
@@ -1001,38 +1015,70 @@ struct GlRenderer::Impl {
     return e;
   }
 
-  void sweepCache() {
+  /// Releases the cache entries unused for cacheLifetime frames or whose data is gone; then,
+  /// while the rest hold more than `budget` bytes (0: no limit), those the frame did not use,
+  /// least recently used first. Counts what stays in stats.
+  void sweepCache(uint64_t budget) {
     auto stale = [this](uint64_t last, bool expired) {
       return expired || frame - last > cacheLifetime;
     };
-    for (auto it = meshes.begin(); it != meshes.end();)
-      if (stale(it->second.lastFrame, it->second.mesh.expired())) {
-        releaseMesh(it->second);
-        it = meshes.erase(it);
-      } else {
-        ++it;
-      }
-    for (auto it = textures.begin(); it != textures.end();)
-      if (stale(it->second.lastFrame, it->second.image.expired())) {
-        gl.DeleteTextures(1, &it->second.texture);
-        it = textures.erase(it);
-      } else {
-        ++it;
-      }
-    for (auto it = voxelTextures.begin(); it != voxelTextures.end();)
-      if (stale(it->second.lastFrame, it->second.voxels.expired())) {
-        releaseVoxels(it->second);
-        it = voxelTextures.erase(it);
-      } else {
-        ++it;
-      }
-    for (auto it = classes.begin(); it != classes.end();)
-      if (stale(it->second.lastFrame, false)) {
-        releaseClass(it->second);
-        it = classes.erase(it);
-      } else {
-        ++it;
-      }
+    // Entries the frame did not use, by the frame that last did: (last frame, map, key).
+    std::vector<std::tuple<uint64_t, int, uintptr_t>> unused;
+    uint64_t held = 0;
+    auto keyOf = [](auto key) {
+      if constexpr (std::is_pointer_v<decltype(key)>)
+        return reinterpret_cast<uintptr_t>(key);
+      else
+        return static_cast<uintptr_t>(key);
+    };
+    auto sweep = [&](auto& map, int which, auto expired, auto release) {
+      for (auto it = map.begin(); it != map.end();)
+        if (stale(it->second.lastFrame, expired(it->second))) {
+          release(it->second);
+          it = map.erase(it);
+        } else {
+          held += it->second.bytes;
+          if (it->second.lastFrame != frame)
+            unused.emplace_back(it->second.lastFrame, which, keyOf(it->first));
+          ++it;
+        }
+    };
+    auto releaseTexture = [this](TextureEntry& e) { gl.DeleteTextures(1, &e.texture); };
+    auto releaseMeshEntry = [this](MeshEntry& e) { releaseMesh(e); };
+    auto releaseVoxelEntry = [this](VoxelEntry& e) { releaseVoxels(e); };
+    auto releaseClassEntry = [this](ClassEntry& e) { releaseClass(e); };
+    sweep(
+        meshes, 0, [](const MeshEntry& e) { return e.mesh.expired(); }, releaseMeshEntry);
+    sweep(
+        textures, 1, [](const TextureEntry& e) { return e.image.expired(); }, releaseTexture);
+    sweep(
+        voxelTextures, 2, [](const VoxelEntry& e) { return e.voxels.expired(); },
+        releaseVoxelEntry);
+    sweep(
+        classes, 3, [](const ClassEntry&) { return false; }, releaseClassEntry);
+    std::sort(unused.begin(), unused.end());
+    for (const auto& [last, which, key] : unused) {
+      if (budget == 0 || held <= budget) break;
+      auto evict = [&](auto& map, auto mapKey, auto release) {
+        auto it = map.find(mapKey);
+        held -= it->second.bytes;
+        release(it->second);
+        map.erase(it);
+      };
+      if (which == 0) evict(meshes, reinterpret_cast<const Mesh*>(key), releaseMeshEntry);
+      if (which == 1) evict(textures, reinterpret_cast<const TextureImage*>(key), releaseTexture);
+      if (which == 2)
+        evict(voxelTextures, reinterpret_cast<const VoxelBuffer*>(key), releaseVoxelEntry);
+      if (which == 3) evict(classes, static_cast<uint64_t>(key), releaseClassEntry);
+    }
+    stats.cacheBytes = held;
+    stats.gpuBytesHeld =
+        held +
+        static_cast<uint64_t>(pageTablesExtent.x) * static_cast<uint64_t>(pageTablesExtent.y) *
+            static_cast<uint64_t>(pageTablesExtent.z) * sizeof(glm::ivec4) +
+        (tableLayers != 0
+             ? static_cast<uint64_t>(tableSize) * tableSize * maxVolumes * sizeof(glm::vec4)
+             : 0);
   }
 
   GLuint raycastProgram(const gl::RaycastVariant& variant, Diagnostics& diagnostics) {
@@ -1484,7 +1530,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     };
     slices.draw(gl, f, diagnostics);
   }
-  sweepCache();
+  sweepCache(options.cacheBudget);
 }
 
 GlRenderer::GlRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

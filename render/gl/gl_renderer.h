@@ -29,6 +29,11 @@ struct GlRenderOptions {
   /// a volume over it is paged and only its pages that are non-empty under the current
   /// classification are uploaded (raycast only).
   uint64_t textureBudget = 0;
+  /// Bytes of GL objects the renderer's caches keep between frames (meshes, images, volume
+  /// textures and page atlases, transfer and occupancy textures): after each frame the
+  /// entries it did not use are released, least recently used first, until the rest fit
+  /// (0: no limit). Entries unused for 120 frames are released whatever the budget.
+  uint64_t cacheBudget = uint64_t{1} << 30;
 };
 
 /// A rendered frame: linear RGBA floats, rows from the top, composited over the
@@ -62,6 +67,10 @@ struct GlStats {
   /// Bytes of the pages resident after the last frame, over all paged volumes (slots of
   /// (page + apron)³ texels).
   uint64_t residentPageBytes = 0;
+  /// Bytes of GL objects the caches hold after the last frame (what cacheBudget bounds), and
+  /// those together with the shared page-table and pre-integration textures.
+  uint64_t cacheBytes = 0;
+  uint64_t gpuBytesHeld = 0;
   uint64_t transferUploads = 0;
   uint64_t occupancyUpdates = 0;
   /// Uploads of the meshed clip shapes' mask atlas.
