@@ -304,6 +304,7 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
                                                                : GlMethod::raycast;
   options.step = settings.step;
   options.preIntegrated = settings.preIntegrated;
+  options.textureBudget = settings.textureBudget;
   GlImage frame = gl_->render(eyeCentred(list), options, diagnostics_);
   result.image = RgbaImage(frame.width, frame.height);
   // The colour is already composited over the background; the image is opaque, as the

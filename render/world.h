@@ -33,6 +33,8 @@ struct RenderSettings {
   float step = 1.0f;
   /// Pre-integrated classification, for the methods that have it.
   bool preIntegrated = false;
+  /// GL methods: bytes of voxel texture one volume may take before it is paged (0: none).
+  uint64_t textureBudget = 0;
   /// Worker threads for the CPU methods; 0: all cores.
   int threads = 0;
   /// The camera turned this many degrees about the vertical axis through the world's
@@ -119,6 +121,8 @@ class World {
   void setVolumeBudget(size_t bytes) { volumes_.setBudget(bytes); }
   /// Voxel bytes of the volumes held now.
   size_t volumeBytesHeld() const { return volumes_.bytesHeld(); }
+  /// The GL renderer's counters; null before a GL method has drawn.
+  const GlStats* glStats() const { return gl_ ? &gl_->stats() : nullptr; }
 
  private:
   World() = default;

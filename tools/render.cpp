@@ -1,5 +1,6 @@
 // `volscene render WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S]
-//  [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]` (SPEC §7).
+//  [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]
+//  [--texture-budget BYTES] [--stats]` (SPEC §7).
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -26,7 +27,7 @@ int usage(const char* message) {
   std::fprintf(stderr,
                "volscene render: %s\nusage: volscene render WORLD -o OUT [--size WxH] "
                "[--viewpoint NAME|N] [--method M] [--step S] [--time T] [--frames N [--orbit DEG]] "
-               "[--depth OUT.exr] [--threads N]\n",
+               "[--depth OUT.exr] [--threads N] [--texture-budget BYTES] [--stats]\n",
                message);
   return 2;
 }
@@ -39,8 +40,13 @@ int runRender(int argc, char** argv) {
   int frames = 1;
   float orbit = 0.0f;
   double time = 0.0;
+  bool printStats = false;
   for (int i = 0; i < argc; ++i) {
     std::string_view arg = argv[i];
+    if (arg == "--stats") {
+      printStats = true;
+      continue;
+    }
     bool hasValue = i + 1 < argc;
     std::string_view value = hasValue ? argv[i + 1] : "";
     if (arg.starts_with("--") || arg == "-o") {
@@ -69,6 +75,9 @@ int runRender(int argc, char** argv) {
     } else if (arg == "--threads") {
       if (!parseNumber(value, settings.threads) || settings.threads < 0)
         return usage("--threads wants a count");
+    } else if (arg == "--texture-budget") {
+      if (!parseNumber(value, settings.textureBudget))
+        return usage("--texture-budget wants a byte count");
     } else if (arg == "--time") {
       if (!parseNumber(value, time) || !(time >= 0.0)) return usage("--time wants seconds >= 0");
     } else if (arg.starts_with("-")) {
@@ -131,6 +140,15 @@ int runRender(int argc, char** argv) {
     std::printf("frames %d first_ms %.1f median_ms %.1f\n", frames, frameMs[0],
                 rest[rest.size() / 2]);
   }
+  if (const GlStats* s = world->glStats(); printStats && s)
+    std::printf(
+        "gl volume_bytes_uploaded %llu pages_uploaded %llu pages_evicted %llu "
+        "resident_page_bytes %llu gpu_bytes_held %llu\n",
+        static_cast<unsigned long long>(s->volumeBytes),
+        static_cast<unsigned long long>(s->pageUploads),
+        static_cast<unsigned long long>(s->pageEvictions),
+        static_cast<unsigned long long>(s->residentPageBytes),
+        static_cast<unsigned long long>(s->gpuBytesHeld));
   return 0;
 }
 

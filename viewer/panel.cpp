@@ -282,6 +282,10 @@ void memorySection(Viewer::Impl& viewer) {
               static_cast<unsigned long long>(stats.fragments),
               static_cast<unsigned long long>(stats.fragmentCapacity),
               static_cast<double>(stats.fragmentCapacity) * 16.0 / (1024.0 * 1024.0));
+  ImGui::Text("GL held %.1f MB (cache %.1f MB), resident pages %.1f MB",
+              static_cast<double>(stats.gpuBytesHeld) / (1024.0 * 1024.0),
+              static_cast<double>(stats.cacheBytes) / (1024.0 * 1024.0),
+              static_cast<double>(stats.residentPageBytes) / (1024.0 * 1024.0));
   ImGui::Text("volume files read: %zu", viewer.world.volumeReads());
   ImGui::Text("surfaces %zu, volumes %zu", viewer.sceneList.surfaces.size(),
               viewer.sceneList.volumes.size());
