@@ -818,11 +818,15 @@ struct GlRenderer::Impl {
                            static_cast<uint64_t>(e.pages.z);
       uint64_t capacity =
           std::clamp<uint64_t>(budget > 0 ? budget / slotBytes : pageCount, 1, pageCount);
-      // Whole rows and layers of slots only, so that the atlas stays within the budget.
+      // Whole rows and layers of slots only, so that the atlas stays within the budget: the
+      // row length that leaves the most slots.
       uint64_t across = static_cast<uint64_t>(std::max(max3dTexture / side, 1));
-      uint64_t sx = std::min(capacity, across);
-      uint64_t sy = std::min(capacity / sx, across);
-      uint64_t sz = std::min(capacity / (sx * sy), across);
+      uint64_t sx = 1, sy = 1, sz = 1;
+      for (uint64_t x = 1; x <= std::min(capacity, across); ++x) {
+        uint64_t y = std::min(capacity / x, across);
+        uint64_t z = std::min(capacity / (x * y), across);
+        if (x * y * z > sx * sy * sz) std::tie(sx, sy, sz) = std::tie(x, y, z);
+      }
       e.slots = glm::ivec3(static_cast<int>(sx), static_cast<int>(sy), static_cast<int>(sz));
       e.capacity = static_cast<int>(sx * sy * sz);
       e.slotBytes = slotBytes;
