@@ -33,6 +33,8 @@ struct RenderSettings {
   float step = 1.0f;
   /// Pre-integrated classification, for the methods that have it.
   bool preIntegrated = false;
+  /// GL methods: bytes of voxel texture one volume may take before it is paged (0: none).
+  uint64_t textureBudget = 0;
   /// Worker threads for the CPU methods; 0: all cores.
   int threads = 0;
   /// Where the GL methods get their context (`--platform`); a change makes a new one.
@@ -124,6 +126,8 @@ class World {
   /// The GL methods' context as "PLATFORM: GL_RENDERER, GL_VERSION" (which GPU, or
   /// llvmpipe), or empty before the first GL frame.
   std::string glDescription() const;
+  /// The GL renderer's counters; null before a GL method has drawn.
+  const GlStats* glStats() const { return gl_ ? &gl_->stats() : nullptr; }
 
  private:
   World() = default;

@@ -475,7 +475,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   std::map<int32_t, int> groupSizes;
   for (const SliceVolume& v : frame.volumes) {
     const VolumeInstance& volume = *v.instance;
-    variant.paged = variant.paged || v.pageTable != 0;
+    variant.paged = variant.paged || v.paged;
     variant.parallel = variant.parallel || (!volume.perspective && !isSlice(volume));
     if (volume.sortedGroup >= 0 && !isSlice(volume))
       variant.layers = std::max(variant.layers, ++groupSizes[volume.sortedGroup]);
@@ -731,9 +731,12 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
       if (preIntegrated)  // a slab's segment is two table slabs (preIntegratedSample)
         gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount + v),
                            tableFor(gl, *volume.instance, 0.5f * stack.spacing));
-      if (variant.paged)
-        gl.BindTextureUnit(static_cast<GLuint>(2 + 4 * volumeCount + v), volume.pageTable);
     }
+    // After the per-volume pre-integration tables, as the sampling shader declares it.
+    if (variant.paged)
+      gl.BindTextureUnit(
+          static_cast<GLuint>(preIntegrated ? 2 + 4 * volumeCount : 3 + 3 * volumeCount),
+          frame.pageTables);
   }
   // The uniforms the slice, rectangle and surface programs share.
   std::vector<GLuint> slabPrograms = {slices, surfaceProgram, surfaceMarkProgram_};

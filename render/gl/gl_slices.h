@@ -41,8 +41,8 @@ struct SliceVolume {
   GLuint transfer = 0;
   /// Per brick of VolumeData::dims.w voxels: non-zero where a sample may have opacity.
   GLuint occupancy = 0;
-  /// A paged volume's page table (0: one whole texture).
-  GLuint pageTable = 0;
+  /// Paged: its page table lies in SliceFrame::pageTables (else one whole texture).
+  bool paged = false;
 };
 
 /// A translucent batch bound for drawing: the renderer's vertex array for its mesh and that
@@ -63,6 +63,8 @@ struct SliceFrame {
   glm::ivec2 size{0};
   glm::mat4 viewProjection{1.0f};
   GLuint output = 0, depth = 0, opaqueDistance = 0;
+  /// The paged volumes' page tables side by side (VolumeGpu::paging.z their offsets).
+  GLuint pageTables = 0;
   std::vector<SliceVolume> volumes;
   std::vector<const SurfaceBatch*> translucent;
   /// Sets translucent[i]'s uniforms on `program` and binds its vertex array; a zero vertex
