@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,8 +32,12 @@ class EglPlatformTest : public ::testing::TestWithParam<RenderMethod> {
   void SetUp() override {
     std::string refusal = eglRefusal();
     if (!refusal.empty()) GTEST_SKIP() << "EGL gives no context: " << refusal;
-    dir_ = fs::temp_directory_path() /
-           ("volscene-egl-" + std::to_string(static_cast<int>(GetParam())));
+    // A folder of its own per test, as ctest runs them in parallel ('/' of the parameter
+    // names made flat).
+    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string("volscene-egl-") + test->test_suite_name() + "-" + test->name();
+    std::replace(name.begin(), name.end(), '/', '-');
+    dir_ = fs::temp_directory_path() / name;
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     ASSERT_EQ(writeNrrd((dir_ / "blobs.nrrd").string(),
