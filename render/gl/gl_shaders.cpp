@@ -547,6 +547,49 @@ vec4 preIntegratedSample(int v, vec3 front, vec3 middle, vec3 back, float length
   return vec4(opacity > 0.0 ? premultiplied / opacity : vec3(0.0), 0.5 * (near.a + far.a));
 }
 #endif
+
+// SPEC §2 sorted MultiVolume, shared by ray casting and slicing: the box faces in (a, b)
+// cut the ray; cut[0] = a, cut[cuts] = b, the returned `cuts` pieces in order between.
+int sortedCuts(float a, float b, float enter[VOLUME_COUNT], float leave[VOLUME_COUNT],
+               out float cut[2 * VOLUME_COUNT + 2]) {
+  int cuts = 1;
+  cut[0] = a;
+  for (int v = 0; v < VOLUME_COUNT; ++v)
+    if (leave[v] > enter[v]) {
+      if (enter[v] > a && enter[v] < b) cut[cuts++] = enter[v];
+      if (leave[v] > a && leave[v] < b) cut[cuts++] = leave[v];
+    }
+  cut[cuts] = b;
+  // A fixed-bound exchange sort: a shifting insertion loop misordered here on llvmpipe
+  // (Mesa 22.3).
+  for (int p = 0; p < 2 * VOLUME_COUNT; ++p)
+    for (int q = 1; q + 1 < cuts; ++q)
+      if (cut[q] > cut[q + 1]) {
+        float swap = cut[q];
+        cut[q] = cut[q + 1];
+        cut[q + 1] = swap;
+      }
+  return cuts;
+}
+
+// In the piece around `middle`, the k-th nearest member of a group present there is layer
+// k, composited whole behind layers 0 … k-1 (volumes of no group are layer 0); returns the
+// number of layers.
+int sortedLayers(float middle, float enter[VOLUME_COUNT], float leave[VOLUME_COUNT],
+                 out int layer[VOLUME_COUNT]) {
+  int layers = 1;
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    layer[v] = 0;
+    int group = volumes[v].order.x;
+    if (group < 0) continue;
+    for (int w = 0; w < VOLUME_COUNT; ++w)
+      if (volumes[w].order.x == group && volumes[w].order.y < volumes[v].order.y &&
+          middle >= enter[w] && middle < leave[w])
+        ++layer[v];
+    layers = max(layers, layer[v] + 1);
+  }
+  return layers;
+}
 #endif
 )glsl";
 
@@ -845,38 +888,12 @@ void integrateVolumes(float a, float b, uint include) {
 void integrate(float a, float b, vec3 dir) {
 #if SORTED
   float cut[2 * VOLUME_COUNT + 2];
-  int cuts = 1;
-  cut[0] = a;
-  for (int v = 0; v < VOLUME_COUNT; ++v)
-    if (volumeExit[v] > volumeEnter[v]) {
-      if (volumeEnter[v] > a && volumeEnter[v] < b) cut[cuts++] = volumeEnter[v];
-      if (volumeExit[v] > a && volumeExit[v] < b) cut[cuts++] = volumeExit[v];
-    }
-  cut[cuts] = b;
-  // A fixed-bound exchange sort: a shifting insertion loop misordered here on llvmpipe
-  // (Mesa 22.3).
-  for (int p = 0; p < 2 * VOLUME_COUNT; ++p)
-    for (int q = 1; q + 1 < cuts; ++q)
-      if (cut[q] > cut[q + 1]) {
-        float swap = cut[q];
-        cut[q] = cut[q + 1];
-        cut[q + 1] = swap;
-      }
+  int cuts = sortedCuts(a, b, volumeEnter, volumeExit, cut);
   for (int i = 0; i < cuts && transmittance >= EARLY_TERMINATION; ++i) {
-    float lo = cut[i], hi = cut[i + 1], middle = 0.5 * (lo + hi);
+    float lo = cut[i], hi = cut[i + 1];
     if (!(hi > lo)) continue;
     int layer[VOLUME_COUNT];
-    int layers = 1;
-    for (int v = 0; v < VOLUME_COUNT; ++v) {
-      layer[v] = 0;
-      int group = volumes[v].order.x;
-      if (group < 0) continue;
-      for (int w = 0; w < VOLUME_COUNT; ++w)
-        if (volumes[w].order.x == group && volumes[w].order.y < volumes[v].order.y &&
-            middle >= volumeEnter[w] && middle < volumeExit[w])
-          ++layer[v];
-      layers = max(layers, layer[v] + 1);
-    }
+    int layers = sortedLayers(0.5 * (lo + hi), volumeEnter, volumeExit, layer);
     for (int l = 0; l < layers; ++l) {
       uint include = 0u;
       for (int v = 0; v < VOLUME_COUNT; ++v)

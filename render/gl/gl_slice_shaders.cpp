@@ -195,21 +195,7 @@ void main() {
   // them over what lies behind.
   if (!(t1 > t0)) discard;
   float cut[2 * VOLUME_COUNT + 2];
-  int cuts = 1;
-  cut[0] = t0;
-  for (int v = 0; v < VOLUME_COUNT; ++v)
-    if (leave[v] > enter[v]) {
-      if (enter[v] > t0 && enter[v] < t1) cut[cuts++] = enter[v];
-      if (leave[v] > t0 && leave[v] < t1) cut[cuts++] = leave[v];
-    }
-  cut[cuts] = t1;
-  for (int p = 0; p < 2 * VOLUME_COUNT; ++p)
-    for (int q = 1; q + 1 < cuts; ++q)
-      if (cut[q] > cut[q + 1]) {
-        float swap = cut[q];
-        cut[q] = cut[q + 1];
-        cut[q + 1] = swap;
-      }
+  int cuts = sortedCuts(t0, t1, enter, leave, cut);
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 held[LAYERS];
   for (int l = 0; l + 1 < LAYERS; ++l) held[l] = imageLoad(layerImage, ivec3(pixel, l));
@@ -217,15 +203,7 @@ void main() {
   for (int i = cuts - 1; i >= 0; --i) {
     float lo = cut[i], hi = cut[i + 1], middle = 0.5 * (lo + hi);
     int layer[VOLUME_COUNT];
-    for (int v = 0; v < VOLUME_COUNT; ++v) {
-      layer[v] = 0;
-      int group = volumes[v].order.x;
-      if (group < 0) continue;
-      for (int w = 0; w < VOLUME_COUNT; ++w)
-        if (volumes[w].order.x == group && volumes[w].order.y < volumes[v].order.y &&
-            middle >= enter[w] && middle < leave[w])
-          ++layer[v];
-    }
+    sortedLayers(middle, enter, leave, layer);
     for (int l = 0; l < LAYERS && hi > lo; ++l) {
       float depth = 0.0;
       vec3 emission = vec3(0.0);
