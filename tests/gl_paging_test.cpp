@@ -272,10 +272,11 @@ TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
   double db = psnr(image, reference);
   std::printf("GlPaging eight volumes, one paged: %.1f dB\n", db);
   // Measured on llvmpipe (Mesa 22.3): 51 dB with one value per pre-integrated step (one
-  // pixel at the clip plane's edge differing, unexplained); 46.5 dB since a step also reads
-  // the values at its ends, each through the page it falls in, which at the edge of the
-  // resident pages may not be resident (a known gap: the ends should be read in the middle
-  // sample's page, within its apron).
+  // pixel at the clip plane's edge differing, unexplained); 46.5 dB since a step reads its
+  // front, middle and back and a step reaching out of an empty brick is taken. A known gap:
+  // the occupancy bit does not tell a transparent brick from one whose page is not resident,
+  // so such a step may read a page that is not there (reading the ends in the middle's page
+  // instead gave 44.1 dB).
   EXPECT_GE(db, 44.0);
 }
 
