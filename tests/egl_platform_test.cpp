@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +10,7 @@
 #include "render/world.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -32,14 +32,6 @@ class EglPlatformTest : public ::testing::TestWithParam<RenderMethod> {
   void SetUp() override {
     std::string refusal = eglRefusal();
     if (!refusal.empty()) GTEST_SKIP() << "EGL gives no context: " << refusal;
-    // A folder of its own per test, as ctest runs them in parallel ('/' of the parameter
-    // names made flat).
-    const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("volscene-egl-") + test->test_suite_name() + "-" + test->name();
-    std::replace(name.begin(), name.end(), '/', '-');
-    dir_ = fs::temp_directory_path() / name;
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     ASSERT_EQ(writeNrrd((dir_ / "blobs.nrrd").string(),
                         *generateVolume(GeneratedVolume::blobs, glm::ivec3(32)), false),
               "");
@@ -65,10 +57,6 @@ Transform { translation 0.6 0 1.3 children Shape {
     world_ = World::load((dir_ / "world.wrl").string());
     ASSERT_TRUE(world_->ok()) << world_->diagnostics().str();
   }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
-  }
-
   RgbaImage render(World& world, gl::HeadlessPlatform platform) {
     RenderSettings settings;
     settings.width = settings.height = imageSize;
@@ -80,7 +68,7 @@ Transform { translation 0.6 0 1.3 children Shape {
     return result.image;
   }
 
-  fs::path dir_;
+  TestDir dir_;
   std::unique_ptr<World> world_;
 };
 

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "render/world.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -16,11 +17,6 @@ namespace fs = std::filesystem;
 class EventsNamesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("volscene-names-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     write("deepest.x3dv", R"(#X3D V3.3 utf8
 PROFILE Immersive
 DEF Bulb PointLight {}
@@ -42,8 +38,6 @@ ROUTE Driver.translation_changed TO Elbow.set_translation)");
     world_ = World::load((dir_ / "world.x3dv").string());
     ASSERT_TRUE(world_->ok()) << world_->diagnostics().str();
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   void write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name) << text;
   }
@@ -53,7 +47,7 @@ ROUTE Driver.translation_changed TO Elbow.set_translation)");
     return r.ok() ? std::get<glm::vec3>(r.value) : glm::vec3(-99.0f);
   }
 
-  fs::path dir_;
+  TestDir dir_;
   std::unique_ptr<World> world_;
 };
 

@@ -11,6 +11,7 @@
 #include "render/world.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -23,19 +24,10 @@ constexpr float glStep = 0.5f;
 class GlFog : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("volscene-glfog-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     auto volume = generateVolume(GeneratedVolume::blobs, glm::ivec3(32));
     ASSERT_NE(volume, nullptr);
     ASSERT_EQ(writeNrrd((dir_ / "blobs.nrrd").string(), *volume, false), "");
   }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
   std::unique_ptr<World> load(const std::string& text) {
     std::string path = (dir_ / "world.wrl").string();
     std::ofstream(path) << text;
@@ -54,7 +46,7 @@ class GlFog : public ::testing::Test {
     return result.image;
   }
 
-  fs::path dir_;
+  TestDir dir_{true};
 };
 
 // visibilityRange 0: no fog.

@@ -10,6 +10,7 @@
 #include "render/world.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -27,19 +28,10 @@ constexpr float raycastStep = 0.5f;
 class GlVsReference : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("volscene-glref-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     writeVolume("blobs.nrrd", GeneratedVolume::blobs);
     writeVolume("head.nrrd", GeneratedVolume::sheppLogan);
     writeVolume("lobb.nrrd", GeneratedVolume::marschnerLobb);
   }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
   void writeVolume(const std::string& name, GeneratedVolume kind) {
     auto volume = generateVolume(kind, glm::ivec3(32));
     ASSERT_NE(volume, nullptr);
@@ -95,7 +87,7 @@ class GlVsReference : public ::testing::Test {
     }
   }
 
-  fs::path dir_;
+  TestDir dir_{true};
 };
 
 // The volume's classification, shared by most worlds: blue low values, orange high.

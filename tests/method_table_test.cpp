@@ -12,6 +12,7 @@
 
 #include "render/bench.h"
 #include "render/sweep.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -38,12 +39,6 @@ std::string read(const fs::path& path) {
 class MethodTable : public ::testing::Test {
  protected:
   void SetUp() override {
-    // A folder per test: ctest runs the tests of this suite in parallel processes.
-    dir_ = fs::temp_directory_path() /
-           ("volscene-method-table-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     for (double angle : {0.0, 45.0, 90.0}) {
       rows_.push_back(row(angle, RenderMethod::reference, INFINITY));
       rows_.push_back(row(angle, RenderMethod::raycast, 44.0));
@@ -53,9 +48,7 @@ class MethodTable : public ::testing::Test {
     rows_.push_back(row(90.0, RenderMethod::slices2d, 34.0));
     rows_.back().error = "no \"GL\", here";
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path dir_;
+  TestDir dir_;
   std::vector<SweepRow> rows_;
 };
 

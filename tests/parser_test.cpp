@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "nodes/proto.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -473,13 +474,6 @@ TEST(ParseLimits, FileSize) {
 // Files in a fresh directory, removed afterwards.
 class ParseFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("volscene_parser_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name, std::ios::binary) << text;
     return (dir_ / name).string();
@@ -491,7 +485,7 @@ class ParseFiles : public ::testing::Test {
     gzclose(f);
     return path;
   }
-  fs::path dir_;
+  TestDir dir_;
 };
 
 TEST_F(ParseFiles, GzipIsDetectedByContent) {

@@ -10,6 +10,7 @@
 #include "render/world.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -23,11 +24,6 @@ constexpr float kStep = 2.0f / kDims / 8.0f;
 class PickTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("volscene-pick-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     // 1 - distance from the centre, as uint8 0..255: with valueRange 0 255 and the default
     // grey ramp a sample's opacity is 1 - r.
     ASSERT_EQ(writeNrrd((dir_ / "sphere.nrrd").string(),
@@ -42,8 +38,6 @@ class PickTest : public ::testing::Test {
         makeOwnedVoxels(std::vector<std::byte>(constant.voxelCount(), std::byte{100}));
     ASSERT_EQ(writeNrrd((dir_ / "constant.nrrd").string(), constant, false), "");
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   std::unique_ptr<World> load(const std::string& body) {
     const std::string path = (dir_ / "world.wrl").string();
     std::ofstream(path) << "#VRML V2.0 utf8\nViewpoint { position 0 0 6 fieldOfView 0.5 }\n"
@@ -54,7 +48,7 @@ class PickTest : public ::testing::Test {
     return world;
   }
 
-  fs::path dir_;
+  TestDir dir_;
 };
 
 // The centre pixel of a 9 x 9 image looks down -z through the origin.

@@ -7,6 +7,7 @@
 
 #include "render/world.h"
 #include "runtime/volume_write.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -19,11 +20,6 @@ constexpr size_t kBytes = 512;
 class VolumeBudgetTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("volscene-budget-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     for (const char* name : {"a", "b", "c"}) {
       VolumeData volume;
       volume.dims = glm::ivec3(8);
@@ -39,15 +35,13 @@ DEF Choose Switch { whichChoice 0 choice [
     world_ = World::load((dir_ / "world.wrl").string());
     ASSERT_TRUE(world_->ok()) << world_->diagnostics().str();
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // One frame showing choice `which`.
   void show(int32_t which) {
     ASSERT_EQ(world_->sendEvent("Choose", "set_whichChoice", which), "");
     ASSERT_EQ(world_->renderList({}).volumes.size(), 1u);
   }
 
-  fs::path dir_;
+  TestDir dir_;
   std::unique_ptr<World> world_;
 };
 

@@ -10,6 +10,7 @@
 
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
+#include "tests/test_dir.h"
 
 namespace volscene {
 namespace {
@@ -18,15 +19,6 @@ namespace fs = std::filesystem;
 
 class WorldTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("volscene-world-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   // A dims³ uint8 volume of one value, with unit spacing scaled so the box is 2 wide.
   std::string writeConstantVolume(const std::string& name, uint8_t value, int dims = 8) {
     VolumeData volume;
@@ -46,7 +38,7 @@ class WorldTest : public ::testing::Test {
     return path;
   }
 
-  fs::path dir_;
+  TestDir dir_;
 };
 
 TEST_F(WorldTest, CameraFollowsTheBoundViewpointUnderItsTransform) {
