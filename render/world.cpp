@@ -313,13 +313,7 @@ RenderResult World::renderGl(const RenderList& list, const RenderSettings& setti
   options.step = settings.step;
   options.preIntegrated = settings.preIntegrated;
   options.textureBudget = settings.textureBudget;
-  GlImage frame = gl_->render(eyeCentred(list), options, diagnostics_);
-  result.image = RgbaImage(frame.width, frame.height);
-  // The colour is already composited over the background; the image is opaque, as the
-  // reference's is.
-  for (int y = 0; y < frame.height; ++y)
-    for (int x = 0; x < frame.width; ++x)
-      result.image.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1.0f);
+  result.image = gl_->render(eyeCentred(list), options, diagnostics_).opaque();
   return result;
 }
 

@@ -60,13 +60,6 @@ RenderList listOf(const Camera& camera, const VolumeInstance& v) {
   return list;
 }
 
-RgbaImage toImage(const GlImage& frame) {
-  RgbaImage image(frame.width, frame.height);
-  for (int y = 0; y < frame.height; ++y)
-    for (int x = 0; x < frame.width; ++x) image.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1);
-  return image;
-}
-
 /// How far the image's farthest pixel lies from the sky colour.
 float largestChange(const RgbaImage& image) {
   float most = 0.0f;
@@ -89,14 +82,14 @@ class GlPaging : public ::testing::Test {
   RgbaImage renderWhole(const RenderList& list) {
     GlImage image = whole->render(list, {}, wholeDiagnostics);
     EXPECT_EQ(wholeDiagnostics.str(), "");
-    return toImage(image);
+    return image.opaque();
   }
   RgbaImage renderPaged(const RenderList& list, uint64_t budget) {
     GlRenderOptions options;
     options.textureBudget = budget;
     GlImage image = paged->render(list, options, diagnostics);
     EXPECT_FALSE(diagnostics.hasErrors()) << diagnostics.str();
-    return toImage(image);
+    return image.opaque();
   }
 
   Diagnostics wholeDiagnostics, diagnostics;
@@ -176,7 +169,7 @@ TEST_F(GlPaging, ClipRegionsThatRemovePagesKeepThemFromResidence) {
     ASSERT_NE(renderer, nullptr);
     GlRenderOptions options;
     options.textureBudget = wholeBytes / 2;
-    RgbaImage image = toImage(renderer->render(list, options, diagnostics));
+    RgbaImage image = renderer->render(list, options, diagnostics).opaque();
     double db = psnr(image, reference);
     std::printf("GlPaging %-15s: %llu of 8 pages resident, %.1f dB\n", c.name,
                 static_cast<unsigned long long>(renderer->stats().pageUploads), db);
@@ -260,10 +253,10 @@ TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
   }
   GlRenderOptions options;
   options.preIntegrated = true;
-  RgbaImage reference = toImage(whole->render(list, options, wholeDiagnostics));
+  RgbaImage reference = whole->render(list, options, wholeDiagnostics).opaque();
   EXPECT_EQ(wholeDiagnostics.str(), "");
   options.textureBudget = wholeBytes * 3 / 4;
-  RgbaImage image = toImage(paged->render(list, options, diagnostics));
+  RgbaImage image = paged->render(list, options, diagnostics).opaque();
   EXPECT_EQ(diagnostics.str(), "");
   EXPECT_EQ(paged->stats().pageUploads, 8u);
   // Only the big volume is paged: the small ones are uploaded whole.

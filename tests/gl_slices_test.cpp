@@ -113,13 +113,6 @@ RenderList withCamera(Camera camera) {
   return list;
 }
 
-RgbaImage toImage(const GlImage& frame) {
-  RgbaImage image(frame.width, frame.height);
-  for (int y = 0; y < frame.height; ++y)
-    for (int x = 0; x < frame.width; ++x) image.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1);
-  return image;
-}
-
 class GlSlices : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -152,7 +145,7 @@ class GlSlices : public ::testing::Test {
                   std::initializer_list<Check> checks) {
     RgbaImage reference = renderReference(list, imageSize, imageSize);
     for (const Check& check : checks) {
-      RgbaImage actual = toImage(render(list, check.method, check.step, check.preIntegrated));
+      RgbaImage actual = render(list, check.method, check.step, check.preIntegrated).opaque();
       double db = psnr(actual, reference);
       std::printf("GlSlices %-14s %s%s step %.1f: %5.1f dB (floor %.0f)\n", name.c_str(),
                   methodName(check.method), check.preIntegrated ? " pre-integrated" : "",
@@ -389,9 +382,9 @@ TEST_F(GlSlices, RaycastPreIntegrationBeatsPostClassificationAtStepTwo) {
   // At step 2 post-classified samples step over the shell in places.
   RenderList list = thinShellWorld();
   RgbaImage reference = renderReference(list, imageSize, imageSize);
-  double post = psnr(toImage(render(list, GlMethod::raycast, 2.0f)), reference);
-  double pre = psnr(toImage(render(list, GlMethod::raycast, 2.0f, true)), reference);
-  double fine = psnr(toImage(render(list, GlMethod::raycast, 0.5f, true)), reference);
+  double post = psnr(render(list, GlMethod::raycast, 2.0f).opaque(), reference);
+  double pre = psnr(render(list, GlMethod::raycast, 2.0f, true).opaque(), reference);
+  double fine = psnr(render(list, GlMethod::raycast, 0.5f, true).opaque(), reference);
   std::printf(
       "GlSlices thin shell raycast step 2: %.1f dB post-classified, %.1f dB pre-integrated;"
       " step 0.5 pre-integrated %.1f dB\n",
@@ -439,7 +432,7 @@ TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
     EXPECT_FALSE(pagedDiagnostics.hasErrors()) << pagedDiagnostics.str();
     EXPECT_EQ(pagedDiagnostics.str(), "");
     uint64_t pagedBytes = paged->stats().volumeBytes;
-    double db = psnr(toImage(image), toImage(whole));
+    double db = psnr(image.opaque(), whole.opaque());
     std::printf("GlSlices paged volume %s: %llu bytes uploaded against %llu whole, %.1f dB\n",
                 methodName(method), static_cast<unsigned long long>(pagedBytes),
                 static_cast<unsigned long long>(wholeBytes), db);
@@ -487,7 +480,7 @@ TEST_F(GlSlices, SortedGroupCompositesEachMemberWholeBetweenCuts) {
   RgbaImage reference = renderReference(list, imageSize, imageSize);
   for (VolumeInstance& v : list.volumes) v.sortedGroup = -1;
   for (GlMethod method : {GlMethod::slices3d, GlMethod::slices2d}) {
-    double db = psnr(toImage(render(list, method)), reference);
+    double db = psnr(render(list, method).opaque(), reference);
     std::printf("GlSlices sorted, drawn interleaved %s: %.1f dB\n", methodName(method), db);
     EXPECT_LT(db, 35.0);
   }
@@ -507,7 +500,7 @@ TEST_F(GlSlices, PerspectiveFalseSamplesParallelLines) {
   RgbaImage reference = renderReference(list, imageSize, imageSize);
   list.volumes[0].perspective = true;
   for (GlMethod method : {GlMethod::slices3d, GlMethod::slices2d}) {
-    double db = psnr(toImage(render(list, method)), reference);
+    double db = psnr(render(list, method).opaque(), reference);
     std::printf("GlSlices parallel, drawn in perspective %s: %.1f dB\n", methodName(method), db);
     EXPECT_LT(db, 29.0);
   }
@@ -530,7 +523,7 @@ TEST_F(GlSlices, SliceRectangleSortsWithVolumeAndQuad) {
   // The slice is a rectangle, not the integrated volume.
   RgbaImage reference = renderReference(list, imageSize, imageSize);
   list.volumes[0].slice = -1;
-  double db = psnr(toImage(render(list, GlMethod::slices3d)), reference);
+  double db = psnr(render(list, GlMethod::slices3d).opaque(), reference);
   std::printf("GlSlices slice, drawn whole: %.1f dB\n", db);
   EXPECT_LT(db, 35.0);
 }
@@ -550,8 +543,8 @@ TEST_F(GlSlices, PreIntegrationKeepsTheHardEdgedShellThatPostClassificationSees)
   list.volumes.push_back(v);
   RgbaImage reference = renderReference(list, imageSize, imageSize);
   for (GlMethod method : {GlMethod::raycast, GlMethod::slices3d}) {
-    double post = psnr(toImage(render(list, method, 1.0f)), reference);
-    double pre = psnr(toImage(render(list, method, 1.0f, true)), reference);
+    double post = psnr(render(list, method, 1.0f).opaque(), reference);
+    double pre = psnr(render(list, method, 1.0f, true).opaque(), reference);
     std::printf(
         "GlSlices hard-edged shell %s step 1: %.1f dB post-classified, %.1f pre-integrated\n",
         methodName(method), post, pre);

@@ -282,11 +282,7 @@ TEST(Viewer, ReplaysADragAnOrbitAndAnEditAndMatchesTheOffscreenRender) {
   Diagnostics diagnostics;
   auto offscreen = GlRenderer::createHeadless(sceneSize.x, sceneSize.y, diagnostics);
   ASSERT_TRUE(offscreen) << diagnostics.str();
-  GlImage frame = offscreen->render(list, options.render, diagnostics);
-  RgbaImage reference(sceneSize.x, sceneSize.y);
-  for (int y = 0; y < sceneSize.y; ++y)
-    for (int x = 0; x < sceneSize.x; ++x)
-      reference.at(x, y) = glm::vec4(glm::vec3(frame.at(x, y)), 1.0f);
+  RgbaImage reference = offscreen->render(list, options.render, diagnostics).opaque();
   double db = psnr(windowScene, reference);
   std::printf("viewer screenshot against the off-screen render: %.1f dB\n", db);
   // Both are the same GL renderer on llvmpipe; only the 8-bit window buffer differs.

@@ -286,6 +286,13 @@ bool removesAll(const ClipRegion& region, const BoxCorners& world) {
 
 }  // namespace
 
+RgbaImage GlImage::opaque() const {
+  RgbaImage image(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) image.at(x, y) = glm::vec4(glm::vec3(at(x, y)), 1.0f);
+  return image;
+}
+
 struct GlRenderer::Impl {
   std::unique_ptr<gl::Platform> platform;
   gl::Functions gl;

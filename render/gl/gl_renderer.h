@@ -11,6 +11,7 @@
 
 #include "parser/diagnostics.h"
 #include "render/gl/gl_platform.h"
+#include "render/image.h"
 #include "runtime/render_list.h"
 
 namespace volscene {
@@ -51,6 +52,10 @@ struct GlImage {
         (static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)) * 4;
     return {p[0], p[1], p[2], p[3]};
   }
+
+  /// The colour as an opaque image, as the reference's is (it is already composited over
+  /// the background).
+  RgbaImage opaque() const;
 };
 
 /// Counts of GL uploads and of the per-pixel fragment storage, for tests and reports.
