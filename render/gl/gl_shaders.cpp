@@ -763,6 +763,24 @@ vec4 classifySample(int v, vec3 coord, vec3 world, vec3 view) {
   return c;
 }
 
+// Equal steps no longer than stepLength over (a, b): how many (none for an empty span).
+int stepsOver(float a, float b) {
+  return b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
+}
+
+#if PROJECTED || ISO
+// Volume v's value (normalised, not clamped) at t along its line, for the styles that
+// search the samples; false where its clip regions remove the point.
+bool keptValueAt(int v, float t, out float value) {
+#if CLIPPED
+  if (!clipKeeps(worldOrigin[v] + t * worldStep[v], volumes[v].lists.z, volumes[v].lists.w))
+    return false;
+#endif
+  value = texelValue(v, coordOrigin[v] + t * coordStep[v]) * classify[v].x + classify[v].y;
+  return true;
+}
+#endif
+
 #if PROJECTED
 // ProjectionVolumeStyle, as the reference: the MAX, MIN or AVERAGE of a volume's samples in
 // front of the opaque surface is an opaque grey fragment at the extreme sample (the entry
@@ -779,17 +797,15 @@ bool projectVolumes(vec3 dir, inout float tEnd, out vec3 color) {
     volumeExit[v] = -1e30;
     if (!(b > a)) continue;
     float threshold = intBitsToFloat(styleRanges[v].w);
-    int n = max(int(ceil((b - a) / stepLength - 1e-4)), 1);
+    int n = stepsOver(a, b);
     float h = (b - a) / float(n);
     float sign = type == 2 ? -1.0 : 1.0;
     float best = -1e30, sum = 0.0, tBest = a;
     int count = 0;
     for (int k = 0; k <= n; ++k) {
       float t = a + float(k) * h;
-#if CLIPPED
-      if (!clipKeeps(worldOrigin[v] + t * worldStep[v], volumes[v].lists.z, volumes[v].lists.w)) continue;
-#endif
-      float value = texelValue(v, coordOrigin[v] + t * coordStep[v]) * classify[v].x + classify[v].y;
+      float value;
+      if (!keptValueAt(v, t, value)) continue;
       if (count++ == 0) tBest = t;
       if (type == 3) {
         sum += value;
@@ -817,7 +833,7 @@ bool projectVolumes(vec3 dir, inout float tEnd, out vec3 color) {
 void integrateVolumes(float a, float b, uint include) {
   a = max(a, raysEnter);
   b = min(b, raysExit);
-  int n = b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
+  int n = stepsOver(a, b);
   float delta = (b - a) / float(n);
 #if PRE_INTEGRATED
   // A pre-integrated step reads the values at its ends: it is jumped only when it lies
@@ -946,7 +962,7 @@ bool isoFragments(inout float tEnd, inout vec3 color) {
     volumeEnter[v] = 1e30;
     volumeExit[v] = -1e30;
     if (!(b > a)) continue;
-    int n = max(int(ceil((b - a) / stepLength - 1e-4)), 1);
+    int n = stepsOver(a, b);
     float h = (b - a) / float(n);
     float tolerance = intBitsToFloat(set.w);
     vec3 toViewer = -normalize(worldStep[v]);
@@ -954,10 +970,8 @@ bool isoFragments(inout float tEnd, inout vec3 color) {
     float tPrev = a, prev = 0.0;
     for (int k = 0; k <= n; ++k) {
       float t = a + float(k) * h;
-#if CLIPPED
-      if (!clipKeeps(worldOrigin[v] + t * worldStep[v], volumes[v].lists.z, volumes[v].lists.w)) continue;
-#endif
-      float value = texelValue(v, coordOrigin[v] + t * coordStep[v]) * classify[v].x + classify[v].y;
+      float value;
+      if (!keptValueAt(v, t, value)) continue;
       float tHit = 1e30;
       int surface = 0;
       for (int i = 0; i < set.z && !first; ++i) {
