@@ -11,43 +11,14 @@
 #include "render/world.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
-#include "tests/test_dir.h"
+#include "tests/gl_vs_reference.h"
 
 namespace volscene {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr int imageSize = 96;
-constexpr float glStep = 0.5f;
-
-class GlFog : public ::testing::Test {
- protected:
-  void SetUp() override {
-    auto volume = generateVolume(GeneratedVolume::blobs, glm::ivec3(32));
-    ASSERT_NE(volume, nullptr);
-    ASSERT_EQ(writeNrrd((dir_ / "blobs.nrrd").string(), *volume, false), "");
-  }
-  std::unique_ptr<World> load(const std::string& text) {
-    std::string path = (dir_ / "world.wrl").string();
-    std::ofstream(path) << text;
-    auto world = World::load(path);
-    EXPECT_TRUE(world && world->ok()) << (world ? world->diagnostics().str() : "no world");
-    return world;
-  }
-
-  RgbaImage render(World& world, RenderMethod method) {
-    RenderSettings settings;
-    settings.width = settings.height = imageSize;
-    settings.method = method;
-    settings.step = method == RenderMethod::reference ? 1.0f : glStep;
-    RenderResult result = world.render(settings);
-    EXPECT_EQ(result.error, "") << renderMethodName(method);
-    return result.image;
-  }
-
-  TestDir dir_{true};
-};
+class GlFog : public GlVsReference {};
 
 // visibilityRange 0: no fog.
 std::string fogWorld(const char* fogType, int visibilityRange) {
@@ -99,7 +70,7 @@ TEST_F(GlFog, EachMethodAgreesWithTheReferenceForBothFogTypes) {
       double db = psnr(image, reference);
       std::string name = std::string(renderMethodName(floor.method)) + "-" + type;
       std::printf("  PSNR %s (step %.2f) vs reference: %.2f dB (floor %.1f)\n", name.c_str(),
-                  static_cast<double>(glStep), db, floor.db);
+                  static_cast<double>(raycastStep), db, floor.db);
       EXPECT_GE(db, floor.db) << name << ", images in " << dir_.string();
       if (db < floor.db) {
         writeImage(reference, (dir_ / ("reference-" + std::string(type) + ".png")).string());
@@ -148,7 +119,7 @@ TEST_F(GlFog, RaycastFogsIsoSurfacesProjectionsAndSlices) {
   auto sphere = generateVolume(GeneratedVolume::sphereDistance, glm::ivec3(32));
   ASSERT_NE(sphere, nullptr);
   ASSERT_EQ(writeNrrd((dir_ / "sphere.nrrd").string(), *sphere, false), "");
-  auto world = load(R"(#X3D V3.3 utf8
+  const std::string text = R"(#X3D V3.3 utf8
 PROFILE Full
 NavigationInfo { headlight FALSE }
 Background { skyColor 0.1 0.1 0.2 }
@@ -171,21 +142,9 @@ Transform { translation 0 -0.7 -0.5 children Shape {
     key [0 1] color [0.2 0.4 1, 1 0.8 0.3] opacity [0.6 1] } }
   geometry Volume { url "blobs.nrrd" slice 16 size 1.2 1.2 1.2 }
 } }
-)");
-  ASSERT_TRUE(world && world->ok());
-  RgbaImage reference = render(*world, RenderMethod::reference);
-  RgbaImage raycast = render(*world, RenderMethod::raycast);
-  ASSERT_EQ(raycast.width, imageSize);
-  double db = psnr(raycast, reference);
+)";
   // Floor about 5 dB below what llvmpipe (Mesa 22.3) reaches.
-  const double floorDb = 48.0;
-  std::printf("  PSNR raycast (step %.2f) vs reference: %.2f dB (floor %.1f)\n",
-              static_cast<double>(glStep), db, floorDb);
-  EXPECT_GE(db, floorDb) << "images in " << dir_.string();
-  if (db < floorDb) {
-    writeImage(reference, (dir_ / "reference.png").string());
-    writeImage(raycast, (dir_ / "raycast.png").string());
-  }
+  expectAgreement(text, 48.0);
 }
 
 }  // namespace

@@ -10,85 +10,12 @@
 #include "render/world.h"
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
-#include "tests/test_dir.h"
+#include "tests/gl_vs_reference.h"
 
 namespace volscene {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr int imageSize = 96;
-// The GL methods' step (in voxel spacings) for the comparisons; the reference keeps
-// its own 1/8.
-constexpr float raycastStep = 0.5f;
-// Each world's floor is about 5 dB below what the method reaches on llvmpipe (Mesa 22.3);
-// the differences left are sample placement (the reference splits its steps at clip
-// crossings and samples 16 times as densely) and rasterised against exact surface edges.
-
-class GlVsReference : public ::testing::Test {
- protected:
-  void SetUp() override {
-    writeVolume("blobs.nrrd", GeneratedVolume::blobs);
-    writeVolume("head.nrrd", GeneratedVolume::sheppLogan);
-    writeVolume("lobb.nrrd", GeneratedVolume::marschnerLobb);
-  }
-  void writeVolume(const std::string& name, GeneratedVolume kind) {
-    auto volume = generateVolume(kind, glm::ivec3(32));
-    ASSERT_NE(volume, nullptr);
-    ASSERT_EQ(writeNrrd((dir_ / name).string(), *volume, false), "");
-  }
-
-  std::unique_ptr<World> load(const std::string& text) {
-    std::string path = (dir_ / "world.wrl").string();
-    std::ofstream(path) << text;
-    auto world = World::load(path);
-    EXPECT_TRUE(world && world->ok()) << (world ? world->diagnostics().str() : "no world");
-    return world;
-  }
-
-  RgbaImage render(World& world, RenderMethod method, float orbit = 0.0f) {
-    RenderSettings settings;
-    settings.width = settings.height = imageSize;
-    settings.method = method;
-    settings.step = method == RenderMethod::reference ? 1.0f : raycastStep;
-    settings.orbitDegrees = orbit;
-    RenderResult result = world.render(settings);
-    EXPECT_EQ(result.error, "") << renderMethodName(method);
-    return result.image;
-  }
-
-  /// Renders `text` both ways and checks the PSNR of raycast against reference; on
-  /// failure both images and their difference are kept in the test's folder.
-  void expectAgreement(const std::string& text, double floorDb) {
-    expectMethods(text, {{RenderMethod::raycast, floorDb}});
-  }
-
-  /// As expectAgreement, for each GL method with its own floor.
-  void expectMethods(const std::string& text,
-                     std::initializer_list<std::pair<RenderMethod, double>> floors) {
-    auto world = load(text);
-    ASSERT_TRUE(world && world->ok());
-    RgbaImage reference = render(*world, RenderMethod::reference);
-    for (auto [method, floorDb] : floors) {
-      std::string name(renderMethodName(method));
-      RgbaImage image = render(*world, method);
-      ASSERT_EQ(image.width, imageSize);
-      double db = psnr(image, reference);
-      EXPECT_GE(db, floorDb) << name << ": images in " << dir_.string();
-      RecordProperty("psnr_db_" + name, std::to_string(db));
-      std::printf("  PSNR %s (step %.2f) vs reference: %.2f dB (floor %.1f)\n", name.c_str(),
-                  static_cast<double>(raycastStep), db, floorDb);
-      if (db < floorDb) {
-        writeImage(reference, (dir_ / "reference.png").string());
-        writeImage(image, (dir_ / (name + ".png")).string());
-        writeImage(differenceImage(image, reference, 16.0f),
-                   (dir_ / (name + "_difference.png")).string());
-      }
-    }
-  }
-
-  TestDir dir_{true};
-};
 
 // The volume's classification, shared by most worlds: blue low values, orange high.
 constexpr const char* blobsShape = R"(
