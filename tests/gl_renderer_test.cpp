@@ -107,8 +107,7 @@ class GlRendererTest : public ::testing::Test {
     renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
     ASSERT_NE(renderer, nullptr) << diagnostics.str();
   }
-  glm::vec4 centre(const RenderList& list, float step = 1.0f,
-                   GlMethod method = GlMethod::raycast) {
+  glm::vec4 centre(const RenderList& list, float step = 1.0f, GlMethod method = GlMethod::raycast) {
     GlRenderOptions options;
     options.step = step;
     options.method = method;
@@ -202,51 +201,52 @@ TEST_F(GlRendererTest, TranslucentQuadsCompositeInDepthOrder) {
   expectColor(centre(list), {0.5f, 0.25f, 0.125f}, 2e-3f);
 }
 
-TEST_F(GlRendererTest, OverlappingVolumesAddExtinctionAndEmission) {
-  // A spans z in [-1, 1], B spans z in [0, 2]; the ray meets B alone, both, then A alone.
-  glm::vec3 colorA(1.0f, 0.2f, 0.0f), colorB(0.0f, 0.4f, 1.0f);
-  float sa = sigmaOf(0.4f), sb = sigmaOf(0.7f);
-  RenderList list;
-  list.volumes.push_back(constantBox(1, glm::vec3(0), glm::vec3(1.0f), colorA, 0.4f));
-  list.volumes.push_back(constantBox(2, glm::vec3(0, 0, 1), glm::vec3(1.0f), colorB, 0.7f));
-  glm::vec3 expected(0.0f);
-  float t = 1.0f;
-  auto segment = [&](float sigma, glm::vec3 c, float length) {
+/// The closed form of constant segments composited front to back.
+struct Segments {
+  glm::vec3 color{0.0f};
+  float transmittance = 1.0f;
+  void add(float sigma, glm::vec3 c, float length) {
     float tr = std::exp(-sigma * length);
-    expected += t * c * (1.0f - tr);
-    t *= tr;
-  };
-  segment(sb, colorB, 1.0f);
-  segment(sa + sb, (sa * colorA + sb * colorB) / (sa + sb), 1.0f);
-  segment(sa, colorA, 1.0f);
-  glm::vec4 c = centre(list, 0.5f);
-  expectColor(c, expected);
-  EXPECT_NEAR(c.a, 1.0f - t, tolerance);
+    color += transmittance * c * (1.0f - tr);
+    transmittance *= tr;
+  }
+};
+
+// A spans z in [-1, 1], B spans z in [0, 2]: the centre ray meets B alone, both, then A
+// alone.
+const glm::vec3 colorA(1.0f, 0.2f, 0.0f), colorB(0.0f, 0.4f, 1.0f);
+constexpr float opacityA = 0.4f, opacityB = 0.7f;
+RenderList overlappingBoxes() {
+  RenderList list;
+  list.volumes.push_back(constantBox(1, glm::vec3(0), glm::vec3(1.0f), colorA, opacityA));
+  list.volumes.push_back(constantBox(2, glm::vec3(0, 0, 1), glm::vec3(1.0f), colorB, opacityB));
+  return list;
+}
+
+TEST_F(GlRendererTest, OverlappingVolumesAddExtinctionAndEmission) {
+  float sa = sigmaOf(opacityA), sb = sigmaOf(opacityB);
+  Segments expected;
+  expected.add(sb, colorB, 1.0f);
+  expected.add(sa + sb, (sa * colorA + sb * colorB) / (sa + sb), 1.0f);
+  expected.add(sa, colorA, 1.0f);
+  glm::vec4 c = centre(overlappingBoxes(), 0.5f);
+  expectColor(c, expected.color);
+  EXPECT_NEAR(c.a, 1.0f - expected.transmittance, tolerance);
 }
 
 TEST_F(GlRendererTest, SortedGroupCompositesTheNearerVolumeWhole) {
-  // The boxes of the test above in one `sorted` MultiVolume: where they overlap, B (the
-  // nearer centre) is integrated first and A behind it, by every method.
-  glm::vec3 colorA(1.0f, 0.2f, 0.0f), colorB(0.0f, 0.4f, 1.0f);
-  float sa = sigmaOf(0.4f), sb = sigmaOf(0.7f);
-  RenderList list;
-  list.volumes.push_back(constantBox(1, glm::vec3(0), glm::vec3(1.0f), colorA, 0.4f));
-  list.volumes.push_back(constantBox(2, glm::vec3(0, 0, 1), glm::vec3(1.0f), colorB, 0.7f));
+  // The same boxes in one `sorted` MultiVolume: where they overlap, B (the nearer centre) is
+  // integrated first and A behind it, by every method.
+  RenderList list = overlappingBoxes();
   for (VolumeInstance& v : list.volumes) v.sortedGroup = 0;
-  glm::vec3 expected(0.0f);
-  float t = 1.0f;
-  auto segment = [&](float sigma, glm::vec3 c, float length) {
-    float tr = std::exp(-sigma * length);
-    expected += t * c * (1.0f - tr);
-    t *= tr;
-  };
-  segment(sb, colorB, 2.0f);
-  segment(sa, colorA, 2.0f);
+  Segments expected;
+  expected.add(sigmaOf(opacityB), colorB, 2.0f);
+  expected.add(sigmaOf(opacityA), colorA, 2.0f);
   for (GlMethod method : {GlMethod::raycast, GlMethod::slices3d, GlMethod::slices2d}) {
     SCOPED_TRACE(static_cast<int>(method));
     glm::vec4 c = centre(list, 0.5f, method);
-    expectColor(c, expected);
-    EXPECT_NEAR(c.a, 1.0f - t, tolerance);
+    expectColor(c, expected.color);
+    EXPECT_NEAR(c.a, 1.0f - expected.transmittance, tolerance);
   }
 }
 
