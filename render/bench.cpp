@@ -91,6 +91,8 @@ const char* benchCurveColour(RenderMethod method) {
       return "#d62728";
     case RenderMethod::shearwarp:
       return "#9467bd";
+    case RenderMethod::cpuraycast:
+      return "#ff7f0e";
   }
   return "#7f7f7f";
 }

@@ -15,7 +15,8 @@ struct BenchOptions {
   int width = 256;
   int height = 256;
   std::vector<RenderMethod> methods{RenderMethod::raycast, RenderMethod::slices3d,
-                                    RenderMethod::slices2d, RenderMethod::shearwarp};
+                                    RenderMethod::slices2d, RenderMethod::shearwarp,
+                                    RenderMethod::cpuraycast};
   std::vector<float> steps{2.0f, 1.0f, 0.5f, 0.25f};
   /// Also measure the methods that have it pre-integrated, as curves of their own.
   bool preIntegration = true;

@@ -30,8 +30,8 @@ struct ScalingOptions {
   int baseVolumeSize = 64;
   int baseImageSize = 128;
   std::vector<RenderMethod> methods{RenderMethod::reference, RenderMethod::raycast,
-                                    RenderMethod::slices3d, RenderMethod::slices2d,
-                                    RenderMethod::shearwarp};
+                                    RenderMethod::slices3d,  RenderMethod::slices2d,
+                                    RenderMethod::shearwarp, RenderMethod::cpuraycast};
   /// Timed frames after one warm-up frame; the median is reported.
   int frames = 5;
   int threads = 0;

@@ -48,6 +48,10 @@ constexpr MethodPurpose purposes[] = {
      "CPU without a GPU: Lacroute–Levoy shear-warp of run-length-encoded, pre-classified voxels",
      "classifies voxels before interpolating and takes one sample per slice; overlapping "
      "volumes are composited each whole"},
+    {RenderMethod::cpuraycast,
+     "CPU ray casting in the reference's exact order, a sample per voxel: the fastest method "
+     "where OpenGL runs on llvmpipe",
+     "at step 1 it undersamples as raycast does; no pre-integration"},
 };
 
 /// One row of the bench's results.csv.

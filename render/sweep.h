@@ -44,7 +44,8 @@ struct SweepOptions {
   float step = 1.0f;
   int threads = 0;
   std::vector<RenderMethod> methods{RenderMethod::raycast, RenderMethod::slices3d,
-                                    RenderMethod::slices2d, RenderMethod::shearwarp};
+                                    RenderMethod::slices2d, RenderMethod::shearwarp,
+                                    RenderMethod::cpuraycast};
   /// Sweep names to run; empty: all.
   std::vector<std::string> only;
   /// Where the sweep volumes are written (created, and removed afterwards); empty: a new

@@ -15,7 +15,7 @@ namespace {
 constexpr std::pair<std::string_view, RenderMethod> methodNames[] = {
     {"reference", RenderMethod::reference}, {"raycast", RenderMethod::raycast},
     {"slices3d", RenderMethod::slices3d},   {"slices2d", RenderMethod::slices2d},
-    {"shearwarp", RenderMethod::shearwarp},
+    {"shearwarp", RenderMethod::shearwarp}, {"cpuraycast", RenderMethod::cpuraycast},
 };
 
 // Image files become textures with rows from the bottom, as texture coordinates count them.
@@ -258,7 +258,8 @@ RenderResult World::render(const RenderSettings& settings) {
     // Picks at a pixel see the frame as drawn.
     lastList_.camera = list.camera;
   }
-  if (settings.method != RenderMethod::reference)
+  // cpuraycast classifies styled volumes by the reference's rule.
+  if (settings.method != RenderMethod::reference && settings.method != RenderMethod::cpuraycast)
     warnUnstyled(list, settings.method, settings.preIntegrated, diagnostics_);
   switch (settings.method) {
     case RenderMethod::reference: {
@@ -278,6 +279,14 @@ RenderResult World::render(const RenderSettings& settings) {
       options.threads = settings.threads;
       options.depth = settings.depth;
       result.image = renderShearWarp(list, settings.width, settings.height, options, &shearWarp_);
+      return result;
+    }
+    case RenderMethod::cpuraycast: {
+      CpuRaycastOptions options;
+      options.threads = settings.threads;
+      options.step = settings.step;
+      options.depth = settings.depth;
+      result.image = renderCpuRaycast(list, settings.width, settings.height, options, &cpuRaycast_);
       return result;
     }
   }

@@ -8,6 +8,7 @@
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
 #include "parser/parser.h"
+#include "render/cpu/cpu_raycast.h"
 #include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
 #include "render/gl/gl_renderer.h"
@@ -19,7 +20,7 @@
 namespace volscene {
 
 /// The rendering methods of SPEC §6.
-enum class RenderMethod { reference, raycast, slices3d, slices2d, shearwarp };
+enum class RenderMethod { reference, raycast, slices3d, slices2d, shearwarp, cpuraycast };
 
 std::string_view renderMethodName(RenderMethod method);
 std::optional<RenderMethod> renderMethodFromName(std::string_view name);
@@ -157,6 +158,8 @@ class World {
   PickOptions pickOptions_;
   /// Classified volumes of the `shearwarp` method, kept from frame to frame.
   ShearWarpCache shearWarp_;
+  /// Brick ranges of the `cpuraycast` method, kept from frame to frame.
+  CpuRaycastCache cpuRaycast_;
 };
 
 /// `camera` turned `degrees` about the vertical axis through `centre`.

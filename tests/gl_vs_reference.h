@@ -63,10 +63,11 @@ class GlVsReference : public ::testing::Test {
     return result.image;
   }
 
-  /// Renders `text` both ways and checks the PSNR of raycast against reference; on
-  /// failure both images and their difference are kept in the test's folder.
+  /// Renders `text` both ways and checks the PSNR of raycast, and of cpuraycast (which
+  /// samples as it does), against reference; on failure both images and their difference
+  /// are kept in the test's folder.
   void expectAgreement(const std::string& text, double floorDb) {
-    expectMethods(text, {{RenderMethod::raycast, floorDb}});
+    expectMethods(text, {{RenderMethod::raycast, floorDb}, {RenderMethod::cpuraycast, floorDb}});
   }
 
   /// As expectAgreement, for each GL method with its own floor.

@@ -9,6 +9,7 @@
 #include "render/cpu/reference.h"
 #include "render/image.h"
 #include "runtime/volume_generate.h"
+#include "tests/analytic_scenes.h"
 
 namespace volscene {
 namespace {
@@ -75,19 +76,6 @@ double accuracy(const RenderList& list, const std::string& what) {
   double db = psnr(sw, ref);
   std::cout << "[ shearwarp ] " << what << ": PSNR " << db << " dB\n";
   return db;
-}
-
-/// A square facing +z at depth z.
-SurfaceBatch quad(float half, float z, glm::vec4 color) {
-  auto mesh = std::make_shared<Mesh>();
-  mesh->positions = {{-half, -half, z}, {half, -half, z}, {half, half, z}, {-half, half, z}};
-  mesh->colors.assign(4, color);
-  mesh->indices = {0, 1, 2, 0, 2, 3};
-  mesh->solid = false;
-  SurfaceBatch batch;
-  batch.mesh = mesh;
-  batch.material.lit = false;
-  return batch;
 }
 
 /// A closed axis-aligned box from lo to hi, outward counter-clockwise faces.
@@ -193,26 +181,6 @@ TEST(ShearWarpSurfaces, LinesAndPointsOutsideAndInsideTheVolume) {
   points.mesh = dots;
   list.surfaces.push_back(points);
   EXPECT_GT(accuracy(list, "lines and points through blobs, 20 deg"), 30.0);
-}
-
-/// A uint8 volume of one value, filling lo .. hi, classified to `color` and `alpha` per
-/// `unit` world units.
-VolumeInstance constantBox(glm::vec3 lo, glm::vec3 hi, glm::vec3 color, float alpha, float unit,
-                           glm::ivec3 dims) {
-  auto data = std::make_shared<VolumeData>();
-  data->dims = dims;
-  data->valueRange = glm::dvec2(200.0);
-  data->voxels = makeOwnedVoxels(
-      std::vector<std::byte>(static_cast<size_t>(dims.x * dims.y * dims.z), std::byte{200}));
-  VolumeInstance v;
-  v.data = data;
-  glm::vec3 voxel = (hi - lo) / glm::vec3(dims);
-  v.indexToWorld = glm::scale(glm::translate(glm::mat4(1.0f), lo + 0.5f * voxel), voxel);
-  v.valueRange = {0.0f, 255.0f};
-  v.transfer.color = {color, color};
-  v.transfer.opacity = {alpha, alpha};
-  v.unitDistanceWorld = unit;
-  return v;
 }
 
 constexpr int kOdd = 33;  // the centre pixel's ray is the view axis

@@ -43,6 +43,7 @@ double floorFor(RenderMethod method, const SweepRow& row) {
   bool undersampled = row.sweep == "tf-bands" && row.parameter > 4;
   switch (method) {
     case RenderMethod::raycast:
+    case RenderMethod::cpuraycast:
       return undersampled ? 21.0 : 36.0;
     case RenderMethod::slices3d:
     case RenderMethod::slices2d:

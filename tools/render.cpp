@@ -66,7 +66,7 @@ int runRender(int argc, char** argv) {
       settings.traversal.viewpoint = value;
     } else if (arg == "--method") {
       auto method = renderMethodFromName(value);
-      if (!method) return usage("unknown --method (reference raycast slices3d slices2d shearwarp)");
+      if (!method) return usage("unknown --method (reference raycast slices3d slices2d shearwarp cpuraycast)");
       settings.method = *method;
     } else if (arg == "--step") {
       if (!parseNumber(value, settings.step) || !(settings.step > 0.0f))

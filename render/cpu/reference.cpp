@@ -7,11 +7,17 @@
 #include <limits>
 #include <optional>
 #include <thread>
+#include <unordered_map>
 
 #include "render/cpu/bvh.h"
 #include "render/cpu/clip.h"
+#include "render/cpu/cpu_raycast.h"
 #include "render/cpu/lines.h"
 #include "render/cpu/shading.h"
+
+// The CPU ray caster's 8-lane vectors never cross a function boundary that is not inlined
+// into this file, so the ABI GCC warns of (32-byte vectors without AVX) is never seen.
+#pragma GCC diagnostic ignored "-Wpsabi"
 
 namespace volscene {
 
@@ -63,7 +69,26 @@ struct VolumeSpan {
   int layer = 0;
 };
 
+struct CastVolume;
+
+/// A volume's samples on one interval of a cpuraycast ray, sample k at p0 + k·dp (index
+/// space), and the walk through its bricks (Amanatides & Woo): the brick it is in, the k at
+/// which it crosses into the next one along each axis (∞ where none is left), the k it
+/// takes to cross one, and the run of samples [.., until) whose bricks are all `occupied`
+/// or all empty.
+struct CastSpan {
+  const CastVolume* volume = nullptr;
+  const VolumeSpan* span = nullptr;
+  glm::vec3 p0{0.0f}, dp{0.0f};
+  float pathScale = 1.0f;
+  glm::ivec3 brick{0}, dir{0};
+  glm::vec3 next{0.0f}, delta{0.0f};
+  int until = 0;
+  bool occupied = false;
+};
+
 struct Scratch {
+  std::vector<CastSpan> castSpans;
   std::vector<BvhHit> hits;
   std::vector<SurfaceFragment> fragments;
   std::vector<VolumeSpan> spans;
@@ -950,7 +975,11 @@ PixelRay rayThrough(const glm::dmat4& clipToWorld, const glm::dvec3& eye, int x,
           glm::length(farPoint - eye)};
 }
 
-glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth) {
+/// Pixel (x, y) by the compositing rule, the volumes over each interval between events by
+/// `integrate(ta, tb, scratch, radiance)`.
+template <class Integrate>
+glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float* depth,
+                       Integrate integrate) {
   auto [ray, tNear, tFar] =
       rayThrough(frame.clipToWorld, frame.eye, x, y, frame.width, frame.height);
 
@@ -983,8 +1012,7 @@ glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float
   for (size_t i = 0; i < bounds.size() && !radiance.done(); ++i) {
     for (; next < fragments.size() && fragments[next].t <= bounds[i]; ++next)
       radiance.over(fragments[next].color, fragments[next].alpha);
-    if (i + 1 < bounds.size())
-      integrateInterval(frame, bounds[i], bounds[i + 1], scratch, radiance);
+    if (i + 1 < bounds.size()) integrate(bounds[i], bounds[i + 1], scratch, radiance);
   }
   if (depth)
     *depth = opaque ? static_cast<float>(tEnd * glm::dot(ray.direction, frame.forward))
@@ -995,17 +1023,16 @@ glm::dvec3 renderPixel(const Frame& frame, int x, int y, Scratch& scratch, float
   return radiance.color;
 }
 
-}  // namespace
-
-RgbaImage renderReference(const RenderList& list, int width, int height,
-                          const ReferenceOptions& options) {
-  if (width <= 0 || height <= 0) return {};
-  Frame frame = prepareFrame(list, width, height, options);
+/// The image of `frame` with each pixel from `pixel(x, y, scratch, depth)`, tiles shared
+/// among `threads` workers (0: one per core); the depth image filled when given.
+template <class Pixel>
+RgbaImage renderTiles(const Frame& frame, int threads, DepthImage* depthImage, Pixel pixel) {
+  int width = frame.width, height = frame.height;
   RgbaImage image(width, height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-  if (options.depth) {
-    options.depth->width = width;
-    options.depth->height = height;
-    options.depth->depth.assign(image.pixels.size(), std::numeric_limits<float>::infinity());
+  if (depthImage) {
+    depthImage->width = width;
+    depthImage->height = height;
+    depthImage->depth.assign(image.pixels.size(), std::numeric_limits<float>::infinity());
   }
   int tilesX = (width + kTileSize - 1) / kTileSize, tilesY = (height + kTileSize - 1) / kTileSize;
   int tiles = tilesX * tilesY;
@@ -1018,20 +1045,458 @@ RgbaImage renderReference(const RenderList& list, int width, int height,
       int x0 = (tile % tilesX) * kTileSize, y0 = (tile / tilesX) * kTileSize;
       for (int y = y0; y < std::min(y0 + kTileSize, height); ++y)
         for (int x = x0; x < std::min(x0 + kTileSize, width); ++x) {
-          float* depth = options.depth ? &options.depth->at(x, y) : nullptr;
-          image.at(x, y) = glm::vec4(glm::vec3(renderPixel(frame, x, y, scratch, depth)), 1.0f);
+          float* depth = depthImage ? &depthImage->at(x, y) : nullptr;
+          image.at(x, y) = glm::vec4(glm::vec3(pixel(x, y, scratch, depth)), 1.0f);
         }
     }
   };
-  int threads = options.threads > 0
-                    ? options.threads
-                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads =
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::clamp(threads, 1, std::max(1, tiles));
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
   return image;
+}
+
+// ---------------------------------------------------------------------------------------
+// CPU ray casting (cpu_raycast.h): the walk above, a GL ray caster's integrator.
+
+constexpr int kCastBrick = 8;
+constexpr int kCastTableSize = 4096;
+// As the GL ray caster: what lies behind changes a pixel by less than a quarter level.
+constexpr double kCastTermination = 1e-3;
+
+/// A voxel buffer's stored-value range per brick of kCastBrick³ voxels, each brick's
+/// including the voxel beyond it on each axis that its samples interpolate towards.
+struct BrickRanges {
+  std::weak_ptr<const VoxelBuffer> voxels;
+  glm::ivec3 bricks{0};
+  std::vector<glm::vec2> ranges;
+};
+
+// Eight samples of one ray at a time, as vectors: the arithmetic runs in SIMD lanes and only
+// the voxel and table reads go lane by lane.
+constexpr int kLanes = 8;
+using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+using LaneInts = int32_t __attribute__((vector_size(kLanes * sizeof(int32_t))));
+
+inline __attribute__((always_inline)) Lanes clampLanes(Lanes x, float lo, float hi) {
+  x = x < lo ? lo : x;
+  return x > hi ? hi : x;
+}
+
+/// Trilinear values (clamped to the edge voxels) of the samples p0 + (k + l)·dp, l < kLanes.
+template <class T>
+inline __attribute__((always_inline)) Lanes trilinear(const std::byte* bytes, glm::ivec3 dims,
+                                                      glm::vec3 p0, glm::vec3 dp, int k) {
+  const T* voxels = reinterpret_cast<const T*>(bytes);
+  const Lanes lane = Lanes{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<float>(k);
+  LaneInts cell[3];
+  Lanes f[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    Lanes x = clampLanes(p0[axis] + lane * dp[axis], 0.0f, static_cast<float>(dims[axis] - 1));
+    // Non-negative, so truncation is the floor; the last cell is [n − 2, n − 1].
+    LaneInts i = __builtin_convertvector(x, LaneInts);
+    int last = std::max(dims[axis] - 2, 0);
+    i = i > last ? last : i;
+    cell[axis] = i;
+    f[axis] = x - __builtin_convertvector(i, Lanes);
+  }
+  size_t nx = static_cast<size_t>(dims.x), nxy = nx * static_cast<size_t>(dims.y);
+  size_t dx = dims.x > 1 ? 1 : 0, dy = dims.y > 1 ? nx : 0, dz = dims.z > 1 ? nxy : 0;
+  // Read lane by lane into memory, then loaded as vectors: inserting lanes one at a time
+  // costs more than the reads.
+  const size_t corner[8] = {0, dx, dy, dy + dx, dz, dz + dx, dz + dy, dz + dy + dx};
+  float read[8][kLanes];
+  for (int l = 0; l < kLanes; ++l) {
+    const T* v = voxels + static_cast<size_t>(cell[2][l]) * nxy +
+                 static_cast<size_t>(cell[1][l]) * nx + static_cast<size_t>(cell[0][l]);
+    for (int i = 0; i < 8; ++i) read[i][l] = static_cast<float>(v[corner[i]]);
+  }
+  Lanes c[8];
+  std::memcpy(c, read, sizeof c);
+  Lanes c00 = c[0] + f[0] * (c[1] - c[0]), c10 = c[2] + f[0] * (c[3] - c[2]);
+  Lanes c01 = c[4] + f[0] * (c[5] - c[4]), c11 = c[6] + f[0] * (c[7] - c[6]);
+  Lanes c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
+  return c0 + f[2] * (c1 - c0);
+}
+
+/// trilinear() for the voxel type: a switch, not a function pointer, so that the lanes stay
+/// in registers of the caller's instruction set (castInterval's AVX2 clone included).
+inline __attribute__((always_inline)) Lanes trilinearOf(VoxelType type, const std::byte* bytes,
+                                                        glm::ivec3 dims, glm::vec3 p0, glm::vec3 dp,
+                                                        int k) {
+  switch (type) {
+    case VoxelType::uint8:
+      return trilinear<uint8_t>(bytes, dims, p0, dp, k);
+    case VoxelType::int8:
+      return trilinear<int8_t>(bytes, dims, p0, dp, k);
+    case VoxelType::uint16:
+      return trilinear<uint16_t>(bytes, dims, p0, dp, k);
+    case VoxelType::int16:
+      return trilinear<int16_t>(bytes, dims, p0, dp, k);
+    case VoxelType::uint32:
+      return trilinear<uint32_t>(bytes, dims, p0, dp, k);
+    case VoxelType::int32:
+      return trilinear<int32_t>(bytes, dims, p0, dp, k);
+    case VoxelType::float32:
+      return trilinear<float>(bytes, dims, p0, dp, k);
+    case VoxelType::float64:
+      return trilinear<double>(bytes, dims, p0, dp, k);
+  }
+  return Lanes{};
+}
+
+template <class T>
+void brickRangesOf(const std::byte* bytes, glm::ivec3 dims, BrickRanges& out) {
+  const T* voxels = reinterpret_cast<const T*>(bytes);
+  out.bricks = (dims + kCastBrick - 1) / kCastBrick;
+  out.ranges.assign(
+      static_cast<size_t>(out.bricks.x) * static_cast<size_t>(out.bricks.y) *
+          static_cast<size_t>(out.bricks.z),
+      glm::vec2(std::numeric_limits<float>::max(), -std::numeric_limits<float>::max()));
+  size_t nx = static_cast<size_t>(dims.x), nxy = nx * static_cast<size_t>(dims.y);
+  // Voxel (x, y, z) belongs to brick x / 8 and, as the one beyond, to brick x / 8 − 1 when
+  // x is a multiple of 8: its value widens both ranges.
+  for (int z = 0; z < dims.z; ++z)
+    for (int y = 0; y < dims.y; ++y) {
+      const T* row = voxels + static_cast<size_t>(z) * nxy + static_cast<size_t>(y) * nx;
+      for (int bz = z / kCastBrick; bz >= std::max(0, (z - 1) / kCastBrick); --bz)
+        for (int by = y / kCastBrick; by >= std::max(0, (y - 1) / kCastBrick); --by) {
+          glm::vec2* line =
+              &out.ranges[(static_cast<size_t>(bz) * static_cast<size_t>(out.bricks.y) +
+                           static_cast<size_t>(by)) *
+                          static_cast<size_t>(out.bricks.x)];
+          for (int bx = 0; bx < out.bricks.x; ++bx) {
+            int x0 = std::max(0, bx * kCastBrick), x1 = std::min(dims.x - 1, (bx + 1) * kCastBrick);
+            glm::vec2 r = line[bx];
+            for (int x = x0; x <= x1; ++x) {
+              float v = static_cast<float>(row[x]);
+              r = glm::vec2(std::min(r.x, v), std::max(r.y, v));
+            }
+            line[bx] = r;
+          }
+        }
+    }
+}
+
+void brickRangesFor(const VolumeData& data, BrickRanges& out) {
+  const std::byte* bytes = data.voxels->data();
+  switch (data.type) {
+    case VoxelType::uint8:
+      return brickRangesOf<uint8_t>(bytes, data.dims, out);
+    case VoxelType::int8:
+      return brickRangesOf<int8_t>(bytes, data.dims, out);
+    case VoxelType::uint16:
+      return brickRangesOf<uint16_t>(bytes, data.dims, out);
+    case VoxelType::int16:
+      return brickRangesOf<int16_t>(bytes, data.dims, out);
+    case VoxelType::uint32:
+      return brickRangesOf<uint32_t>(bytes, data.dims, out);
+    case VoxelType::int32:
+      return brickRangesOf<int32_t>(bytes, data.dims, out);
+    case VoxelType::float32:
+      return brickRangesOf<float>(bytes, data.dims, out);
+    case VoxelType::float64:
+      return brickRangesOf<double>(bytes, data.dims, out);
+  }
+}
+
+/// A volume of the frame as the caster samples it: stored value → table entry, the table
+/// (rgb, extinction per world unit), and which bricks a sample may find opacity in.
+struct CastVolume {
+  const std::byte* voxels = nullptr;
+  glm::ivec3 dims{0};
+  VoxelType type = VoxelType::uint8;
+  float entryScale = 0.0f, entryOffset = 0.0f;  ///< entry = clamp(stored·scale + offset)
+  std::vector<glm::vec4> table;
+  glm::ivec3 bricks{0};
+  std::vector<uint8_t> occupied;
+  bool lit = false;
+  /// Integrated here; false for styled volumes, which the reference's rule classifies.
+  bool plain = true;
+
+  int entry(float stored) const {
+    float e = std::clamp(stored * entryScale + entryOffset, 0.0f, kCastTableSize - 1.0f);
+    return static_cast<int>(e + 0.5f);
+  }
+  inline __attribute__((always_inline)) LaneInts entries(Lanes stored) const {
+    return __builtin_convertvector(
+        clampLanes(stored * entryScale + entryOffset, 0.0f, kCastTableSize - 1.0f) + 0.5f,
+        LaneInts);
+  }
+  bool occupiedBrick(glm::ivec3 b) const {
+    return occupied[(static_cast<size_t>(b.z) * static_cast<size_t>(bricks.y) +
+                     static_cast<size_t>(b.y)) *
+                        static_cast<size_t>(bricks.x) +
+                    static_cast<size_t>(b.x)] != 0;
+  }
+  /// Starts the span's brick walk at its first sample. The edge bricks reach out to the box
+  /// faces (samples there take the edge voxels), where the interval ends anyway.
+  void startWalk(CastSpan& s) const {
+    glm::vec3 c = glm::clamp(s.p0, glm::vec3(0.0f), glm::vec3(dims - 1));
+    s.brick = glm::min(glm::ivec3(c) / kCastBrick, bricks - 1);
+    for (int axis = 0; axis < 3; ++axis) {
+      float d = s.dp[axis];
+      s.dir[axis] = d > 0.0f && s.brick[axis] < bricks[axis] - 1 ? 1
+                    : d < 0.0f && s.brick[axis] > 0              ? -1
+                                                                 : 0;
+      if (s.dir[axis] == 0) {
+        s.next[axis] = std::numeric_limits<float>::infinity();
+        continue;
+      }
+      float face = static_cast<float>((s.brick[axis] + (s.dir[axis] > 0 ? 1 : 0)) * kCastBrick);
+      s.next[axis] = (face - s.p0[axis]) / d;
+      s.delta[axis] = static_cast<float>(kCastBrick) / std::abs(d);
+    }
+    s.until = 0;
+  }
+  /// Walks on through the bricks of the run that starts at the walk's brick, those all
+  /// occupied or all empty as it is: sets `occupied` and `until`, the first sample past the
+  /// run (at most `limit`), and leaves the walk in the brick after it.
+  void walkRun(CastSpan& s, int limit) const {
+    s.occupied = occupiedBrick(s.brick);
+    for (;;) {
+      int axis =
+          s.next.x <= s.next.y ? (s.next.x <= s.next.z ? 0 : 2) : (s.next.y <= s.next.z ? 1 : 2);
+      float cross = s.next[axis];
+      if (!(cross < static_cast<float>(limit))) {
+        s.until = limit;
+        return;
+      }
+      s.brick[axis] += s.dir[axis];
+      bool last = s.dir[axis] > 0 ? s.brick[axis] == bricks[axis] - 1 : s.brick[axis] == 0;
+      s.next[axis] = last ? std::numeric_limits<float>::infinity() : cross + s.delta[axis];
+      if (occupiedBrick(s.brick) != s.occupied) {
+        // A sample within 10⁻⁴ step of the face may go with the far brick: it reads the
+        // near brick's last voxels with a weight of at most that.
+        s.until = std::max(static_cast<int>(std::ceil(cross - 1e-4f)), 0);
+        return;
+      }
+    }
+  }
+};
+
+CastVolume castVolume(const PreparedVolume& v, const BrickRanges& ranges) {
+  CastVolume cast;
+  const VolumeData& data = *v.data;
+  cast.voxels = data.voxels->data();
+  cast.dims = data.dims;
+  cast.type = data.type;
+  // normalised = (stored·valueScale + valueOffset − valueLo)·v.valueScale
+  double scale = data.valueScale * v.valueScale * (kCastTableSize - 1);
+  cast.entryScale = static_cast<float>(scale);
+  cast.entryOffset =
+      static_cast<float>((data.valueOffset - v.valueLo) * v.valueScale * (kCastTableSize - 1));
+  cast.table.resize(kCastTableSize);
+  std::vector<int> opaqueBefore(kCastTableSize + 1, 0);
+  double perWorld = v.extinctionScale / v.unitDistance;
+  for (int i = 0; i < kCastTableSize; ++i) {
+    glm::dvec4 c(v.instance->transfer.evaluate(static_cast<float>(i) / (kCastTableSize - 1)));
+    double sigma = -std::log1p(-std::clamp(c.a, 0.0, kMaxOpacity)) * perWorld;
+    cast.table[static_cast<size_t>(i)] = glm::vec4(glm::vec3(c), static_cast<float>(sigma));
+    opaqueBefore[static_cast<size_t>(i) + 1] =
+        opaqueBefore[static_cast<size_t>(i)] + (sigma > 0.0 ? 1 : 0);
+  }
+  cast.bricks = ranges.bricks;
+  cast.occupied.resize(ranges.ranges.size());
+  for (size_t b = 0; b < ranges.ranges.size(); ++b) {
+    glm::vec2 r = ranges.ranges[b];
+    int e0 = cast.entry(r.x), e1 = cast.entry(r.y);
+    if (e0 > e1) std::swap(e0, e1);
+    cast.occupied[b] =
+        opaqueBefore[static_cast<size_t>(e1) + 1] > opaqueBefore[static_cast<size_t>(e0)];
+  }
+  cast.lit = v.instance->material.has_value();
+  cast.plain = v.styling == nullptr;
+  return cast;
+}
+
+/// The caster's frame: the reference's, its volumes sampled through CastVolume (same order
+/// as frame.volumes).
+struct CastFrame {
+  Frame frame;
+  std::vector<CastVolume> volumes;
+};
+
+/// e^x for x ≤ 0 in each lane, within 2·10⁻⁷ relative: 2^(x·log₂e) split into a power of
+/// two and a polynomial on [−½, ½], so that the sample loop takes no libm call.
+inline __attribute__((always_inline)) Lanes expNonPositive(Lanes x) {
+  Lanes y = (x < -80.0f ? -80.0f : x) * 1.44269504f;
+  // Round to nearest through truncation of a positive number.
+  LaneInts i = __builtin_convertvector(y + 128.5f, LaneInts) - 128;
+  Lanes f = y - __builtin_convertvector(i, Lanes);
+  Lanes p =
+      1.0f + f * (0.693147181f +
+                  f * (0.240226507f +
+                       f * (0.0555041087f +
+                            f * (0.00961812911f + f * (0.00133335581f + f * 0.000154035304f)))));
+  LaneInts bits = (i + 127) << 23;
+  Lanes scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+/// Integrates the volumes over [ta, tb] as the GL ray caster does: equal steps no longer
+/// than the step, one sample at each centre, whole empty bricks jumped. Clip regions cannot
+/// change inside an interval (their crossings are events), so they are tested once.
+__attribute__((target_clones("avx2,fma", "default"))) void castInterval(const CastFrame& cast,
+                                                                        double ta, double tb,
+                                                                        Scratch& scratch,
+                                                                        Radiance& radiance) {
+  const Frame& frame = cast.frame;
+  if (radiance.transmittance < kCastTermination || !(tb > ta)) return;
+  double tm = 0.5 * (ta + tb);
+  auto& spans = scratch.castSpans;
+  spans.clear();
+  double step = INFINITY;
+  int group = -1;
+  for (VolumeSpan& span : scratch.spans) {
+    if (!(span.t0 < tm && tm < span.t1)) continue;
+    const PreparedVolume& v = *span.volume;
+    const CastVolume& cv = cast.volumes[static_cast<size_t>(&v - frame.volumes.data())];
+    int g = v.instance->sortedGroup;
+    // Styles, and members of one sorted group sharing the interval, go by the reference's rule.
+    if (!cv.plain || (g >= 0 && g == group))
+      return integrateInterval(frame, ta, tb, scratch, radiance);
+    if (g >= 0) group = g;
+    if (!keptByClips(frame, v.instance->clipRegions, span.worldA + tm * span.worldB)) continue;
+    CastSpan& cs = spans.emplace_back();
+    cs.volume = &cv;
+    cs.span = &span;
+    cs.pathScale = static_cast<float>(span.pathScale);
+    step = std::min(step, v.step);
+  }
+  if (spans.empty()) return;
+  step *= frame.stepFactor;
+  int n =
+      static_cast<int>(std::clamp(std::ceil((tb - ta) / step - 1e-4), 1.0, kMaxStepsPerInterval));
+  double h = (tb - ta) / n;
+  for (CastSpan& s : spans) {
+    s.p0 = glm::vec3(s.span->indexA + (ta + 0.5 * h) * s.span->indexB);
+    s.dp = glm::vec3(s.span->indexB * h);
+  }
+  const bool fog = frame.list->fog.visibilityRange > 0.0f;
+  const float hf = static_cast<float>(h);
+  float transmittance = static_cast<float>(radiance.transmittance);
+  glm::vec3 color(0.0f);
+  for (CastSpan& s : spans) s.volume->startWalk(s);
+  for (int k = 0; k < n && transmittance >= kCastTermination;) {
+    // Up to kLanes samples from k on, all in occupied or all in empty runs of each span.
+    int end = std::min(n, k + kLanes), next = n;
+    bool sampled = false;
+    for (CastSpan& s : spans) {
+      while (k >= s.until) s.volume->walkRun(s, n);
+      end = std::min(end, s.until);
+      if (s.occupied)
+        sampled = true;
+      else
+        next = std::min(next, s.until);
+    }
+    if (!sampled) {
+      k = next;
+      continue;
+    }
+    Lanes sigma{}, red{}, green{}, blue{};
+    for (CastSpan& s : spans) {
+      if (!s.occupied) continue;
+      const CastVolume& cv = *s.volume;
+      LaneInts entry = cv.entries(trilinearOf(cv.type, cv.voxels, cv.dims, s.p0, s.dp, k));
+      for (int l = 0; l < end - k; ++l) {
+        const glm::vec4& c = cv.table[static_cast<size_t>(entry[l])];
+        if (!(c.a > 0.0f)) continue;
+        glm::vec3 sampleColor(c);
+        if (cv.lit || fog) {
+          const PreparedVolume& v = *s.span->volume;
+          double t = ta + (k + l + 0.5) * h;
+          glm::dvec3 world = s.span->worldA + t * s.span->worldB;
+          glm::dvec3 toViewer =
+              s.span->parallel ? -frame.forward : glm::normalize(frame.eye - world);
+          glm::dvec3 lit(sampleColor);
+          if (cv.lit) {
+            glm::dvec3 index = s.span->indexA + t * s.span->indexB;
+            glm::dvec3 normal = normalOf(v, gradientAt(*v.data, index), toViewer);
+            if (glm::dot(normal, normal) > 0.0)
+              lit = glm::clamp(
+                  vrmlLighting(v.lights, *v.instance->material, lit, world, normal, toViewer), 0.0,
+                  1.0);
+          }
+          sampleColor = glm::vec3(applyFog(frame, lit, world));
+        }
+        float extinction = c.a * s.pathScale;
+        sigma[l] += extinction;
+        red[l] += extinction * sampleColor.r;
+        green[l] += extinction * sampleColor.g;
+        blue[l] += extinction * sampleColor.b;
+      }
+    }
+    Lanes kept = expNonPositive(-sigma * hf);
+    // Colour per unit opacity of each sample (its emission over its extinction).
+    Lanes weight = sigma > 0.0f ? (1.0f - kept) / (sigma > 0.0f ? sigma : 1.0f) : 0.0f;
+    for (int l = 0; l < end - k; ++l) {
+      color += transmittance * weight[l] * glm::vec3(red[l], green[l], blue[l]);
+      transmittance *= kept[l];
+    }
+    k = end;
+  }
+  radiance.color += glm::dvec3(color);
+  radiance.transmittance = transmittance;
+}
+
+}  // namespace
+
+RgbaImage renderReference(const RenderList& list, int width, int height,
+                          const ReferenceOptions& options) {
+  if (width <= 0 || height <= 0) return {};
+  Frame frame = prepareFrame(list, width, height, options);
+  return renderTiles(frame, options.threads, options.depth,
+                     [&](int x, int y, Scratch& scratch, float* depth) {
+                       return renderPixel(frame, x, y, scratch, depth,
+                                          [&](double ta, double tb, Scratch& s, Radiance& r) {
+                                            integrateInterval(frame, ta, tb, s, r);
+                                          });
+                     });
+}
+
+struct CpuRaycastCache::Impl {
+  std::unordered_map<const VoxelBuffer*, BrickRanges> ranges;
+  size_t builds = 0;
+};
+
+CpuRaycastCache::CpuRaycastCache() : impl_(std::make_unique<Impl>()) {}
+CpuRaycastCache::~CpuRaycastCache() = default;
+size_t CpuRaycastCache::builds() const {
+  return impl_->builds;
+}
+
+RgbaImage renderCpuRaycast(const RenderList& list, int width, int height,
+                           const CpuRaycastOptions& options, CpuRaycastCache* cache) {
+  if (width <= 0 || height <= 0) return {};
+  ReferenceOptions prepare;
+  // The reference steps 1/8 of the smallest spacing; the caster one spacing, times S.
+  prepare.step = 8.0f * (options.step > 0.0f && std::isfinite(options.step) ? options.step : 1.0f);
+  CastFrame cast{prepareFrame(list, width, height, prepare), {}};
+  CpuRaycastCache own;
+  auto& ranges = (cache ? *cache : own).impl_->ranges;
+  std::erase_if(ranges, [](const auto& entry) { return entry.second.voxels.expired(); });
+  for (const PreparedVolume& v : cast.frame.volumes) {
+    BrickRanges& r = ranges[v.data->voxels.get()];
+    if (r.voxels.expired()) {
+      r.voxels = v.data->voxels;
+      brickRangesFor(*v.data, r);
+      ++(cache ? *cache : own).impl_->builds;
+    }
+    cast.volumes.push_back(castVolume(v, r));
+  }
+  return renderTiles(cast.frame, options.threads, options.depth,
+                     [&](int x, int y, Scratch& scratch, float* depth) {
+                       return renderPixel(cast.frame, x, y, scratch, depth,
+                                          [&](double ta, double tb, Scratch& s, Radiance& r) {
+                                            castInterval(cast, ta, tb, s, r);
+                                          });
+                     });
 }
 
 struct SurfaceTracer::Impl {
