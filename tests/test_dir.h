@@ -3,6 +3,7 @@
 // A folder of files for the running test, under the system's temporary folder.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -10,14 +11,16 @@
 
 namespace volscene {
 
-/// A fresh, empty folder named after the running test's suite and name, so that tests run
-/// in parallel (ctest starts each in its own process) never share one; removed when
+/// A fresh, empty folder named after the running test's suite and name and the process, so
+/// that tests run in parallel (ctest starts each in its own process, and checkouts side by
+/// side run the same tests) never share one; removed when
 /// destroyed, unless `keepOnFailure` and the test failed (its images stay to be looked at).
 class TestDir {
  public:
   explicit TestDir(bool keepOnFailure = false) : keepOnFailure_(keepOnFailure) {
     const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("volscene-") + test->test_suite_name() + "-" + test->name();
+    std::string name = std::string("volscene-") + test->test_suite_name() + "-" + test->name() +
+                       "-" + std::to_string(getpid());
     std::replace(name.begin(), name.end(), '/', '-');  // parameterised names
     path_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(path_);
