@@ -486,6 +486,55 @@ TEST_F(GlSlices, SortedGroupCompositesEachMemberWholeBetweenCuts) {
   }
 }
 
+/// A clip shape of `kind` placed by `shapeToWorld`.
+ClipShape clipShape(ClipShape::Kind kind, glm::mat4 shapeToWorld) {
+  ClipShape shape;
+  shape.kind = kind;
+  shape.worldToShape = glm::inverse(shapeToWorld);
+  return shape;
+}
+
+TEST_F(GlSlices, SortedGroupIsCutAtClipSurfaces) {
+  // The nearer (small) box kept only inside a shape towards its back: where the ray runs
+  // through its clipped-away front part, the large box there lies in front of the small box's
+  // kept part, as the reference's clip crossings cut the ray. Cut at the box faces alone, every
+  // method gave 31-32 dB with each shape. Floors: on llvmpipe (Mesa 22.3) raycast reaches
+  // 104 dB with the analytic shapes (the cuts are the reference's, the boxes constant),
+  // slices3d 69, slices2d 51 (its stacks offset as in the test above); with the mesh, whose GL
+  // cuts are where its voxel mask changes, raycast 63 and slices3d 62.
+  glm::mat4 back = glm::rotate(glm::translate(glm::mat4(1.0f), glm::vec3(0.25f, 0.15f, 0.25f)),
+                               0.5f, glm::vec3(1, 0, 1));
+  ClipShape box = clipShape(ClipShape::Kind::box, back);
+  box.size = glm::vec3(0.8f);
+  ClipShape sphere = clipShape(ClipShape::Kind::sphere, back);
+  sphere.radius = 0.5f;
+  ClipShape cylinder = clipShape(ClipShape::Kind::cylinder, back);
+  cylinder.radius = 0.45f;
+  cylinder.height = 0.9f;
+  ClipShape cone = clipShape(ClipShape::Kind::cone, back);
+  cone.radius = 0.7f;
+  cone.height = 1.2f;
+  ClipShape plane = clipShape(ClipShape::Kind::halfSpace, glm::mat4(1.0f));
+  plane.plane = glm::vec4(glm::normalize(glm::vec3(-0.5f, -0.2f, -1.0f)), 0.45f);
+  ClipShape mesh = clipShape(ClipShape::Kind::mesh, back);
+  mesh.mesh = octahedron(0.7f);
+  for (const auto& [name, shape] : {std::pair<std::string, ClipShape>{"box", box},
+                                    {"sphere", sphere},
+                                    {"cylinder", cylinder},
+                                    {"cone", cone},
+                                    {"plane", plane},
+                                    {"mesh", mesh}}) {
+    RenderList list = sortedBoxesWorld();
+    list.clipRegions.push_back({ClipRegion::Mode::inside, {shape}});
+    list.volumes[1].clipRegions = {0};
+    bool masked = shape.kind == ClipShape::Kind::mesh;
+    expectPsnr("sorted " + name, list,
+               {{GlMethod::raycast, 1.0f, masked ? 58.0 : 90.0},
+                {GlMethod::slices3d, 1.0f, masked ? 57.0 : 64.0},
+                {GlMethod::slices2d, 1.0f, 46.0}});
+  }
+}
+
 TEST_F(GlSlices, PerspectiveFalseSamplesParallelLines) {
   // A wide field of view, the volume off the view axis: its parallel image differs from the
   // perspective one by far more than the floors.

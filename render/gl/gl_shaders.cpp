@@ -548,28 +548,123 @@ vec4 preIntegratedSample(int v, vec3 front, vec3 middle, vec3 back, float length
 }
 #endif
 
-// SPEC §2 sorted MultiVolume, shared by ray casting and slicing: the box faces in (a, b)
-// cut the ray; cut[0] = a, cut[cuts] = b, the returned `cuts` pieces in order between.
-int sortedCuts(float a, float b, float enter[VOLUME_COUNT], float leave[VOLUME_COUNT],
-               out float cut[2 * VOLUME_COUNT + 2]) {
-  int cuts = 1;
-  cut[0] = a;
-  for (int v = 0; v < VOLUME_COUNT; ++v)
-    if (leave[v] > enter[v]) {
-      if (enter[v] > a && enter[v] < b) cut[cuts++] = enter[v];
-      if (leave[v] > a && leave[v] < b) cut[cuts++] = leave[v];
-    }
-  cut[cuts] = b;
-  // A fixed-bound exchange sort: a shifting insertion loop misordered here on llvmpipe
-  // (Mesa 22.3).
-  for (int p = 0; p < 2 * VOLUME_COUNT; ++p)
-    for (int q = 1; q + 1 < cuts; ++q)
-      if (cut[q] > cut[q + 1]) {
-        float swap = cut[q];
-        cut[q] = cut[q + 1];
-        cut[q + 1] = swap;
+// SPEC §2 sorted MultiVolume, shared by ray casting and slicing: its members composite whole
+// between the cuts the reference makes (render/cpu/reference.cpp renderPixel), the box faces
+// and where a volume's line crosses the surface of a shape of its clip regions in its box.
+// The cuts of one stretch of ray are taken one at a time from either end, at most SORTED_CUTS
+// (the rest is one piece).
+#define SORTED_CUTS 256
+
+// c where it lies strictly between `from` and `best` (either way round), else best.
+float nearerCut(float from, float best, float c) {
+  return (c - from) * (best - c) > 0.0 ? c : best;
+}
+
+// Where o + t d crosses the plane at `at` along one axis.
+float planeCut(float from, float best, float o, float d, float at) {
+  return d != 0.0 ? nearerCut(from, best, (at - o) / d) : best;
+}
+
+// The real roots of a t² + b t + c = 0, found as render/cpu/clip.cpp finds them.
+float rootCut(float from, float best, float a, float b, float c) {
+  if (a == 0.0) return b != 0.0 ? nearerCut(from, best, -c / b) : best;
+  float disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return best;
+  float q = -0.5 * (b + (b >= 0.0 ? 1.0 : -1.0) * sqrt(disc));
+  best = nearerCut(from, best, q / a);
+  return q != 0.0 ? nearerCut(from, best, c / q) : best;
+}
+
+// A meshed shape is the mask insideShape reads: its first change from `from` towards `best`,
+// marched in half cells over the mask's box and bisected (a feature thinner than half a cell
+// may be missed, as sampling misses it).
+float maskCut(ClipShapeData s, vec3 world, vec3 worldStep, vec3 o, vec3 d, float from,
+              float best) {
+  vec3 inverse = mix(1.0 / d, vec3(1e30), equal(d, vec3(0.0)));
+  vec3 e0 = (-0.5 * s.size.xyz - o) * inverse, e1 = (0.5 * s.size.xyz - o) * inverse;
+  vec3 lo = min(e0, e1), hi = max(e0, e1);
+  float boxEnter = max(max(lo.x, lo.y), lo.z), boxExit = min(min(hi.x, hi.y), hi.z);
+  float way = best > from ? 1.0 : -1.0;
+  float start = way > 0.0 ? max(from, boxEnter) : min(from, boxExit);
+  float end = way > 0.0 ? min(best, boxExit) : max(best, boxEnter);
+  if (!((end - start) * way > 0.0)) return best;
+  vec3 cells = vec3(textureSize(clipMaskAtlas, 0)) * vec3(s.plane.xy, s.plane.w);
+  vec3 cell = s.size.xyz / max(cells, vec3(1.0));
+  float h = way * max(0.5 * min(min(cell.x, cell.y), cell.z) / length(d),
+                     abs(end - start) / 1024.0);
+  bool before = insideShape(s, world + from * worldStep);
+  float previous = start;
+  for (int k = 1; k <= 1024; ++k) {
+    float t = (start + float(k) * h - end) * way >= 0.0 ? end : start + float(k) * h;
+    if (insideShape(s, world + t * worldStep) != before) {
+      float near = previous, far = t;
+      for (int i = 0; i < 12; ++i) {
+        float middle = 0.5 * (near + far);
+        if (insideShape(s, world + middle * worldStep) != before) far = middle;
+        else near = middle;
       }
-  return cuts;
+      return nearerCut(from, best, far);
+    }
+    if (t == end) break;
+    previous = t;
+  }
+  return best;
+}
+
+// The crossing of shape s's surface by the line world + t worldStep nearest `from`, strictly
+// between it and `best`; best where none is. Every plane of a box's faces and both roots of
+// a quadric, as the reference lists them.
+float shapeCut(ClipShapeData s, vec3 world, vec3 worldStep, float from, float best) {
+  vec3 o = (s.worldToShape * vec4(world, 1.0)).xyz;
+  vec3 d = (s.worldToShape * vec4(worldStep, 0.0)).xyz;
+  int kind = int(s.size.w);
+  float r = s.params.x, h = s.params.y;
+  if (kind == 0) {
+    for (int axis = 0; axis < 3; ++axis) {
+      best = planeCut(from, best, o[axis], d[axis], -0.5 * s.size[axis]);
+      best = planeCut(from, best, o[axis], d[axis], 0.5 * s.size[axis]);
+    }
+  } else if (kind == 1) {
+    best = rootCut(from, best, dot(d, d), 2.0 * dot(o, d), dot(o, o) - r * r);
+  } else if (kind == 2 || (kind == 3 && h > 0.0)) {
+    // The cylinder, or the cone's double cone with its apex at y = h/2, and their caps.
+    float k2 = kind == 3 ? (r / h) * (r / h) : 0.0, e = 0.5 * h - o.y;
+    best = rootCut(from, best, dot(d.xz, d.xz) - k2 * d.y * d.y,
+                   2.0 * (dot(o.xz, d.xz) + k2 * e * d.y),
+                   dot(o.xz, o.xz) - (kind == 3 ? k2 * e * e : r * r));
+    best = planeCut(from, best, o.y, d.y, -0.5 * h);
+    best = planeCut(from, best, o.y, d.y, 0.5 * h);
+  } else if (kind == 4) {
+    best = maskCut(s, world, worldStep, o, d, from, best);
+  } else if (kind == 5) {
+    float dn = dot(s.plane.xyz, d);
+    if (dn != 0.0) best = nearerCut(from, best, -(dot(s.plane.xyz, o) + s.plane.w) / dn);
+  }
+  return best;
+}
+
+// The cut nearest `from`, strictly between it and `to` (either way round); `to` where none is.
+// Volume v's box is [enter, leave] on its line lineOrigin + t lineStep.
+float sortedCut(float from, float to, float enter[VOLUME_COUNT], float leave[VOLUME_COUNT],
+                vec3 lineOrigin[VOLUME_COUNT], vec3 lineStep[VOLUME_COUNT]) {
+  float best = to;
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if (!(leave[v] > enter[v])) continue;
+    best = nearerCut(from, best, enter[v]);
+    best = nearerCut(from, best, leave[v]);
+    // Clip crossings count inside the box only: between from and best, both clamped to it.
+    float near = clamp(from, enter[v], leave[v]), far = clamp(best, enter[v], leave[v]);
+    if (near == far) continue;
+    float found = far;
+    ivec4 lists = volumes[v].lists;
+    for (int r = 0; r < lists.w; ++r) {
+      ivec4 region = clipRegions[indexLists[lists.z + r]];
+      for (int i = 0; i < region.y; ++i)
+        found = shapeCut(clipShapes[region.x + i], lineOrigin[v], lineStep[v], near, found);
+    }
+    if (found != far) best = found;
+  }
+  return best;
 }
 
 // In the piece around `middle`, the k-th nearest member of a group present there is layer
@@ -899,15 +994,15 @@ void integrateVolumes(float a, float b, uint include) {
 }
 
 // The volumes over (a, b). Members of a `sorted` MultiVolume are composited whole, nearest
-// first: between the box faces that cut (a, b), the k-th nearest member present goes into
+// first: between the cuts of (a, b) (sortedCut), the k-th nearest member present goes into
 // layer k, integrated behind layers 0 … k-1 (volumes of no group mix into layer 0).
 void integrate(float a, float b, vec3 dir) {
 #if SORTED
-  float cut[2 * VOLUME_COUNT + 2];
-  int cuts = sortedCuts(a, b, volumeEnter, volumeExit, cut);
-  for (int i = 0; i < cuts && transmittance >= EARLY_TERMINATION; ++i) {
-    float lo = cut[i], hi = cut[i + 1];
-    if (!(hi > lo)) continue;
+  float lo = a;
+  for (int i = 0; i < SORTED_CUTS && lo < b && transmittance >= EARLY_TERMINATION; ++i) {
+    float hi = i + 1 < SORTED_CUTS
+                   ? sortedCut(lo, b, volumeEnter, volumeExit, worldOrigin, worldStep)
+                   : b;
     int layer[VOLUME_COUNT];
     int layers = sortedLayers(0.5 * (lo + hi), volumeEnter, volumeExit, layer);
     for (int l = 0; l < layers; ++l) {
@@ -916,6 +1011,7 @@ void integrate(float a, float b, vec3 dir) {
         if (layer[v] == l) include |= 1u << v;
       integrateVolumes(lo, hi, include);
     }
+    lo = hi;
   }
 #else
   integrateVolumes(a, b, 0xffffffffu);

@@ -103,10 +103,11 @@ void main() {
 
   // Per volume: its box along its line, in front of the opaque surface; the part of that in
   // the slice's interval; and there one sample's extinction (per unit t) and colour. Sorted
-  // layers keep them all, and the boxes of the volumes the slice does not sample.
+  // layers keep them all, and the boxes and lines of the volumes the slice does not sample.
 #if LAYERS > 1
   float enter[VOLUME_COUNT], leave[VOLUME_COUNT], segA[VOLUME_COUNT], segB[VOLUME_COUNT];
   float sigma[VOLUME_COUNT];
+  vec3 lineOrigin[VOLUME_COUNT], lineStep[VOLUME_COUNT];
   vec3 color[VOLUME_COUNT];
   // The slice's interval on the lines of the volumes it samples.
   float t0 = 1e30, t1 = -1e30;
@@ -140,6 +141,8 @@ void main() {
 #if LAYERS > 1
     enter[v] = boxEnter;
     leave[v] = boxExit;
+    lineOrigin[v] = worldOrigin;
+    lineStep[v] = worldStep;
 #endif
     if ((flags & (1 << v)) == 0 || boxExit <= boxEnter) continue;
     float offset = dot(stackAxis, worldOrigin - cameraPosition);
@@ -168,7 +171,10 @@ void main() {
     bool atCentre = flags >= 256 && crosses;
     float t = atCentre ? clamp((sliceParams.z - offset) / along, a, b) : 0.5 * (a + b);
     vec3 world = worldOrigin + t * worldStep;
+#if LAYERS < 2
+    // Sorted layers clip each piece between cuts instead, the clip surfaces among the cuts.
     if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
+#endif
     vec3 front = origin + (atCentre ? t : a) * step;
     vec3 back = origin + (atCentre ? t : b) * step;
     if (!occupied(v, front) && !occupied(v, back)) continue;
@@ -188,27 +194,32 @@ void main() {
   }
 
 #if LAYERS > 1
-  // SPEC §2 sorted MultiVolume, as raycast and the reference composite it: the box faces cut
-  // the ray, and in each piece the k-th nearest member of a group present there is layer k,
-  // composited whole behind layers 0 … k-1 (volumes of no group are layer 0). Back to front:
-  // the layers of the piece being crossed gather in the layer image, and each face flushes
-  // them over what lies behind.
+  // SPEC §2 sorted MultiVolume, as raycast and the reference composite it: the box faces and
+  // clip surfaces cut the ray (sortedCut), and in each piece the k-th nearest member of a
+  // group present there is layer k, composited whole behind layers 0 … k-1 (volumes of no
+  // group are layer 0). Back to front: the layers of the piece being crossed gather in the
+  // layer image, and each cut flushes them over what lies behind.
   if (!(t1 > t0)) discard;
-  float cut[2 * VOLUME_COUNT + 2];
-  int cuts = sortedCuts(t0, t1, enter, leave, cut);
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 held[LAYERS];
   for (int l = 0; l + 1 < LAYERS; ++l) held[l] = imageLoad(layerImage, ivec3(pixel, l));
   vec4 result = vec4(0.0);
-  for (int i = cuts - 1; i >= 0; --i) {
-    float lo = cut[i], hi = cut[i + 1], middle = 0.5 * (lo + hi);
+  float hi = t1;
+  for (int i = 0; i < SORTED_CUTS && hi > t0; ++i) {
+    float lo = i + 1 < SORTED_CUTS ? sortedCut(hi, t0, enter, leave, lineOrigin, lineStep) : t0;
+    float middle = 0.5 * (lo + hi);
     int layer[VOLUME_COUNT];
     sortedLayers(middle, enter, leave, layer);
-    for (int l = 0; l < LAYERS && hi > lo; ++l) {
+    bool kept[VOLUME_COUNT];
+    for (int v = 0; v < VOLUME_COUNT; ++v)
+      kept[v] = sigma[v] > 0.0 && middle >= segA[v] && middle < segB[v] &&
+                clipKeeps(lineOrigin[v] + middle * lineStep[v], volumes[v].lists.z,
+                          volumes[v].lists.w);
+    for (int l = 0; l < LAYERS; ++l) {
       float depth = 0.0;
       vec3 emission = vec3(0.0);
       for (int v = 0; v < VOLUME_COUNT; ++v)
-        if (layer[v] == l && sigma[v] > 0.0 && middle >= segA[v] && middle < segB[v]) {
+        if (layer[v] == l && kept[v]) {
           depth += sigma[v] * (hi - lo);
           emission += sigma[v] * (hi - lo) * color[v];
         }
@@ -217,11 +228,12 @@ void main() {
       if (l + 1 == LAYERS) result = piece + (1.0 - piece.a) * result;
       else held[l] = piece + (1.0 - piece.a) * held[l];
     }
-    if (i > 0)
+    if (lo > t0)
       for (int l = LAYERS - 2; l >= 0; --l) {
         result = held[l] + (1.0 - held[l].a) * result;
         held[l] = vec4(0.0);
       }
+    hi = lo;
   }
   for (int l = 0; l + 1 < LAYERS; ++l) imageStore(layerImage, ivec3(pixel, l), held[l]);
   fragColor = result;
