@@ -498,7 +498,7 @@ TEST_F(GlSlices, SortedGroupIsCutAtClipSurfaces) {
   // The nearer (small) box kept only inside a shape towards its back: where the ray runs
   // through its clipped-away front part, the large box there lies in front of the small box's
   // kept part, as the reference's clip crossings cut the ray. Cut at the box faces alone, every
-  // method gave 31-32 dB with each shape. Floors: on llvmpipe (Mesa 22.3) raycast reaches
+  // method gave 30-32 dB with each shape. Floors: on llvmpipe (Mesa 22.3) raycast reaches
   // 104 dB with the analytic shapes (the cuts are the reference's, the boxes constant),
   // slices3d 69, slices2d 51 (its stacks offset as in the test above); with the mesh, whose GL
   // cuts are where its voxel mask changes, raycast 63 and slices3d 62.
@@ -518,16 +518,17 @@ TEST_F(GlSlices, SortedGroupIsCutAtClipSurfaces) {
   plane.plane = glm::vec4(glm::normalize(glm::vec3(-0.5f, -0.2f, -1.0f)), 0.45f);
   ClipShape mesh = clipShape(ClipShape::Kind::mesh, back);
   mesh.mesh = octahedron(0.7f);
-  for (const auto& [name, shape] : {std::pair<std::string, ClipShape>{"box", box},
-                                    {"sphere", sphere},
-                                    {"cylinder", cylinder},
-                                    {"cone", cone},
-                                    {"plane", plane},
-                                    {"mesh", mesh}}) {
+  // Two shapes to a region (their union, both surfaces cutting the ray), so that fewer worlds
+  // are rendered under the sanitizers.
+  for (const auto& [name, shapes] :
+       {std::pair<std::string, std::vector<ClipShape>>{"box+cylinder", {box, cylinder}},
+        {"sphere+cone", {sphere, cone}},
+        {"plane", {plane}},
+        {"mesh", {mesh}}}) {
     RenderList list = sortedBoxesWorld();
-    list.clipRegions.push_back({ClipRegion::Mode::inside, {shape}});
+    list.clipRegions.push_back({ClipRegion::Mode::inside, shapes});
     list.volumes[1].clipRegions = {0};
-    bool masked = shape.kind == ClipShape::Kind::mesh;
+    bool masked = shapes[0].kind == ClipShape::Kind::mesh;
     expectPsnr("sorted " + name, list,
                {{GlMethod::raycast, 1.0f, masked ? 58.0 : 90.0},
                 {GlMethod::slices3d, 1.0f, masked ? 57.0 : 64.0},

@@ -53,7 +53,7 @@ uniform vec2 viewportSize;
 flat in vec4 sliceParams;
 layout(location = 0) out vec4 fragColor;
 #if LAYERS > 1
-// Layers 0 … LAYERS-2 of the current interval between box faces, premultiplied; the last
+// Layers 0 … LAYERS-2 of the current piece between cuts (sortedCut), premultiplied; the last
 // layer goes straight into the output, behind them.
 layout(binding = 1, rgba32f) uniform coherent image2DArray layerImage;
 #endif

@@ -14,8 +14,8 @@
 //
 // A `perspective FALSE` volume is sampled along lines parallel to the view direction, as
 // raycast and the reference sample it. Members of a `sorted` MultiVolume composite whole, in
-// rank order, between the box faces (and fragments) that cut a ray: each slice keeps the
-// layers of the piece of ray it is in in a per-pixel layer image, flushed at each cut.
+// rank order, between the box faces, clip surfaces and fragments that cut a ray: each slice
+// keeps the layers of the piece of ray it is in in a per-pixel layer image, flushed at each cut.
 
 #include <cstdint>
 #include <functional>
