@@ -216,13 +216,16 @@ void styleNames(const std::vector<VolumeStyle>& styles, std::vector<std::string>
 }
 
 // The methods other than `reference` classify a volume by its transfer function (and
-// Material) alone; they say so once per style they leave out. Raycast draws the styles it
-// has on post-classified samples only, not pre-integrated ones.
+// Material) alone; they say so once per style they leave out. Raycast and slicing draw the
+// styles they have (slicing: no ProjectionVolumeStyle, gl::slicingStyle) on
+// post-classified samples only, not pre-integrated ones.
 void warnUnstyled(const RenderList& list, RenderMethod method, bool preIntegrated,
                   Diagnostics& diagnostics) {
   for (const VolumeInstance& volume : list.volumes) {
     if (!volume.styling) continue;
-    if (method == RenderMethod::raycast && !preIntegrated && gl::raycastStyle(*volume.styling))
+    bool slicing = method == RenderMethod::slices3d || method == RenderMethod::slices2d;
+    if (!preIntegrated && ((method == RenderMethod::raycast && gl::raycastStyle(*volume.styling)) ||
+                           (slicing && gl::slicingStyle(*volume.styling))))
       continue;
     std::vector<std::string> names;
     if (volume.styling->data == VolumeStyling::Data::segmented)

@@ -306,25 +306,47 @@ VolumeData {
 )";
 }
 
+// `styles` with each of its style nodes (each `node`) turned off (enabled FALSE).
+std::string turnedOff(std::string styles, const std::string& node = "VolumeStyle {") {
+  for (size_t at = styles.find(node); at != std::string::npos; at = styles.find(node, at))
+    styles.insert(at += node.size(), " enabled FALSE");
+  return styles;
+}
+
+// The style worlds below are drawn by raycast and the slicing methods (which share its style
+// GLSL), each against the reference; with the style turned off each method scores at least
+// 10 dB less (14 to 25 dB off against 41 to 63 dB on, on llvmpipe, Mesa 22.3). Floors are
+// 5 dB under what each method reaches there.
+constexpr double styleMarginDb = 10.0;
+
 TEST_F(GlVsReference, EnhancementStyles) {
-  expectAgreement(styledHead(R"(
+  const std::string styles = R"(
     BoundaryEnhancementVolumeStyle { retainedOpacity 0.4 boundaryOpacity 3 opacityFactor 1 }
     SilhouetteEnhancementVolumeStyle { silhouetteRetainedOpacity 0.3 silhouetteBoundaryOpacity 0.9 silhouetteSharpness 1 }
-    EdgeEnhancementVolumeStyle { edgeColor 0.1 0.3 0.9 1 gradientThreshold 0.5 })"),
-                  37.0);
+    EdgeEnhancementVolumeStyle { edgeColor 0.1 0.3 0.9 1 gradientThreshold 0.5 })";
+  expectStyleDrawn(styledHead(styles), styledHead(turnedOff(styles)), styleMarginDb,
+                   {{RenderMethod::raycast, 37.0},
+                    {RenderMethod::slices3d, 37.0},
+                    {RenderMethod::slices2d, 35.0}});
 }
 
 TEST_F(GlVsReference, ToneMappedAndShadedStyles) {
-  expectAgreement(styledHead(R"(
+  const std::string styles = R"(
     ToneMappedVolumeStyle { coolColor 0.1 0.2 0.8 0 warmColor 0.9 0.7 0.2 0 }
-    ShadedVolumeStyle { lighting TRUE material Material { specularColor 0.3 0.3 0.3 shininess 0.4 transparency 0.3 } })"),
-                  37.0);
+    ShadedVolumeStyle { lighting TRUE material Material { specularColor 0.3 0.3 0.3 shininess 0.4 transparency 0.3 } })";
+  expectStyleDrawn(styledHead(styles), styledHead(turnedOff(styles)), styleMarginDb,
+                   {{RenderMethod::raycast, 37.0},
+                    {RenderMethod::slices3d, 37.0},
+                    {RenderMethod::slices2d, 37.0}});
 }
 
 TEST_F(GlVsReference, CartoonStyle) {
-  expectAgreement(styledHead(R"(
-    CartoonVolumeStyle { colorSteps 3 parallelColor 0.9 0.6 0.3 1 orthogonalColor 0.2 0.1 0.05 1 })"),
-                  36.0);
+  const std::string styles = R"(
+    CartoonVolumeStyle { colorSteps 3 parallelColor 0.9 0.6 0.3 1 orthogonalColor 0.2 0.1 0.05 1 })";
+  expectStyleDrawn(styledHead(styles), styledHead(turnedOff(styles)), styleMarginDb,
+                   {{RenderMethod::raycast, 36.0},
+                    {RenderMethod::slices3d, 36.0},
+                    {RenderMethod::slices2d, 36.0}});
 }
 
 TEST_F(GlVsReference, ProjectionStylesBehindATranslucentSphere) {
@@ -362,7 +384,7 @@ DirectionalLight { direction -0.6 -0.3 -0.7 }
 TEST_F(GlVsReference, SegmentedVolumeDataStylesEachSegment) {
   // Identifiers on a 2×2×2 grid over the head: segment 0 mapped and boundary-enhanced,
   // segment 1 edge-enhanced on the grey ramp, segment 2 disabled, segment 3 without a style.
-  expectAgreement(std::string(x3dView) + R"(
+  const std::string segmented = std::string(x3dView) + R"(
 SegmentedVolumeData {
   dimensions 2 2 2
   voxels ImageTexture3D { url "head.nrrd" }
@@ -378,16 +400,23 @@ SegmentedVolumeData {
     EdgeEnhancementVolumeStyle { edgeColor 0.1 0.3 0.9 1 gradientThreshold 0.5 }
   ]
 }
-)",
-                  37.0);
+)";
+  expectStyleDrawn(segmented, turnedOff(segmented), styleMarginDb,
+                   {{RenderMethod::raycast, 37.0},
+                    {RenderMethod::slices3d, 37.0},
+                    {RenderMethod::slices2d, 36.0}});
 }
 
 TEST_F(GlVsReference, IsoSurfaceVolumeDataWithAStyleEachAndContours) {
   auto sphere = generateVolume(GeneratedVolume::sphereDistance, glm::ivec3(32));
   ASSERT_NE(sphere, nullptr);
   ASSERT_EQ(writeNrrd((dir_ / "sphere.nrrd").string(), *sphere, false), "");
+  // Without its surfaces: the sphere classified by the default transfer function.
+  const std::string plain =
+      std::string(x3dView) +
+      R"(VolumeData { dimensions 2 2 2 voxels ImageTexture3D { url "sphere.nrrd" } })";
   // A translucent shaded outer surface over an opaque cartoon one.
-  expectAgreement(std::string(x3dView) + R"(
+  expectStyleDrawn(std::string(x3dView) + R"(
 IsoSurfaceVolumeData {
   dimensions 2 2 2
   voxels ImageTexture3D { url "sphere.nrrd" }
@@ -401,9 +430,12 @@ IsoSurfaceVolumeData {
   ]
 }
 )",
-                  40.0);
+                   plain, styleMarginDb,
+                   {{RenderMethod::raycast, 40.0},
+                    {RenderMethod::slices3d, 40.0},
+                    {RenderMethod::slices2d, 40.0}});
   // One value and a contour step: surfaces every 0.2, the tolerance hiding none of them.
-  expectAgreement(std::string(x3dView) + R"(
+  expectStyleDrawn(std::string(x3dView) + R"(
 IsoSurfaceVolumeData {
   dimensions 2 2 2
   voxels ImageTexture3D { url "sphere.nrrd" }
@@ -411,7 +443,10 @@ IsoSurfaceVolumeData {
   renderStyle ShadedVolumeStyle { lighting TRUE material Material { diffuseColor 1 1 1 transparency 0.5 } }
 }
 )",
-                  44.0);
+                   plain, styleMarginDb,
+                   {{RenderMethod::raycast, 44.0},
+                    {RenderMethod::slices3d, 45.0},
+                    {RenderMethod::slices2d, 45.0}});
 }
 
 TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
@@ -425,15 +460,15 @@ TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
   // head, where the step tells most).
   struct Case {
     const char* weights;
-    double floorDb;
+    double raycastDb, slices3dDb, slices2dDb;
   };
-  for (auto [weights, floorDb] :
-       {Case{"weightFunction1 \"CONSTANT\" weightFunction2 \"ALPHA2\"", 58.0},
+  for (auto [weights, raycastDb, slices3dDb, slices2dDb] :
+       {Case{"weightFunction1 \"CONSTANT\" weightFunction2 \"ALPHA2\"", 58.0, 58.0, 56.0},
         Case{"weightFunction1 \"TABLE\" weightFunction2 \"ONE_MINUS_ALPHA1\" "
              "weightTransferFunction1 PixelTexture { image 2 2 1 0x20 0xC0 0x80 0xFF }",
-             43.0}}) {
+             43.0, 43.0, 42.0}}) {
     SCOPED_TRACE(weights);
-    expectAgreement(std::string(x3dView) + R"(
+    std::string blended = std::string(x3dView) + R"(
 VolumeData {
   dimensions 1.3 1.3 1.3
   voxels ImageTexture3D { url "head.nrrd" }
@@ -444,13 +479,16 @@ VolumeData {
     BlendedVolumeStyle {
       voxels ImageTexture3D { url "blobs20.nrrd" }
       weightConstant1 0.6 weightConstant2 0.3 )" +
-                        weights + R"(
+                          weights + R"(
       renderStyle EdgeEnhancementVolumeStyle { edgeColor 0.9 0.2 0.1 1 gradientThreshold 0.4 }
     }
   ] }
 }
-)",
-                    floorDb);
+)";
+    expectStyleDrawn(blended, turnedOff(blended, "BlendedVolumeStyle {"), styleMarginDb,
+                     {{RenderMethod::raycast, raycastDb},
+                      {RenderMethod::slices3d, slices3dDb},
+                      {RenderMethod::slices2d, slices2dDb}});
   }
 }
 

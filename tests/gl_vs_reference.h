@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "render/image.h"
 #include "render/world.h"
@@ -69,16 +70,20 @@ class GlVsReference : public ::testing::Test {
     expectMethods(text, {{RenderMethod::raycast, floorDb}});
   }
 
-  /// As expectAgreement, for each GL method with its own floor.
-  void expectMethods(const std::string& text,
-                     std::initializer_list<std::pair<RenderMethod, double>> floors) {
+  /// As expectAgreement, for each GL method with its own floor; the PSNRs in their order
+  /// (none when the world did not load).
+  std::vector<double> expectMethods(const std::string& text,
+                                    std::initializer_list<std::pair<RenderMethod, double>> floors) {
+    std::vector<double> measured;
     auto world = load(text);
-    ASSERT_TRUE(world && world->ok());
-    RgbaImage reference = render(*world, RenderMethod::reference);
+    if (!world || !world->ok()) return measured;
+    reference_ = render(*world, RenderMethod::reference);
+    const RgbaImage& reference = reference_;
     for (auto [method, floorDb] : floors) {
       std::string name(renderMethodName(method));
       RgbaImage image = render(*world, method);
-      ASSERT_EQ(image.width, imageSize);
+      EXPECT_EQ(image.width, imageSize) << name;
+      if (image.width != imageSize) continue;
       double db = psnr(image, reference);
       EXPECT_GE(db, floorDb) << name << ": images in " << dir_.string();
       RecordProperty("psnr_db_" + name, std::to_string(db));
@@ -90,10 +95,31 @@ class GlVsReference : public ::testing::Test {
         writeImage(differenceImage(image, reference, 16.0f),
                    (dir_ / (name + "_difference.png")).string());
       }
+      measured.push_back(db);
+    }
+    return measured;
+  }
+
+  /// As expectMethods on `styled`; then `plain`, the same world with its style turned off,
+  /// drawn by each method must score at least `marginDb` under the styled image against the
+  /// styled world's reference: the style is what the method draws.
+  void expectStyleDrawn(const std::string& styled, const std::string& plain, double marginDb,
+                        std::initializer_list<std::pair<RenderMethod, double>> floors) {
+    std::vector<double> styledDb = expectMethods(styled, floors);
+    ASSERT_EQ(styledDb.size(), floors.size());
+    auto world = load(plain);
+    ASSERT_TRUE(world && world->ok());
+    size_t i = 0;
+    for (auto [method, floorDb] : floors) {
+      double db = psnr(render(*world, method), reference_);
+      std::printf("  PSNR %s, style off, vs the styled reference: %.2f dB\n",
+                  std::string(renderMethodName(method)).c_str(), db);
+      EXPECT_LE(db, styledDb[i++] - marginDb) << renderMethodName(method);
     }
   }
 
   TestDir dir_{true};
+  RgbaImage reference_;  // the last world's reference image
 };
 
 }  // namespace volscene

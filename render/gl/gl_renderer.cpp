@@ -1389,8 +1389,11 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     float texelScale = static_cast<float>(voxels->texelScale);
     glm::vec2 texelToValue(normalise.x * texelScale,
                            normalise.x * static_cast<float>(voxels->texelOffset) + normalise.y);
-    std::optional<gl::RaycastStyle> style =
-        !slicing && v.styling ? gl::raycastStyle(*v.styling) : std::nullopt;
+    // Slicing styles post-classified samples only.
+    std::optional<gl::RaycastStyle> style = !v.styling              ? std::nullopt
+                                            : !slicing              ? gl::raycastStyle(*v.styling)
+                                            : options.preIntegrated ? std::nullopt
+                                                                    : gl::slicingStyle(*v.styling);
     // Brick ranges are in texel × texelScale units.
     ClassEntry& cls = classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y),
                                style && style->opacityAnywhere);
@@ -1473,7 +1476,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   gl::FrameStyles frameStyles;
   std::vector<GLuint> styleTextures;
   std::vector<glm::vec4> styleVolumeMaps;
-  for (size_t i = 0; i < volumeInstances.size() && volumeCount > 0; ++i) {
+  for (size_t i = 0; i < volumeInstances.size(); ++i) {
     const std::optional<gl::RaycastStyle>& style = volumeStyles[i];
     if (!style || (style->data == VolumeStyling::Data::volume && style->ops.empty() &&
                    style->projection == 0))
@@ -1499,6 +1502,14 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   variant.styleVolumes = static_cast<int>(styleTextures.size());
   variant.styleMaps = !frameStyles.maps.empty();
   variant.styleTables = static_cast<int>(frameStyles.tables.size());
+  // Slicing draws the styles in its own pass; its ray casting pass has no volumes.
+  gl::SliceStyles sliceStyles{variant.styled, variant.iso, variant.styleVolumes, variant.styleMaps,
+                              variant.styleTables};
+  bool styled = variant.styled;
+  if (slicing) {
+    variant.styled = variant.projected = variant.iso = variant.styleMaps = false;
+    variant.styleVolumes = variant.styleTables = 0;
+  }
   GLuint raycast = raycastProgram(variant, diagnostics);
   GLuint opaqueProgram = surfaceProgram(false, fog, diagnostics);
   GLuint captureProgram = surfaceProgram(true, fog, diagnostics);
@@ -1512,7 +1523,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   GLuint storage[] = {lightBuffer, clipShapeBuffer, clipRegionBuffer,
                       indexBuffer, nodeBuffer,      volumeBuffer};
   for (GLuint i = 0; i < 6; ++i) gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, i, storage[i]);
-  if (variant.styled) {
+  if (styled) {
     upload(styleRangeBuffer, styleRanges);
     upload(styleOpBuffer, frameStyles.ops);
     upload(styleSetBuffer, styleSets);
@@ -1642,6 +1653,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
       f.volumes.push_back({volumeInstances[v], volumeTextures[v][0], volumeTextures[v][1],
                            volumeTextures[v][2], volumeData[v].paging.x > 0.0f});
     f.pageTables = pageTables;
+    f.styles = sliceStyles;
     for (const DrawItem& item : translucent) f.translucent.push_back(item.batch);
     f.bindSurface = [&](GLuint program, size_t i) {
       MeshEntry* mesh = useBatch(translucent[i], program, diagnostics);

@@ -227,9 +227,9 @@ struct VolumeData {
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
 )glsl";
 
-// X3D render styles (ISO/IEC 19775-1 §41.4) for the ray caster, as render/cpu/reference.cpp
-// evaluates them: operations from render/gl/gl_styles.cpp, three vec4 each. After the
-// sampling source.
+// X3D render styles (ISO/IEC 19775-1 §41.4) for ray casting and slicing, as
+// render/cpu/reference.cpp evaluates them: operations from render/gl/gl_styles.cpp, three
+// vec4 each. After the sampling source.
 constexpr const char* volumeStyleSource = R"glsl(
 #if STYLED
 // Per volume: first op, op count, projection (0 none, 1 MAX, 2 MIN, 3 AVERAGE), its
@@ -425,6 +425,41 @@ void styleVolumeSample(int v, vec3 coord, vec3 world, vec3 view, vec4 cls, inout
   vec4 styled = applyStyleOps(v, range.x, range.y, vec4(c.rgb, 1.0 - exp(-c.a)), at, coord);
   c.rgb = styled.rgb;
   s = -log(max(1.0 - styled.a, 1.0 / 1048576.0)) * cls.z;
+}
+
+// IsoSurfaceVolumeData, as the reference: where iso volume v's values `prev` at tPrev and
+// `value` at t (consecutive samples) cross a surface value, placed linearly between them,
+// the nearest such place `tHit` and its surface; false where none is crossed.
+bool isoCrossing(int v, float tPrev, float prev, float t, float value, out float tHit,
+                 out int surface) {
+  ivec4 set = styleSets[v];
+  tHit = 1e30;
+  surface = 0;
+  for (int i = 0; i < set.z; ++i) {
+    float sv = intBitsToFloat(styleEntries[set.y + i].w);
+    if (!((prev - sv) * (value - sv) < 0.0 || (value == sv && prev != sv))) continue;
+    float tc = tPrev + (sv - prev) / (value - prev) * (t - tPrev);
+    if (tc < tHit) {
+      tHit = tc;
+      surface = i;
+    }
+  }
+  return tHit < 1e30;
+}
+
+// The fragment iso volume v's surface `surface` makes at texture coordinate `coord` (world
+// point `world`, seen along `toViewer`): its style on the transfer colour of the surface
+// value, opaque unless the style thins it; false where the gradient is under surfaceTolerance.
+bool isoSurfaceColor(int v, int surface, vec3 coord, vec3 world, vec3 toViewer, out vec4 c) {
+  ivec4 set = styleSets[v];
+  vec3 g = styleGradient(v, coord, volumes[v].classify.x);
+  c = vec4(0.0);
+  if (length(g) < intBitsToFloat(set.w)) return false;
+  ivec4 entry = styleEntries[set.y + surface];
+  float sv = intBitsToFloat(entry.w);
+  c = applyStyleOps(v, entry.x, entry.y, vec4(transferAt(v, sv).rgb, 1.0),
+                    styleSampleOf(v, g, sv, world, toViewer, true), coord);
+  return true;
 }
 #endif
 )glsl";
@@ -964,7 +999,6 @@ bool isoFragments(inout float tEnd, inout vec3 color) {
     if (!(b > a)) continue;
     int n = stepsOver(a, b);
     float h = (b - a) / float(n);
-    float tolerance = intBitsToFloat(set.w);
     vec3 toViewer = -normalize(worldStep[v]);
     bool first = true;
     float tPrev = a, prev = 0.0;
@@ -972,29 +1006,17 @@ bool isoFragments(inout float tEnd, inout vec3 color) {
       float t = a + float(k) * h;
       float value;
       if (!keptValueAt(v, t, value)) continue;
-      float tHit = 1e30;
-      int surface = 0;
-      for (int i = 0; i < set.z && !first; ++i) {
-        float sv = intBitsToFloat(styleEntries[set.y + i].w);
-        if (!((prev - sv) * (value - sv) < 0.0 || (value == sv && prev != sv))) continue;
-        float tc = tPrev + (sv - prev) / (value - prev) * (t - tPrev);
-        if (tc < tHit) {
-          tHit = tc;
-          surface = i;
-        }
-      }
+      float tHit;
+      int surface;
+      bool crossed = !first && isoCrossing(v, tPrev, prev, t, value, tHit, surface);
       first = false;
       tPrev = t;
       prev = value;
-      if (tHit >= 1e30) continue;
+      if (!crossed) continue;
       vec3 world = worldOrigin[v] + tHit * worldStep[v];
-      vec3 coord = coordOrigin[v] + tHit * coordStep[v];
-      vec3 g = styleGradient(v, coord, classify[v].x);
-      if (length(g) < tolerance) continue;
-      ivec4 entry = styleEntries[set.y + surface];
-      float sv = intBitsToFloat(entry.w);
-      vec4 c = applyStyleOps(v, entry.x, entry.y, vec4(transferAt(v, sv).rgb, 1.0),
-                             styleSampleOf(v, g, sv, world, toViewer, true), coord);
+      vec4 c;
+      if (!isoSurfaceColor(v, surface, coordOrigin[v] + tHit * coordStep[v], world, toViewer, c))
+        continue;
       c.rgb = fogged(c.rgb, distance(world, cameraPosition));
       if (c.a >= 1.0) {
         if (tHit < tEnd) {
@@ -1153,6 +1175,21 @@ std::string volumeSamplingShader() {
   return volumeSamplingSource;
 }
 
+std::string volumeStyleShader() {
+  return volumeStyleSource;
+}
+
+std::string styleDefines(int styleVolumes, bool styleMaps, int styleTables) {
+  auto define = [](const char* name, int value) {
+    return std::string("#define ") + name + " " + std::to_string(value) + "\n";
+  };
+  return define("STYLE_VOLUMES", styleVolumes) + define("STYLE_MAPS", styleMaps ? 1 : 0) +
+         define("STYLE_TABLES", styleTables) +
+         define("STYLE_TABLE_UNIT", static_cast<int>(styleTableUnit)) +
+         define("STYLE_VOLUME_UNIT", static_cast<int>(styleVolumeUnit)) +
+         define("STYLE_MAP_UNIT", static_cast<int>(styleMapUnit));
+}
+
 std::string fullscreenVertexShader() {
   return std::string(header) + fullscreenVertexSource;
 }
@@ -1173,12 +1210,7 @@ std::string raycastFragmentShader(const RaycastVariant& variant) {
           define("CLIPPED", variant.clipped ? 1 : 0) + define("LIT", variant.lit ? 1 : 0) +
           define("STYLED", variant.styled ? 1 : 0) +
           define("PROJECTED", variant.projected ? 1 : 0) + define("ISO", variant.iso ? 1 : 0) +
-          define("STYLE_VOLUMES", variant.styleVolumes) +
-          define("STYLE_MAPS", variant.styleMaps ? 1 : 0) +
-          define("STYLE_TABLES", variant.styleTables) +
-          define("STYLE_TABLE_UNIT", static_cast<int>(styleTableUnit)) +
-          define("STYLE_VOLUME_UNIT", static_cast<int>(styleVolumeUnit)) +
-          define("STYLE_MAP_UNIT", static_cast<int>(styleMapUnit)));
+          styleDefines(variant.styleVolumes, variant.styleMaps, variant.styleTables));
   return source;
 }
 

@@ -32,6 +32,12 @@ std::string volumeShaderPrelude(int volumeCount);
 /// Sampling, classification (transfer and pre-integration tables) and gradient shading of
 /// the volumes, after volumeShaderPrelude and the LIT and PRE_INTEGRATED switches.
 std::string volumeSamplingShader();
+/// The X3D render styles (gl_styles.h) applied to a volume's samples, shared by ray casting
+/// and slicing: after volumeSamplingShader, compiled where STYLED is 1 (with styleDefines).
+std::string volumeStyleShader();
+/// The style shader's switches: how many style volumes and weight tables a frame samples,
+/// whether it has opacity maps, and their texture units.
+std::string styleDefines(int styleVolumes, bool styleMaps, int styleTables);
 /// Full-screen triangle.
 std::string fullscreenVertexShader();
 /// What a ray casting shader is specialised for: the frame's volume count, whether it has

@@ -79,8 +79,42 @@ float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, float length,
   vec3 coord = coordOf(v, 0.5 * (front + back));
   vec4 c = transferAt(v, sampleValue(v, coord));
   float sigma = c.a * volumes[v].classify.z;
-  color = sigma > 0.0 ? shade(v, coord, world, -dir, c.rgb) : c.rgb;
+  if (sigma > 0.0) c.rgb = shade(v, coord, world, -dir, c.rgb);
+#if STYLED
+  // The X3D styles act on the post-classified sample, as in ray casting.
+  styleVolumeSample(v, coord, world, -dir, volumes[v].classify, c, sigma);
+#endif
+  color = c.rgb;
   return sigma;
+}
+#endif
+
+#if ISO
+// An IsoSurfaceVolumeData is not integrated: a surface its values cross between the ends of
+// its segment [a, b] is a fragment, as ray casting finds it between consecutive samples
+// (consecutive slices' segments meet end to end, so each crossing is found once). The
+// nearest such fragment of the slice is kept in `nearest` at `tNearest`: premultiplied,
+// fogged.
+void isoSegment(int v, vec3 worldOrigin, vec3 worldStep, vec3 origin, vec3 step, float a,
+                float b, inout float tNearest, inout vec4 nearest) {
+  vec3 worldA = worldOrigin + a * worldStep, worldB = worldOrigin + b * worldStep;
+  if (!clipKeeps(worldA, volumes[v].lists.z, volumes[v].lists.w) ||
+      !clipKeeps(worldB, volumes[v].lists.z, volumes[v].lists.w))
+    return;
+  vec4 cls = volumes[v].classify;
+  float front = texelValue(v, coordOf(v, origin + a * step)) * cls.x + cls.y;
+  float back = texelValue(v, coordOf(v, origin + b * step)) * cls.x + cls.y;
+  float tHit;
+  int surface;
+  vec4 c;
+  if (!isoCrossing(v, a, front, b, back, tHit, surface) || tHit >= tNearest) return;
+  vec3 world = worldOrigin + tHit * worldStep;
+  if (!isoSurfaceColor(v, surface, coordOf(v, origin + tHit * step), world,
+                       -normalize(worldStep), c))
+    return;
+  float alpha = clamp(c.a, 0.0, 1.0);
+  tNearest = tHit;
+  nearest = vec4(fogged(c.rgb, distance(world, cameraPosition)) * alpha, alpha);
 }
 #endif
 
@@ -116,6 +150,9 @@ void main() {
   float depth = 0.0;
   vec3 emission = vec3(0.0);
 #endif
+  // The nearest iso-surface fragment in the interval, premultiplied.
+  float isoT = 1e30;
+  vec4 isoFragment = vec4(0.0);
   for (int v = 0; v < VOLUME_COUNT; ++v) {
 #if LAYERS > 1
     sigma[v] = 0.0;
@@ -159,6 +196,12 @@ void main() {
     }
     float a = max(boxEnter, s0), b = min(boxExit, s1);
     if (b <= a) continue;
+#if ISO
+    if ((styleSets[v].x & 15) == 2) {
+      isoSegment(v, worldOrigin, worldStep, origin, step, a, b, isoT, isoFragment);
+      continue;
+    }
+#endif
 #if LAYERS > 1
     t0 = min(t0, max(s0, tNear));
     t1 = max(t1, min(s1, tEnd));
@@ -193,7 +236,11 @@ void main() {
   // composited whole behind layers 0 … k-1 (volumes of no group are layer 0). Back to front:
   // the layers of the piece being crossed gather in the layer image, and each face flushes
   // them over what lies behind.
-  if (!(t1 > t0)) discard;
+  if (!(t1 > t0)) {
+    if (isoFragment.a <= 0.0) discard;
+    fragColor = isoFragment;
+    return;
+  }
   float cut[2 * VOLUME_COUNT + 2];
   int cuts = sortedCuts(t0, t1, enter, leave, cut);
   ivec2 pixel = ivec2(gl_FragCoord.xy);
@@ -226,9 +273,12 @@ void main() {
   for (int l = 0; l + 1 < LAYERS; ++l) imageStore(layerImage, ivec3(pixel, l), held[l]);
   fragColor = result;
 #else
-  if (depth <= 0.0) discard;
-  fragColor = segmentOf(depth, emission);
+  if (depth <= 0.0 && isoFragment.a <= 0.0) discard;
+  fragColor = depth > 0.0 ? segmentOf(depth, emission) : vec4(0.0);
 #endif
+  // Within its slice an iso-surface fragment lies in front of the integrated volumes (their
+  // order inside one interval is not resolved).
+  fragColor = isoFragment + (1.0 - isoFragment.a) * fragColor;
 }
 )glsl";
 
@@ -319,7 +369,9 @@ std::string withDefines(std::string source, const std::string& defines) {
 std::string volumeDefines(const SliceVariant& variant) {
   return define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
          define("PAGED", variant.paged ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
-         define("LAYERS", variant.layers);
+         define("LAYERS", variant.layers) + define("STYLED", variant.styles.styled ? 1 : 0) +
+         define("ISO", variant.styles.iso ? 1 : 0) +
+         styleDefines(variant.styles.volumes, variant.styles.maps, variant.styles.tables);
 }
 
 }  // namespace
@@ -330,7 +382,8 @@ std::string sliceVertexShader() {
 
 std::string sliceFragmentShader(const SliceVariant& variant) {
   return withDefines(volumeShaderPrelude(variant.volumeCount) + fogShader(variant.fog) +
-                         volumeSamplingShader() + volumeLineSource + sliceSource,
+                         volumeSamplingShader() + volumeStyleShader() + volumeLineSource +
+                         sliceSource,
                      volumeDefines(variant));
 }
 

@@ -6,9 +6,25 @@
 
 namespace volscene::gl {
 
+/// The X3D render styles (gl_styles.h) a frame's slices apply, as RaycastVariant has them:
+/// whether some volume is styled, whether some is an IsoSurfaceVolumeData, and the frame's
+/// style volumes, opacity maps and Blended weight tables.
+struct SliceStyles {
+  bool styled = false;
+  bool iso = false;
+  int volumes = 0;
+  bool maps = false;
+  int tables = 0;
+
+  /// A key that tells them apart (11 bits).
+  int key() const {
+    return (styled ? 1 : 0) | (iso ? 2 : 0) | (maps ? 4 : 0) | (volumes << 3) | (tables << 7);
+  }
+};
+
 /// What a slice shader is specialised for: the frame's volume count, pre-integration, paged
-/// volumes, `perspective FALSE` volumes, fog, and `layers`: the most members of one `sorted`
-/// MultiVolume group (0: none), which composite whole, nearest first (SPEC §2).
+/// volumes, `perspective FALSE` volumes, fog, `layers`: the most members of one `sorted`
+/// MultiVolume group (0: none), which composite whole, nearest first (SPEC §2), and styles.
 struct SliceVariant {
   int volumeCount = 0;
   bool preIntegrated = false;
@@ -17,11 +33,12 @@ struct SliceVariant {
   int layers = 0;
   /// Samples fogged by their distance (gl_fog.h).
   bool fog = false;
+  SliceStyles styles;
 
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (preIntegrated ? 256 : 0) | (paged ? 512 : 0) | (parallel ? 1024 : 0) |
-           (fog ? 2048 : 0) | (layers << 16);
+           (fog ? 2048 : 0) | (layers << 16) | (styles.key() << 20);
   }
 };
 
@@ -35,7 +52,9 @@ std::string sliceVertexShader();
 /// pre-integration tables, page tables, one per volume each. With sorted layers, the layers
 /// of the current interval between box faces are kept in the layer image (image unit 1) and
 /// flushed behind what lies in front at each face. With fog, each sample is fogged by its
-/// distance (gl_fog.h).
+/// distance (gl_fog.h). Styled, each post-classified sample takes its volume's X3D styles and
+/// an iso-surface crossed in the slice's interval is a fragment in front of it, with ray
+/// casting's GLSL (volumeStyleShader) on the same style buffers and units.
 std::string sliceFragmentShader(const SliceVariant& variant);
 /// Vertex shader of the `slice k` rectangles: world positions with their volume's index,
 /// clipped to the slab uniforms slabAxis, slabBounds, slabOrigin.

@@ -483,6 +483,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   if (variant.layers < 2) variant.layers = 0;
   bool fog = fogOn(frame.list->fog);
   variant.fog = fog;
+  variant.styles = frame.styles;
   bool layered = variant.layers > 1;
 
   // The stack of slices, in ascending order along its axis.

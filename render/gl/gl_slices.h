@@ -65,6 +65,9 @@ struct SliceFrame {
   GLuint output = 0, depth = 0, opaqueDistance = 0;
   /// The paged volumes' page tables side by side (VolumeGpu::paging.z their offsets).
   GLuint pageTables = 0;
+  /// The volumes' X3D render styles, whose buffers and textures the renderer has bound as
+  /// for ray casting (gl_styles.h).
+  SliceStyles styles;
   std::vector<SliceVolume> volumes;
   std::vector<const SurfaceBatch*> translucent;
   /// Sets translucent[i]'s uniforms on `program` and binds its vertex array; a zero vertex
