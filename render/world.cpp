@@ -217,16 +217,14 @@ void styleNames(const std::vector<VolumeStyle>& styles, std::vector<std::string>
 
 // The methods other than `reference` classify a volume by its transfer function (and
 // Material) alone; they say so once per style they leave out. Raycast and slicing draw the
-// styles they have (slicing: no ProjectionVolumeStyle, gl::slicingStyle) on
-// post-classified samples only, not pre-integrated ones.
+// styles they have on post-classified samples only, not pre-integrated ones.
 void warnUnstyled(const RenderList& list, RenderMethod method, bool preIntegrated,
                   Diagnostics& diagnostics) {
   for (const VolumeInstance& volume : list.volumes) {
     if (!volume.styling) continue;
-    bool slicing = method == RenderMethod::slices3d || method == RenderMethod::slices2d;
-    if (!preIntegrated && ((method == RenderMethod::raycast && gl::raycastStyle(*volume.styling)) ||
-                           (slicing && gl::slicingStyle(*volume.styling))))
-      continue;
+    bool drawsStyles = method == RenderMethod::raycast || method == RenderMethod::slices3d ||
+                       method == RenderMethod::slices2d;
+    if (drawsStyles && !preIntegrated && gl::raycastStyle(*volume.styling)) continue;
     std::vector<std::string> names;
     if (volume.styling->data == VolumeStyling::Data::segmented)
       names.emplace_back("SegmentedVolumeData");

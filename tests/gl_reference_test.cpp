@@ -352,7 +352,7 @@ TEST_F(GlVsReference, CartoonStyle) {
 TEST_F(GlVsReference, ProjectionStylesBehindATranslucentSphere) {
   for (const char* type : {"MAX", "AVERAGE"}) {
     SCOPED_TRACE(type);
-    expectAgreement(std::string(R"(#X3D V3.3 utf8
+    std::string projected = std::string(R"(#X3D V3.3 utf8
 PROFILE Full
 NavigationInfo { headlight FALSE }
 Background { skyColor 0.1 0.1 0.2 }
@@ -362,13 +362,16 @@ VolumeData {
   dimensions 2 2 2
   voxels ImageTexture3D { url "blobs.nrrd" }
   renderStyle ProjectionVolumeStyle { type ")") +
-                        type + R"(" }
+                            type + R"(" }
 }
 Transform { translation 0.3 0.1 1.2 children Shape {
   appearance Appearance { material Material { diffuseColor 0.2 0.8 0.3 transparency 0.5 } }
   geometry Sphere { radius 0.3 } } }
-)",
-                    51.0);
+)";
+    expectStyleDrawn(projected, turnedOff(projected), styleMarginDb,
+                     {{RenderMethod::raycast, 51.0},
+                      {RenderMethod::slices3d, 51.0},
+                      {RenderMethod::slices2d, 51.0}});
   }
 }
 

@@ -45,5 +45,22 @@ TEST(ExampleWorlds, EachLoadsAndRendersWithoutErrors) {
   }
 }
 
+// The X3D styles world: every style in it is drawn by the GL methods, ray casting and
+// slicing alike, so none says it falls back to the transfer function.
+TEST(ExampleWorlds, X3dStylesAreDrawnByEveryGlMethod) {
+  auto world = World::load((fs::path(VOLSCENE_BINARY_DIR) / "worlds" / "x3d-styles.x3dv").string());
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  for (RenderMethod method :
+       {RenderMethod::raycast, RenderMethod::slices3d, RenderMethod::slices2d}) {
+    RenderSettings settings;
+    settings.width = 48;
+    settings.height = 36;
+    settings.method = method;
+    ASSERT_EQ(world->render(settings).error, "") << renderMethodName(method);
+  }
+  EXPECT_EQ(world->diagnostics().str().find("does not draw"), std::string::npos)
+      << world->diagnostics().str();
+}
+
 }  // namespace
 }  // namespace volscene

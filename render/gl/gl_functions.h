@@ -28,6 +28,7 @@ namespace volscene::gl {
   X(PFNGLFINISHPROC, Finish)                                       \
   X(PFNGLPOINTSIZEPROC, PointSize)                                 \
   X(PFNGLDRAWARRAYSPROC, DrawArrays)                               \
+  X(PFNGLCOPYIMAGESUBDATAPROC, CopyImageSubData)                   \
   X(PFNGLDRAWELEMENTSPROC, DrawElements)                           \
   X(PFNGLREADPIXELSPROC, ReadPixels)                               \
   X(PFNGLMEMORYBARRIERPROC, MemoryBarrier)                         \

@@ -1390,10 +1390,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     glm::vec2 texelToValue(normalise.x * texelScale,
                            normalise.x * static_cast<float>(voxels->texelOffset) + normalise.y);
     // Slicing styles post-classified samples only.
-    std::optional<gl::RaycastStyle> style = !v.styling              ? std::nullopt
-                                            : !slicing              ? gl::raycastStyle(*v.styling)
-                                            : options.preIntegrated ? std::nullopt
-                                                                    : gl::slicingStyle(*v.styling);
+    std::optional<gl::RaycastStyle> style = v.styling && !(slicing && options.preIntegrated)
+                                                ? gl::raycastStyle(*v.styling)
+                                                : std::nullopt;
     // Brick ranges are in texel × texelScale units.
     ClassEntry& cls = classFor(v, *voxels, glm::vec2(texelToValue.x / texelScale, texelToValue.y),
                                style && style->opacityAnywhere);
@@ -1502,10 +1501,10 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   variant.styleVolumes = static_cast<int>(styleTextures.size());
   variant.styleMaps = !frameStyles.maps.empty();
   variant.styleTables = static_cast<int>(frameStyles.tables.size());
-  // Slicing draws the styles in its own pass; its ray casting pass has no volumes.
-  gl::SliceStyles sliceStyles{variant.styled, variant.iso, variant.styleVolumes, variant.styleMaps,
-                              variant.styleTables};
-  bool styled = variant.styled;
+  // The frame's styles; slicing draws them in its own pass, its ray casting pass has no
+  // volumes.
+  gl::SliceStyles styleSwitches{variant.styled,       variant.iso,       variant.projected,
+                                variant.styleVolumes, variant.styleMaps, variant.styleTables};
   if (slicing) {
     variant.styled = variant.projected = variant.iso = variant.styleMaps = false;
     variant.styleVolumes = variant.styleTables = 0;
@@ -1523,7 +1522,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   GLuint storage[] = {lightBuffer, clipShapeBuffer, clipRegionBuffer,
                       indexBuffer, nodeBuffer,      volumeBuffer};
   for (GLuint i = 0; i < 6; ++i) gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, i, storage[i]);
-  if (styled) {
+  if (styleSwitches.styled) {
     upload(styleRangeBuffer, styleRanges);
     upload(styleOpBuffer, frameStyles.ops);
     upload(styleSetBuffer, styleSets);
@@ -1535,7 +1534,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
       gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 8 + i, styleBuffers[i]);
     for (size_t i = 0; i < styleTextures.size(); ++i)
       gl.BindTextureUnit(gl::styleVolumeUnit + static_cast<GLuint>(i), styleTextures[i]);
-    if (variant.styleMaps) gl.BindTextureUnit(gl::styleMapUnit, styleMapTable(frameStyles.maps));
+    if (styleSwitches.maps) gl.BindTextureUnit(gl::styleMapUnit, styleMapTable(frameStyles.maps));
     for (size_t i = 0; i < frameStyles.tables.size(); ++i)
       gl.BindTextureUnit(gl::styleTableUnit + static_cast<GLuint>(i),
                          textureFor(frameStyles.tables[i]));
@@ -1653,7 +1652,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
       f.volumes.push_back({volumeInstances[v], volumeTextures[v][0], volumeTextures[v][1],
                            volumeTextures[v][2], volumeData[v].paging.x > 0.0f});
     f.pageTables = pageTables;
-    f.styles = sliceStyles;
+    f.styles = styleSwitches;
     for (const DrawItem& item : translucent) f.translucent.push_back(item.batch);
     f.bindSurface = [&](GLuint program, size_t i) {
       MeshEntry* mesh = useBatch(translucent[i], program, diagnostics);

@@ -231,6 +231,11 @@ layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[];
 // render/cpu/reference.cpp evaluates them: operations from render/gl/gl_styles.cpp, three
 // vec4 each. After the sampling source.
 constexpr const char* volumeStyleSource = R"glsl(
+// Equal steps no longer than `length` over (a, b): how many (none for an empty span).
+int stepsAlong(float a, float b, float length) {
+  return b > a ? max(int(ceil((b - a) / length - 1e-4)), 1) : 0;
+}
+
 #if STYLED
 // Per volume: first op, op count, projection (0 none, 1 MAX, 2 MIN, 3 AVERAGE), its
 // intensityThreshold's float bits.
@@ -459,6 +464,53 @@ bool isoSurfaceColor(int v, int surface, vec3 coord, vec3 world, vec3 toViewer, 
   float sv = intBitsToFloat(entry.w);
   c = applyStyleOps(v, entry.x, entry.y, vec4(transferAt(v, sv).rgb, 1.0),
                     styleSampleOf(v, g, sv, world, toViewer, true), coord);
+  return true;
+}
+
+// Volume v's value (normalised, not clamped) at t along its line (world point and texture
+// coordinate at t = 0 and per unit t), for the styles that search the samples; false where
+// its clip regions remove the point.
+bool keptValueOnLine(int v, vec3 worldOrigin, vec3 worldStep, vec3 coordOrigin, vec3 coordStep,
+                     float t, out float value) {
+  if (!clipKeeps(worldOrigin + t * worldStep, volumes[v].lists.z, volumes[v].lists.w))
+    return false;
+  value = texelValue(v, coordOrigin + t * coordStep) * volumes[v].classify.x +
+          volumes[v].classify.y;
+  return true;
+}
+
+// ProjectionVolumeStyle, as the reference: over volume v's samples in [a, b] along its line,
+// steps no longer than `length` apart, the MAX, MIN (with intensityThreshold, the first local
+// extreme beyond it) or AVERAGE as `grey`, and where that fragment lies, `tBest` (the first
+// sample for AVERAGE); false where the span is empty or no sample is kept.
+bool projectLine(int v, vec3 worldOrigin, vec3 worldStep, vec3 coordOrigin, vec3 coordStep,
+                 float a, float b, float length, out float tBest, out float grey) {
+  tBest = a;
+  grey = 0.0;
+  if (!(b > a)) return false;
+  int type = styleRanges[v].z;
+  float threshold = intBitsToFloat(styleRanges[v].w);
+  int n = stepsAlong(a, b, length);
+  float h = (b - a) / float(n);
+  float sign = type == 2 ? -1.0 : 1.0;
+  float best = -1e30, sum = 0.0;
+  int count = 0;
+  for (int k = 0; k <= n; ++k) {
+    float t = a + float(k) * h;
+    float value;
+    if (!keptValueOnLine(v, worldOrigin, worldStep, coordOrigin, coordStep, t, value)) continue;
+    if (count++ == 0) tBest = t;
+    if (type == 3) {
+      sum += value;
+    } else if (sign * value > best) {
+      best = sign * value;
+      tBest = t;
+    } else if (threshold > 0.0 && sign * value < best && sign * best >= sign * threshold) {
+      break;  // past the first local extreme beyond the threshold
+    }
+  }
+  if (count == 0) return false;
+  grey = clamp(type == 3 ? sum / float(count) : sign * best, 0.0, 1.0);
   return true;
 }
 #endif
@@ -798,21 +850,14 @@ vec4 classifySample(int v, vec3 coord, vec3 world, vec3 view) {
   return c;
 }
 
-// Equal steps no longer than stepLength over (a, b): how many (none for an empty span).
-int stepsOver(float a, float b) {
-  return b > a ? max(int(ceil((b - a) / stepLength - 1e-4)), 1) : 0;
-}
+// Equal steps no longer than stepLength over (a, b).
+int stepsOver(float a, float b) { return stepsAlong(a, b, stepLength); }
 
 #if PROJECTED || ISO
 // Volume v's value (normalised, not clamped) at t along its line, for the styles that
 // search the samples; false where its clip regions remove the point.
 bool keptValueAt(int v, float t, out float value) {
-#if CLIPPED
-  if (!clipKeeps(worldOrigin[v] + t * worldStep[v], volumes[v].lists.z, volumes[v].lists.w))
-    return false;
-#endif
-  value = texelValue(v, coordOrigin[v] + t * coordStep[v]) * classify[v].x + classify[v].y;
-  return true;
+  return keptValueOnLine(v, worldOrigin[v], worldStep[v], coordOrigin[v], coordStep[v], t, value);
 }
 #endif
 
@@ -825,36 +870,17 @@ bool projectVolumes(vec3 dir, inout float tEnd, out vec3 color) {
   float nearest = tEnd;
   color = vec3(0.0);
   for (int v = 0; v < VOLUME_COUNT; ++v) {
-    int type = styleRanges[v].z;
-    if (type == 0) continue;
+    if (styleRanges[v].z == 0) continue;
     float a = volumeEnter[v], b = volumeExit[v];
     volumeEnter[v] = 1e30;
     volumeExit[v] = -1e30;
-    if (!(b > a)) continue;
-    float threshold = intBitsToFloat(styleRanges[v].w);
-    int n = stepsOver(a, b);
-    float h = (b - a) / float(n);
-    float sign = type == 2 ? -1.0 : 1.0;
-    float best = -1e30, sum = 0.0, tBest = a;
-    int count = 0;
-    for (int k = 0; k <= n; ++k) {
-      float t = a + float(k) * h;
-      float value;
-      if (!keptValueAt(v, t, value)) continue;
-      if (count++ == 0) tBest = t;
-      if (type == 3) {
-        sum += value;
-      } else if (sign * value > best) {
-        best = sign * value;
-        tBest = t;
-      } else if (threshold > 0.0 && sign * value < best && sign * best >= sign * threshold) {
-        break;  // past the first local extreme beyond the threshold
-      }
-    }
-    if (count == 0 || (found && tBest >= nearest)) continue;
+    float tBest, grey;
+    if (!projectLine(v, worldOrigin[v], worldStep[v], coordOrigin[v], coordStep[v], a, b,
+                     stepLength, tBest, grey) ||
+        (found && tBest >= nearest))
+      continue;
     nearest = tBest;
-    color = vec3(clamp(type == 3 ? sum / float(count) : sign * best, 0.0, 1.0));
-    color = fogged(color, distance(worldOrigin[v] + tBest * worldStep[v], cameraPosition));
+    color = fogged(vec3(grey), distance(worldOrigin[v] + tBest * worldStep[v], cameraPosition));
     found = true;
   }
   tEnd = nearest;

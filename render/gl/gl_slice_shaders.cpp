@@ -41,15 +41,40 @@ void volumeLine(int v, vec3 dir, out vec3 origin, out vec3 direction, out float 
   }
 #endif
 }
+
+// Where the line with index point `origin` at t = 0 and `step` per unit t runs through
+// volume v's box: (enter, exit) in t.
+vec2 boxSpan(int v, vec3 origin, vec3 step) {
+  vec3 inv = mix(1.0 / step, vec3(1e30), equal(step, vec3(0.0)));
+  vec3 e0 = (vec3(-0.5) - origin) * inv;
+  vec3 e1 = (volumes[v].dims.xyz - 0.5 - origin) * inv;
+  vec3 lo = min(e0, e1), hi = max(e0, e1);
+  return vec2(max(max(lo.x, lo.y), lo.z), min(min(hi.x, hi.y), hi.z));
+}
 )glsl";
 
-constexpr const char* sliceSource = R"glsl(
+// The pixel's ray, shared by slices and projections: its direction, and the distances
+// along it of the near plane and of the opaque surface (or the far plane).
+constexpr const char* pixelRaySource = R"glsl(
 layout(binding = 1) uniform sampler2D opaqueDistance;
 uniform mat4 inverseViewProjection;
-uniform vec3 stackAxis;
 uniform float nearDistance;
 uniform float farDistance;
 uniform vec2 viewportSize;
+
+void pixelRay(out vec3 dir, out float tNear, out float tEnd) {
+  vec2 ndc = gl_FragCoord.xy / viewportSize * 2.0 - 1.0;
+  vec4 farPoint = inverseViewProjection * vec4(ndc, 1.0, 1.0);
+  dir = normalize(farPoint.xyz / farPoint.w - cameraPosition);
+  float cosine = dot(dir, cameraForward);
+  float surface = texelFetch(opaqueDistance, ivec2(gl_FragCoord.xy), 0).r;
+  tNear = nearDistance / cosine;
+  tEnd = surface >= 0.0 ? surface : farDistance / cosine;
+}
+)glsl";
+
+constexpr const char* sliceSource = R"glsl(
+uniform vec3 stackAxis;
 flat in vec4 sliceParams;
 layout(location = 0) out vec4 fragColor;
 #if LAYERS > 1
@@ -126,13 +151,9 @@ vec4 segmentOf(float depth, vec3 emission) {
 }
 
 void main() {
-  vec2 ndc = gl_FragCoord.xy / viewportSize * 2.0 - 1.0;
-  vec4 farPoint = inverseViewProjection * vec4(ndc, 1.0, 1.0);
-  vec3 dir = normalize(farPoint.xyz / farPoint.w - cameraPosition);
-  float cosine = dot(dir, cameraForward);
-  float surface = texelFetch(opaqueDistance, ivec2(gl_FragCoord.xy), 0).r;
-  float tNear = nearDistance / cosine;
-  float tEnd = surface >= 0.0 ? surface : farDistance / cosine;
+  vec3 dir;
+  float tNear, tEnd;
+  pixelRay(dir, tNear, tEnd);
   int flags = int(sliceParams.w);
 
   // Per volume: its box along its line, in front of the opaque surface; the part of that in
@@ -166,14 +187,15 @@ void main() {
     volumeLine(v, dir, worldOrigin, worldStep, pathScale);
     vec3 origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
     vec3 step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
-    vec3 inv = mix(1.0 / step, vec3(1e30), equal(step, vec3(0.0)));
-    vec3 e0 = (vec3(-0.5) - origin) * inv;
-    vec3 e1 = (volumes[v].dims.xyz - 0.5 - origin) * inv;
-    vec3 lo = min(e0, e1), hi = max(e0, e1);
-    float boxEnter = max(max(max(lo.x, lo.y), lo.z), tNear);
-    float boxExit = min(min(min(hi.x, hi.y), hi.z), tEnd);
+    vec2 span = boxSpan(v, origin, step);
+    float boxEnter = max(span.x, tNear);
+    float boxExit = min(span.y, tEnd);
     // A `slice k` volume is a rectangle drawn with the translucent surfaces.
     if (volumes[v].order.z >= 0) boxExit = -1e30;
+#if PROJECTED
+    // A projected volume is drawn before the slices (sliceProjectionFragmentShader).
+    if (styleRanges[v].z != 0) boxExit = -1e30;
+#endif
 #if LAYERS > 1
     enter[v] = boxEnter;
     leave[v] = boxExit;
@@ -282,6 +304,46 @@ void main() {
 }
 )glsl";
 
+// ProjectionVolumeStyle, as raycast's projectVolumes: the nearest projection in front of the
+// opaque surface replaces it.
+constexpr const char* projectionSource = R"glsl(
+uniform mat4 viewProjection;
+uniform float stepLength;
+layout(location = 0) out vec4 fragColor;
+layout(location = 1) out float fragDistance;
+void main() {
+  vec3 dir;
+  float tNear, tEnd;
+  pixelRay(dir, tNear, tEnd);
+  bool found = false;
+  float nearest = tEnd;
+  vec3 color = vec3(0.0);
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if (styleRanges[v].z == 0) continue;
+    vec3 worldOrigin, worldStep;
+    float pathScale;
+    volumeLine(v, dir, worldOrigin, worldStep, pathScale);
+    vec3 origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
+    vec3 step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
+    vec2 span = boxSpan(v, origin, step);
+    vec3 dims = volumes[v].dims.xyz;
+    float tBest, grey;
+    if (!projectLine(v, worldOrigin, worldStep, (origin + 0.5) / dims, step / dims,
+                     max(span.x, tNear), min(span.y, tEnd), stepLength, tBest, grey))
+      continue;
+    if (found && tBest >= nearest) continue;
+    nearest = tBest;
+    color = fogged(vec3(grey), distance(worldOrigin + tBest * worldStep, cameraPosition));
+    found = true;
+  }
+  if (!found) discard;
+  fragColor = vec4(color, 1.0);
+  fragDistance = nearest;
+  vec4 clip = viewProjection * vec4(cameraPosition + nearest * dir, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
+}
+)glsl";
+
 constexpr const char* rectangleVertexSource = R"glsl(#version 450 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in float volume;
@@ -371,6 +433,7 @@ std::string volumeDefines(const SliceVariant& variant) {
          define("PAGED", variant.paged ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
          define("LAYERS", variant.layers) + define("STYLED", variant.styles.styled ? 1 : 0) +
          define("ISO", variant.styles.iso ? 1 : 0) +
+         define("PROJECTED", variant.styles.projected ? 1 : 0) +
          styleDefines(variant.styles.volumes, variant.styles.maps, variant.styles.tables);
 }
 
@@ -383,8 +446,17 @@ std::string sliceVertexShader() {
 std::string sliceFragmentShader(const SliceVariant& variant) {
   return withDefines(volumeShaderPrelude(variant.volumeCount) + fogShader(variant.fog) +
                          volumeSamplingShader() + volumeStyleShader() + volumeLineSource +
-                         sliceSource,
+                         pixelRaySource + sliceSource,
                      volumeDefines(variant));
+}
+
+std::string sliceProjectionFragmentShader(const SliceVariant& variant) {
+  SliceVariant v = variant;
+  v.preIntegrated = false;
+  return withDefines(volumeShaderPrelude(v.volumeCount) + fogShader(v.fog) +
+                         volumeSamplingShader() + volumeStyleShader() + volumeLineSource +
+                         pixelRaySource + projectionSource,
+                     volumeDefines(v));
 }
 
 std::string sliceRectangleVertexShader() {

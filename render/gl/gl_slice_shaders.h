@@ -7,19 +7,15 @@
 namespace volscene::gl {
 
 /// The X3D render styles (gl_styles.h) a frame's slices apply, as RaycastVariant has them:
-/// whether some volume is styled, whether some is an IsoSurfaceVolumeData, and the frame's
-/// style volumes, opacity maps and Blended weight tables.
+/// whether some volume is styled, is an IsoSurfaceVolumeData, has a ProjectionVolumeStyle,
+/// and the frame's style volumes, opacity maps and Blended weight tables.
 struct SliceStyles {
   bool styled = false;
   bool iso = false;
+  bool projected = false;
   int volumes = 0;
   bool maps = false;
   int tables = 0;
-
-  /// A key that tells them apart (11 bits).
-  int key() const {
-    return (styled ? 1 : 0) | (iso ? 2 : 0) | (maps ? 4 : 0) | (volumes << 3) | (tables << 7);
-  }
 };
 
 /// What a slice shader is specialised for: the frame's volume count, pre-integration, paged
@@ -38,7 +34,9 @@ struct SliceVariant {
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (preIntegrated ? 256 : 0) | (paged ? 512 : 0) | (parallel ? 1024 : 0) |
-           (fog ? 2048 : 0) | (layers << 16) | (styles.key() << 20);
+           (fog ? 2048 : 0) | (styles.styled ? 4096 : 0) | (styles.iso ? 8192 : 0) |
+           (styles.maps ? 16384 : 0) | (styles.projected ? 32768 : 0) | (layers << 16) |
+           (styles.volumes << 20) | (styles.tables << 24);
   }
 };
 
@@ -56,6 +54,12 @@ std::string sliceVertexShader();
 /// an iso-surface crossed in the slice's interval is a fragment in front of it, with ray
 /// casting's GLSL (volumeStyleShader) on the same style buffers and units.
 std::string sliceFragmentShader(const SliceVariant& variant);
+/// ProjectionVolumeStyle before the slices, as raycast draws it: per pixel, the nearest
+/// projection of a projected volume in front of the opaque surface (its ray distance on
+/// unit 1) is an opaque fragment: its colour, ray distance and depth (outputs 0, 1 and the
+/// depth buffer) replace the opaque surface's, so that the slices and translucent surfaces
+/// end there. Projected volumes are not sliced. The texture units of sliceFragmentShader.
+std::string sliceProjectionFragmentShader(const SliceVariant& variant);
 /// Vertex shader of the `slice k` rectangles: world positions with their volume's index,
 /// clipped to the slab uniforms slabAxis, slabBounds, slabOrigin.
 std::string sliceRectangleVertexShader();

@@ -354,7 +354,12 @@ const SliceRenderer::Programs& SliceRenderer::programsFor(const SliceFrame& fram
                                                           bool rectangles) {
   auto [it, added] = programs_.try_emplace(variant.key());
   Programs& p = it->second;
-  if (added) p.slices = frame.compile(sliceVertexShader(), sliceFragmentShader(variant), "slice");
+  if (added) {
+    p.slices = frame.compile(sliceVertexShader(), sliceFragmentShader(variant), "slice");
+    if (variant.styles.projected)
+      p.projections = frame.compile(fullscreenVertexShader(),
+                                    sliceProjectionFragmentShader(variant), "slice projection");
+  }
   if (rectangles && !p.rectanglesTried) {
     p.rectanglesTried = true;
     p.rectangles = frame.compile(sliceRectangleVertexShader(),
@@ -385,6 +390,43 @@ void SliceRenderer::prepareLayers(Functions& gl, glm::ivec2 size, int layers) {
   gl.ClearTexImage(layerImage_, 0, GL_RGBA, GL_FLOAT, clear);
 }
 
+void SliceRenderer::drawProjections(Functions& gl, const SliceFrame& frame, GLuint program) {
+  if (distanceSize_ != frame.size) {
+    gl.DeleteTextures(1, &distanceCopy_);
+    gl.CreateTextures(GL_TEXTURE_2D, 1, &distanceCopy_);
+    gl.TextureStorage2D(distanceCopy_, 1, GL_R32F, frame.size.x, frame.size.y);
+    distanceSize_ = frame.size;
+  }
+  gl.CopyImageSubData(frame.opaqueDistance, GL_TEXTURE_2D, 0, 0, 0, 0, distanceCopy_, GL_TEXTURE_2D,
+                      0, 0, 0, 0, frame.size.x, frame.size.y, 1);
+  if (projectionFramebuffer_ == 0) {
+    gl.CreateFramebuffers(1, &projectionFramebuffer_);
+    const GLenum draws[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl.NamedFramebufferDrawBuffers(projectionFramebuffer_, 2, draws);
+  }
+  gl.NamedFramebufferTexture(projectionFramebuffer_, GL_COLOR_ATTACHMENT0, frame.output, 0);
+  gl.NamedFramebufferTexture(projectionFramebuffer_, GL_COLOR_ATTACHMENT1, frame.opaqueDistance, 0);
+  gl.NamedFramebufferTexture(projectionFramebuffer_, GL_DEPTH_ATTACHMENT, frame.depth, 0);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, projectionFramebuffer_);
+  // Depth is written (which needs the test on): the translucent surfaces behind a projection
+  // are hidden as behind an opaque surface.
+  gl.Disable(GL_BLEND);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_ALWAYS);
+  gl.DepthMask(GL_TRUE);
+  gl.UseProgram(program);
+  gl.BindTextureUnit(1, distanceCopy_);
+  gl.BindVertexArray(emptyArray_);
+  gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  gl.MemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
+  gl.BindTextureUnit(1, frame.opaqueDistance);
+  gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+  gl.Enable(GL_BLEND);
+  gl.DepthFunc(GL_LESS);
+  gl.DepthMask(GL_FALSE);
+  gl.Disable(GL_DEPTH_TEST);
+}
+
 GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, float thickness) {
   Table& t = tables_[volume.id];
   t.lastFrame = frame_;
@@ -411,26 +453,29 @@ GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, floa
 
 void SliceRenderer::release(Functions& gl) {
   for (auto& [key, p] : programs_)
-    for (GLuint program : {p.slices, p.rectangles, p.rectangleMarks}) gl.DeleteProgram(program);
+    for (GLuint program : {p.slices, p.rectangles, p.rectangleMarks, p.projections})
+      gl.DeleteProgram(program);
   programs_.clear();
   for (auto& [id, t] : tables_) gl.DeleteTextures(1, &t.texture);
   tables_.clear();
   for (GLuint program : {surfacePrograms_[0], surfacePrograms_[1], surfaceMarkProgram_,
                          flushProgram_, flushAllProgram_})
     gl.DeleteProgram(program);
-  GLuint framebuffers[] = {framebuffer_, markFramebuffer_};
-  gl.DeleteFramebuffers(2, framebuffers);
+  GLuint framebuffers[] = {framebuffer_, markFramebuffer_, projectionFramebuffer_};
+  gl.DeleteFramebuffers(3, framebuffers);
   GLuint arrays[] = {vertexArray_, rectangleArray_, emptyArray_};
   gl.DeleteVertexArrays(3, arrays);
   GLuint buffers[] = {vertexBuffer_, indexBuffer_, rectangleBuffer_};
   gl.DeleteBuffers(3, buffers);
-  GLuint textures[] = {layerImage_, markTexture_};
-  gl.DeleteTextures(2, textures);
+  GLuint textures[] = {layerImage_, markTexture_, distanceCopy_};
+  gl.DeleteTextures(3, textures);
   surfacePrograms_[0] = surfacePrograms_[1] = 0;
   surfaceMarkProgram_ = flushProgram_ = flushAllProgram_ = 0;
   framebuffer_ = markFramebuffer_ = vertexArray_ = rectangleArray_ = emptyArray_ = 0;
   vertexBuffer_ = indexBuffer_ = rectangleBuffer_ = layerImage_ = markTexture_ = 0;
   layerSize_ = glm::ivec3(0);
+  distanceCopy_ = projectionFramebuffer_ = 0;
+  distanceSize_ = glm::ivec2(0);
 }
 
 void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& diagnostics) {
@@ -670,6 +715,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
       volumeCount > 0 ? &programsFor(frame, variant, hasRectangles) : nullptr;
   bool ready = volumePrograms == nullptr ||
                (volumePrograms->slices != 0 &&
+                (!variant.styles.projected || volumePrograms->projections != 0) &&
                 (!hasRectangles || (volumePrograms->rectangles != 0 &&
                                     (!layered || volumePrograms->rectangleMarks != 0))));
   GLuint& surfaceProgram = surfacePrograms_[fog ? 1 : 0];
@@ -688,6 +734,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
                     "layer flush");
   if (!ready) return;
   GLuint slices = volumePrograms ? volumePrograms->slices : 0;
+  GLuint projections = volumePrograms ? volumePrograms->projections : 0;
   auto bytes = [](const auto& v) {
     return static_cast<GLsizeiptr>(std::max<size_t>(v.size(), 1) * sizeof(v[0]));
   };
@@ -715,14 +762,19 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
 
   if (slices != 0) {
     glm::mat4 inverseViewProjection = glm::inverse(frame.viewProjection);
-    auto loc = [&](const char* name) { return gl.GetUniformLocation(slices, name); };
-    gl.ProgramUniformMatrix4fv(slices, loc("inverseViewProjection"), 1, GL_FALSE,
-                               glm::value_ptr(inverseViewProjection));
-    gl.ProgramUniform3fv(slices, loc("stackAxis"), 1, glm::value_ptr(stack.axis));
-    gl.ProgramUniform1f(slices, loc("nearDistance"), camera.nearDistance);
-    gl.ProgramUniform1f(slices, loc("farDistance"), camera.farDistance);
-    gl.ProgramUniform2f(slices, loc("viewportSize"), static_cast<float>(frame.size.x),
-                        static_cast<float>(frame.size.y));
+    for (GLuint p : {slices, projections}) {
+      if (p == 0) continue;
+      auto loc = [&](const char* name) { return gl.GetUniformLocation(p, name); };
+      gl.ProgramUniformMatrix4fv(p, loc("inverseViewProjection"), 1, GL_FALSE,
+                                 glm::value_ptr(inverseViewProjection));
+      gl.ProgramUniform3fv(p, loc("stackAxis"), 1, glm::value_ptr(stack.axis));
+      gl.ProgramUniform1f(p, loc("nearDistance"), camera.nearDistance);
+      gl.ProgramUniform1f(p, loc("farDistance"), camera.farDistance);
+      gl.ProgramUniform2f(p, loc("viewportSize"), static_cast<float>(frame.size.x),
+                          static_cast<float>(frame.size.y));
+      // Projections sample as raycast does, `step` voxel spacings apart.
+      gl.ProgramUniform1f(p, loc("stepLength"), frame.step * spacing);
+    }
     gl.BindTextureUnit(1, frame.opaqueDistance);
     for (int v = 0; v < volumeCount; ++v) {
       const SliceVolume& volume = frame.volumes[static_cast<size_t>(v)];
@@ -740,7 +792,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
           frame.pageTables);
   }
   // The uniforms the slice, rectangle and surface programs share.
-  std::vector<GLuint> slabPrograms = {slices, surfaceProgram, surfaceMarkProgram_};
+  std::vector<GLuint> slabPrograms = {slices, projections, surfaceProgram, surfaceMarkProgram_};
   if (volumePrograms) {
     slabPrograms.push_back(volumePrograms->rectangles);
     slabPrograms.push_back(volumePrograms->rectangleMarks);
@@ -756,6 +808,8 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
     gl.ProgramUniform3fv(p, loc("slabAxis"), 1, glm::value_ptr(stack.axis));
     if (fog) setFogUniforms(gl, p, frame.list->fog);
   }
+
+  if (projections != 0) drawProjections(gl, frame, projections);
 
   // Slices are drawn without the depth test: each sample's interval already ends at the
   // opaque surface, and the slice straddling it keeps its front part. With sorted layers

@@ -107,9 +107,9 @@ class SliceRenderer {
     uint64_t lastFrame = 0;
   };
 
-  /// The programs of one variant: slices, `slice k` rectangles and their marks.
+  /// The programs of one variant: slices, `slice k` rectangles and their marks, projections.
   struct Programs {
-    GLuint slices = 0, rectangles = 0, rectangleMarks = 0;
+    GLuint slices = 0, rectangles = 0, rectangleMarks = 0, projections = 0;
     bool rectanglesTried = false;
   };
 
@@ -119,6 +119,9 @@ class SliceRenderer {
                               bool rectangles);
   /// The layer image and mark texture of sorted groups, made for the frame's size.
   void prepareLayers(Functions& gl, glm::ivec2 size, int layers);
+  /// Draws the frame's ProjectionVolumeStyle fragments over its opaque surfaces with
+  /// `program` (sliceProjectionFragmentShader), its textures and uniforms set.
+  void drawProjections(Functions& gl, const SliceFrame& frame, GLuint program);
 
   std::map<int, Programs> programs_;  // by SliceVariant::key()
   std::unordered_map<uint64_t, Table> tables_;
@@ -130,6 +133,9 @@ class SliceRenderer {
   GLuint rectangleArray_ = 0, rectangleBuffer_ = 0, emptyArray_ = 0;
   GLuint layerImage_ = 0, markTexture_ = 0, markFramebuffer_ = 0;
   glm::ivec3 layerSize_{0};
+  // The opaque surfaces' ray distances, read while projections overwrite them.
+  GLuint distanceCopy_ = 0, projectionFramebuffer_ = 0;
+  glm::ivec2 distanceSize_{0};
 };
 
 }  // namespace volscene::gl

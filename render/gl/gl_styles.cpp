@@ -156,12 +156,6 @@ std::optional<RaycastStyle> raycastStyle(const VolumeStyling& styling) {
   return out;
 }
 
-std::optional<RaycastStyle> slicingStyle(const VolumeStyling& styling) {
-  std::optional<RaycastStyle> style = raycastStyle(styling);
-  if (style && style->projection > 0) return std::nullopt;
-  return style;
-}
-
 StylePlacement appendStyle(const RaycastStyle& style, FrameStyles& frame) {
   int opBase = static_cast<int>(frame.ops.size() / 3);
   int volumeBase = static_cast<int>(frame.volumes.size());

@@ -64,13 +64,6 @@ struct RaycastStyle {
 /// Blended style inside a Blended one, or a TABLE weight image short of its texels).
 std::optional<RaycastStyle> raycastStyle(const VolumeStyling& styling);
 
-/// The slicing methods' form of a styling: raycastStyle's, but nullopt for a
-/// ProjectionVolumeStyle, which slicing leaves to the transfer function. A projection is an
-/// opaque fragment at the extreme of the whole ray's samples that hides what lies behind it;
-/// a slice, composited back to front, sees one interval of the ray and cannot know whether a
-/// nearer slice holds a greater value.
-std::optional<RaycastStyle> slicingStyle(const VolumeStyling& styling);
-
 /// The frame's style tables, as the ray caster's buffers and textures hold them.
 struct FrameStyles {
   std::vector<glm::vec4> ops;
