@@ -316,7 +316,8 @@ std::string turnedOff(std::string styles, const std::string& node = "VolumeStyle
 // The style worlds below are drawn by raycast and the slicing methods (which share its style
 // GLSL), each against the reference; with the style turned off each method scores at least
 // 10 dB less (14 to 25 dB off against 41 to 63 dB on, on llvmpipe, Mesa 22.3). Floors are
-// 5 dB under what each method reaches there.
+// 5 dB under what each method reaches there. Where a style has opacity maps of its own, the
+// slicing methods draw first, so that they see no style texture a ray casting frame left bound.
 constexpr double styleMarginDb = 10.0;
 
 TEST_F(GlVsReference, EnhancementStyles) {
@@ -405,9 +406,9 @@ SegmentedVolumeData {
 }
 )";
   expectStyleDrawn(segmented, turnedOff(segmented), styleMarginDb,
-                   {{RenderMethod::raycast, 37.0},
-                    {RenderMethod::slices3d, 37.0},
-                    {RenderMethod::slices2d, 36.0}});
+                   {{RenderMethod::slices3d, 37.0},
+                    {RenderMethod::slices2d, 36.0},
+                    {RenderMethod::raycast, 37.0}});
 }
 
 TEST_F(GlVsReference, IsoSurfaceVolumeDataWithAStyleEachAndContours) {
@@ -434,9 +435,9 @@ IsoSurfaceVolumeData {
 }
 )",
                    plain, styleMarginDb,
-                   {{RenderMethod::raycast, 40.0},
-                    {RenderMethod::slices3d, 40.0},
-                    {RenderMethod::slices2d, 40.0}});
+                   {{RenderMethod::slices3d, 40.0},
+                    {RenderMethod::slices2d, 40.0},
+                    {RenderMethod::raycast, 40.0}});
   // One value and a contour step: surfaces every 0.2, the tolerance hiding none of them.
   expectStyleDrawn(std::string(x3dView) + R"(
 IsoSurfaceVolumeData {
@@ -447,9 +448,9 @@ IsoSurfaceVolumeData {
 }
 )",
                    plain, styleMarginDb,
-                   {{RenderMethod::raycast, 44.0},
-                    {RenderMethod::slices3d, 45.0},
-                    {RenderMethod::slices2d, 45.0}});
+                   {{RenderMethod::slices3d, 45.0},
+                    {RenderMethod::slices2d, 45.0},
+                    {RenderMethod::raycast, 44.0}});
 }
 
 TEST_F(GlVsReference, BlendedVolumeStyleMixesASecondVolume) {
