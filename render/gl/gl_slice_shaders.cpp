@@ -451,12 +451,10 @@ std::string sliceFragmentShader(const SliceVariant& variant) {
 }
 
 std::string sliceProjectionFragmentShader(const SliceVariant& variant) {
-  SliceVariant v = variant;
-  v.preIntegrated = false;
-  return withDefines(volumeShaderPrelude(v.volumeCount) + fogShader(v.fog) +
+  return withDefines(volumeShaderPrelude(variant.volumeCount) + fogShader(variant.fog) +
                          volumeSamplingShader() + volumeStyleShader() + volumeLineSource +
                          pixelRaySource + projectionSource,
-                     volumeDefines(v));
+                     volumeDefines(variant));
 }
 
 std::string sliceRectangleVertexShader() {

@@ -411,6 +411,7 @@ void SliceRenderer::drawProjections(Functions& gl, const SliceFrame& frame, GLui
   // Depth is written (which needs the test on): the translucent surfaces behind a projection
   // are hidden as behind an opaque surface.
   gl.Disable(GL_BLEND);
+  gl.Disable(GL_CULL_FACE);
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_ALWAYS);
   gl.DepthMask(GL_TRUE);
@@ -418,7 +419,6 @@ void SliceRenderer::drawProjections(Functions& gl, const SliceFrame& frame, GLui
   gl.BindTextureUnit(1, distanceCopy_);
   gl.BindVertexArray(emptyArray_);
   gl.DrawArrays(GL_TRIANGLES, 0, 3);
-  gl.MemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
   gl.BindTextureUnit(1, frame.opaqueDistance);
   gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
   gl.Enable(GL_BLEND);

@@ -16,6 +16,14 @@
 // raycast and the reference sample it. Members of a `sorted` MultiVolume composite whole, in
 // rank order, between the box faces (and fragments) that cut a ray: each slice keeps the
 // layers of the piece of ray it is in in a per-pixel layer image, flushed at each cut.
+//
+// X3D render styles (gl_styles.h) are drawn with ray casting's GLSL on the same buffers: each
+// post-classified slice sample takes its volume's styles (segments, opacity maps, Blended
+// second volumes, enhancement, tone, cartoon, shaded); an IsoSurfaceVolumeData's crossings
+// are fragments found between the ends of each slice's segment, as between ray casting's
+// consecutive samples; a ProjectionVolumeStyle, which needs the whole ray's samples, is a
+// full-screen pass before the slices that replaces the opaque surface with the projection
+// (colour, ray distance, depth), so the slices and translucent surfaces end there.
 
 #include <cstdint>
 #include <functional>
