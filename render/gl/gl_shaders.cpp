@@ -854,8 +854,7 @@ vec4 classifySample(int v, vec3 coord, vec3 world, vec3 view) {
 int stepsOver(float a, float b) { return stepsAlong(a, b, stepLength); }
 
 #if PROJECTED || ISO
-// Volume v's value (normalised, not clamped) at t along its line, for the styles that
-// search the samples; false where its clip regions remove the point.
+// keptValueOnLine on volume v's line for this pixel.
 bool keptValueAt(int v, float t, out float value) {
   return keptValueOnLine(v, worldOrigin[v], worldStep[v], coordOrigin[v], coordStep[v], t, value);
 }
