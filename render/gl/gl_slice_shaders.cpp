@@ -41,15 +41,40 @@ void volumeLine(int v, vec3 dir, out vec3 origin, out vec3 direction, out float 
   }
 #endif
 }
+
+// Where the line with index point `origin` at t = 0 and `step` per unit t runs through
+// volume v's box: (enter, exit) in t.
+vec2 boxSpan(int v, vec3 origin, vec3 step) {
+  vec3 inv = mix(1.0 / step, vec3(1e30), equal(step, vec3(0.0)));
+  vec3 e0 = (vec3(-0.5) - origin) * inv;
+  vec3 e1 = (volumes[v].dims.xyz - 0.5 - origin) * inv;
+  vec3 lo = min(e0, e1), hi = max(e0, e1);
+  return vec2(max(max(lo.x, lo.y), lo.z), min(min(hi.x, hi.y), hi.z));
+}
 )glsl";
 
-constexpr const char* sliceSource = R"glsl(
+// The pixel's ray, shared by slices and projections: its direction, and the distances
+// along it of the near plane and of the opaque surface (or the far plane).
+constexpr const char* pixelRaySource = R"glsl(
 layout(binding = 1) uniform sampler2D opaqueDistance;
 uniform mat4 inverseViewProjection;
-uniform vec3 stackAxis;
 uniform float nearDistance;
 uniform float farDistance;
 uniform vec2 viewportSize;
+
+void pixelRay(out vec3 dir, out float tNear, out float tEnd) {
+  vec2 ndc = gl_FragCoord.xy / viewportSize * 2.0 - 1.0;
+  vec4 farPoint = inverseViewProjection * vec4(ndc, 1.0, 1.0);
+  dir = normalize(farPoint.xyz / farPoint.w - cameraPosition);
+  float cosine = dot(dir, cameraForward);
+  float surface = texelFetch(opaqueDistance, ivec2(gl_FragCoord.xy), 0).r;
+  tNear = nearDistance / cosine;
+  tEnd = surface >= 0.0 ? surface : farDistance / cosine;
+}
+)glsl";
+
+constexpr const char* sliceSource = R"glsl(
+uniform vec3 stackAxis;
 flat in vec4 sliceParams;
 layout(location = 0) out vec4 fragColor;
 #if LAYERS > 1
@@ -79,8 +104,42 @@ float classify(int v, vec3 front, vec3 back, vec3 world, vec3 dir, float length,
   vec3 coord = coordOf(v, 0.5 * (front + back));
   vec4 c = transferAt(v, sampleValue(v, coord));
   float sigma = c.a * volumes[v].classify.z;
-  color = sigma > 0.0 ? shade(v, coord, world, -dir, c.rgb) : c.rgb;
+  if (sigma > 0.0) c.rgb = shade(v, coord, world, -dir, c.rgb);
+#if STYLED
+  // The X3D styles act on the post-classified sample, as in ray casting.
+  styleVolumeSample(v, coord, world, -dir, volumes[v].classify, c, sigma);
+#endif
+  color = c.rgb;
   return sigma;
+}
+#endif
+
+#if ISO
+// An IsoSurfaceVolumeData is not integrated: a surface its values cross between the ends of
+// its segment [a, b] is a fragment, as ray casting finds it between consecutive samples
+// (consecutive slices' segments meet end to end, so each crossing is found once). The
+// nearest such fragment of the slice is kept in `nearest` at `tNearest`: premultiplied,
+// fogged.
+void isoSegment(int v, vec3 worldOrigin, vec3 worldStep, vec3 origin, vec3 step, float a,
+                float b, inout float tNearest, inout vec4 nearest) {
+  vec3 worldA = worldOrigin + a * worldStep, worldB = worldOrigin + b * worldStep;
+  if (!clipKeeps(worldA, volumes[v].lists.z, volumes[v].lists.w) ||
+      !clipKeeps(worldB, volumes[v].lists.z, volumes[v].lists.w))
+    return;
+  vec4 cls = volumes[v].classify;
+  float front = texelValue(v, coordOf(v, origin + a * step)) * cls.x + cls.y;
+  float back = texelValue(v, coordOf(v, origin + b * step)) * cls.x + cls.y;
+  float tHit;
+  int surface;
+  vec4 c;
+  if (!isoCrossing(v, a, front, b, back, tHit, surface) || tHit >= tNearest) return;
+  vec3 world = worldOrigin + tHit * worldStep;
+  if (!isoSurfaceColor(v, surface, coordOf(v, origin + tHit * step), world,
+                       -normalize(worldStep), c))
+    return;
+  float alpha = clamp(c.a, 0.0, 1.0);
+  tNearest = tHit;
+  nearest = vec4(fogged(c.rgb, distance(world, cameraPosition)) * alpha, alpha);
 }
 #endif
 
@@ -92,13 +151,9 @@ vec4 segmentOf(float depth, vec3 emission) {
 }
 
 void main() {
-  vec2 ndc = gl_FragCoord.xy / viewportSize * 2.0 - 1.0;
-  vec4 farPoint = inverseViewProjection * vec4(ndc, 1.0, 1.0);
-  vec3 dir = normalize(farPoint.xyz / farPoint.w - cameraPosition);
-  float cosine = dot(dir, cameraForward);
-  float surface = texelFetch(opaqueDistance, ivec2(gl_FragCoord.xy), 0).r;
-  float tNear = nearDistance / cosine;
-  float tEnd = surface >= 0.0 ? surface : farDistance / cosine;
+  vec3 dir;
+  float tNear, tEnd;
+  pixelRay(dir, tNear, tEnd);
   int flags = int(sliceParams.w);
 
   // Per volume: its box along its line, in front of the opaque surface; the part of that in
@@ -117,6 +172,9 @@ void main() {
   float depth = 0.0;
   vec3 emission = vec3(0.0);
 #endif
+  // The nearest iso-surface fragment in the interval, premultiplied.
+  float isoT = 1e30;
+  vec4 isoFragment = vec4(0.0);
   for (int v = 0; v < VOLUME_COUNT; ++v) {
 #if LAYERS > 1
     sigma[v] = 0.0;
@@ -130,14 +188,15 @@ void main() {
     volumeLine(v, dir, worldOrigin, worldStep, pathScale);
     vec3 origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
     vec3 step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
-    vec3 inv = mix(1.0 / step, vec3(1e30), equal(step, vec3(0.0)));
-    vec3 e0 = (vec3(-0.5) - origin) * inv;
-    vec3 e1 = (volumes[v].dims.xyz - 0.5 - origin) * inv;
-    vec3 lo = min(e0, e1), hi = max(e0, e1);
-    float boxEnter = max(max(max(lo.x, lo.y), lo.z), tNear);
-    float boxExit = min(min(min(hi.x, hi.y), hi.z), tEnd);
+    vec2 span = boxSpan(v, origin, step);
+    float boxEnter = max(span.x, tNear);
+    float boxExit = min(span.y, tEnd);
     // A `slice k` volume is a rectangle drawn with the translucent surfaces.
     if (volumes[v].order.z >= 0) boxExit = -1e30;
+#if PROJECTED
+    // A projected volume is drawn before the slices (sliceProjectionFragmentShader).
+    if (styleRanges[v].z != 0) boxExit = -1e30;
+#endif
 #if LAYERS > 1
     enter[v] = boxEnter;
     leave[v] = boxExit;
@@ -162,6 +221,12 @@ void main() {
     }
     float a = max(boxEnter, s0), b = min(boxExit, s1);
     if (b <= a) continue;
+#if ISO
+    if ((styleSets[v].x & 15) == 2) {
+      isoSegment(v, worldOrigin, worldStep, origin, step, a, b, isoT, isoFragment);
+      continue;
+    }
+#endif
 #if LAYERS > 1
     t0 = min(t0, max(s0, tNear));
     t1 = max(t1, min(s1, tEnd));
@@ -199,7 +264,11 @@ void main() {
   // group present there is layer k, composited whole behind layers 0 … k-1 (volumes of no
   // group are layer 0). Back to front: the layers of the piece being crossed gather in the
   // layer image, and each cut flushes them over what lies behind.
-  if (!(t1 > t0)) discard;
+  if (!(t1 > t0)) {
+    if (isoFragment.a <= 0.0) discard;
+    fragColor = isoFragment;
+    return;
+  }
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   vec4 held[LAYERS];
   for (int l = 0; l + 1 < LAYERS; ++l) held[l] = imageLoad(layerImage, ivec3(pixel, l));
@@ -238,9 +307,52 @@ void main() {
   for (int l = 0; l + 1 < LAYERS; ++l) imageStore(layerImage, ivec3(pixel, l), held[l]);
   fragColor = result;
 #else
-  if (depth <= 0.0) discard;
-  fragColor = segmentOf(depth, emission);
+  if (depth <= 0.0 && isoFragment.a <= 0.0) discard;
+  fragColor = depth > 0.0 ? segmentOf(depth, emission) : vec4(0.0);
 #endif
+  // Within its slice an iso-surface fragment lies in front of the integrated volumes (their
+  // order inside one interval is not resolved).
+  fragColor = isoFragment + (1.0 - isoFragment.a) * fragColor;
+}
+)glsl";
+
+// ProjectionVolumeStyle, as raycast's projectVolumes: the nearest projection in front of the
+// opaque surface replaces it.
+constexpr const char* projectionSource = R"glsl(
+uniform mat4 viewProjection;
+uniform float stepLength;
+layout(location = 0) out vec4 fragColor;
+layout(location = 1) out float fragDistance;
+void main() {
+  vec3 dir;
+  float tNear, tEnd;
+  pixelRay(dir, tNear, tEnd);
+  bool found = false;
+  float nearest = tEnd;
+  vec3 color = vec3(0.0);
+  for (int v = 0; v < VOLUME_COUNT; ++v) {
+    if (styleRanges[v].z == 0) continue;
+    vec3 worldOrigin, worldStep;
+    float pathScale;
+    volumeLine(v, dir, worldOrigin, worldStep, pathScale);
+    vec3 origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
+    vec3 step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
+    vec2 span = boxSpan(v, origin, step);
+    vec3 dims = volumes[v].dims.xyz;
+    float tBest, grey;
+    if (!projectLine(v, worldOrigin, worldStep, (origin + 0.5) / dims, step / dims,
+                     max(span.x, tNear), min(span.y, tEnd), stepLength, tBest, grey))
+      continue;
+    if (found && tBest >= nearest) continue;
+    nearest = tBest;
+    color = fogged(vec3(grey), distance(worldOrigin + tBest * worldStep, cameraPosition));
+    found = true;
+  }
+  if (!found) discard;
+  fragColor = vec4(color, 1.0);
+  fragDistance = nearest;
+  vec4 clip = viewProjection * vec4(cameraPosition + nearest * dir, 1.0);
+  gl_FragDepth = 0.5 * clip.z / clip.w + 0.5;
 }
 )glsl";
 
@@ -331,7 +443,10 @@ std::string withDefines(std::string source, const std::string& defines) {
 std::string volumeDefines(const SliceVariant& variant) {
   return define("PRE_INTEGRATED", variant.preIntegrated ? 1 : 0) +
          define("PAGED", variant.paged ? 1 : 0) + define("PARALLEL", variant.parallel ? 1 : 0) +
-         define("LAYERS", variant.layers);
+         define("LAYERS", variant.layers) + define("STYLED", variant.styles.styled ? 1 : 0) +
+         define("ISO", variant.styles.iso ? 1 : 0) +
+         define("PROJECTED", variant.styles.projected ? 1 : 0) +
+         styleDefines(variant.styles.volumes, variant.styles.maps, variant.styles.tables);
 }
 
 }  // namespace
@@ -342,7 +457,15 @@ std::string sliceVertexShader() {
 
 std::string sliceFragmentShader(const SliceVariant& variant) {
   return withDefines(volumeShaderPrelude(variant.volumeCount) + fogShader(variant.fog) +
-                         volumeSamplingShader() + volumeLineSource + sliceSource,
+                         volumeSamplingShader() + volumeStyleShader() + volumeLineSource +
+                         pixelRaySource + sliceSource,
+                     volumeDefines(variant));
+}
+
+std::string sliceProjectionFragmentShader(const SliceVariant& variant) {
+  return withDefines(volumeShaderPrelude(variant.volumeCount) + fogShader(variant.fog) +
+                         volumeSamplingShader() + volumeStyleShader() + volumeLineSource +
+                         pixelRaySource + projectionSource,
                      volumeDefines(variant));
 }
 

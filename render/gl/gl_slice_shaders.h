@@ -6,9 +6,21 @@
 
 namespace volscene::gl {
 
+/// The X3D render styles (gl_styles.h) a frame's slices apply, as RaycastVariant has them:
+/// whether some volume is styled, is an IsoSurfaceVolumeData, has a ProjectionVolumeStyle,
+/// and the frame's style volumes, opacity maps and Blended weight tables.
+struct SliceStyles {
+  bool styled = false;
+  bool iso = false;
+  bool projected = false;
+  int volumes = 0;
+  bool maps = false;
+  int tables = 0;
+};
+
 /// What a slice shader is specialised for: the frame's volume count, pre-integration, paged
-/// volumes, `perspective FALSE` volumes, fog, and `layers`: the most members of one `sorted`
-/// MultiVolume group (0: none), which composite whole, nearest first (SPEC §2).
+/// volumes, `perspective FALSE` volumes, fog, `layers`: the most members of one `sorted`
+/// MultiVolume group (0: none), which composite whole, nearest first (SPEC §2), and styles.
 struct SliceVariant {
   int volumeCount = 0;
   bool preIntegrated = false;
@@ -17,11 +29,14 @@ struct SliceVariant {
   int layers = 0;
   /// Samples fogged by their distance (gl_fog.h).
   bool fog = false;
+  SliceStyles styles;
 
   /// A key that tells variants apart.
   int key() const {
     return volumeCount | (preIntegrated ? 256 : 0) | (paged ? 512 : 0) | (parallel ? 1024 : 0) |
-           (fog ? 2048 : 0) | (layers << 16);
+           (fog ? 2048 : 0) | (styles.styled ? 4096 : 0) | (styles.iso ? 8192 : 0) |
+           (styles.maps ? 16384 : 0) | (styles.projected ? 32768 : 0) | (layers << 16) |
+           (styles.volumes << 20) | (styles.tables << 24);
   }
 };
 
@@ -35,8 +50,16 @@ std::string sliceVertexShader();
 /// pre-integration tables, page tables, one per volume each. With sorted layers, the layers
 /// of the current interval between box faces are kept in the layer image (image unit 1) and
 /// flushed behind what lies in front at each face. With fog, each sample is fogged by its
-/// distance (gl_fog.h).
+/// distance (gl_fog.h). Styled, each post-classified sample takes its volume's X3D styles and
+/// an iso-surface crossed in the slice's interval is a fragment in front of it, with ray
+/// casting's GLSL (volumeStyleShader) on the same style buffers and units.
 std::string sliceFragmentShader(const SliceVariant& variant);
+/// ProjectionVolumeStyle before the slices, as raycast draws it: per pixel, the nearest
+/// projection of a projected volume in front of the opaque surface (its ray distance on
+/// unit 1) is an opaque fragment: its colour, ray distance and depth (outputs 0, 1 and the
+/// depth buffer) replace the opaque surface's, so that the slices and translucent surfaces
+/// end there. Projected volumes are not sliced. The texture units of sliceFragmentShader.
+std::string sliceProjectionFragmentShader(const SliceVariant& variant);
 /// Vertex shader of the `slice k` rectangles: world positions with their volume's index,
 /// clipped to the slab uniforms slabAxis, slabBounds, slabOrigin.
 std::string sliceRectangleVertexShader();

@@ -16,6 +16,14 @@
 // raycast and the reference sample it. Members of a `sorted` MultiVolume composite whole, in
 // rank order, between the box faces, clip surfaces and fragments that cut a ray: each slice
 // keeps the layers of the piece of ray it is in in a per-pixel layer image, flushed at each cut.
+//
+// X3D render styles (gl_styles.h) are drawn with ray casting's GLSL on the same buffers: each
+// post-classified slice sample takes its volume's styles (segments, opacity maps, Blended
+// second volumes, enhancement, tone, cartoon, shaded); an IsoSurfaceVolumeData's crossings
+// are fragments found between the ends of each slice's segment, as between ray casting's
+// consecutive samples; a ProjectionVolumeStyle, which needs the whole ray's samples, is a
+// full-screen pass before the slices that replaces the opaque surface with the projection
+// (colour, ray distance, depth), so the slices and translucent surfaces end there.
 
 #include <cstdint>
 #include <functional>
@@ -65,6 +73,9 @@ struct SliceFrame {
   GLuint output = 0, depth = 0, opaqueDistance = 0;
   /// The paged volumes' page tables side by side (VolumeGpu::paging.z their offsets).
   GLuint pageTables = 0;
+  /// The volumes' X3D render styles, whose buffers and textures the renderer has bound as
+  /// for ray casting (gl_styles.h).
+  SliceStyles styles;
   std::vector<SliceVolume> volumes;
   std::vector<const SurfaceBatch*> translucent;
   /// Sets translucent[i]'s uniforms on `program` and binds its vertex array; a zero vertex
@@ -104,9 +115,9 @@ class SliceRenderer {
     uint64_t lastFrame = 0;
   };
 
-  /// The programs of one variant: slices, `slice k` rectangles and their marks.
+  /// The programs of one variant: slices, `slice k` rectangles and their marks, projections.
   struct Programs {
-    GLuint slices = 0, rectangles = 0, rectangleMarks = 0;
+    GLuint slices = 0, rectangles = 0, rectangleMarks = 0, projections = 0;
     bool rectanglesTried = false;
   };
 
@@ -116,6 +127,9 @@ class SliceRenderer {
                               bool rectangles);
   /// The layer image and mark texture of sorted groups, made for the frame's size.
   void prepareLayers(Functions& gl, glm::ivec2 size, int layers);
+  /// Draws the frame's ProjectionVolumeStyle fragments over its opaque surfaces with
+  /// `program` (sliceProjectionFragmentShader), its textures and uniforms set.
+  void drawProjections(Functions& gl, const SliceFrame& frame, GLuint program);
 
   std::map<int, Programs> programs_;  // by SliceVariant::key()
   std::unordered_map<uint64_t, Table> tables_;
@@ -127,6 +141,9 @@ class SliceRenderer {
   GLuint rectangleArray_ = 0, rectangleBuffer_ = 0, emptyArray_ = 0;
   GLuint layerImage_ = 0, markTexture_ = 0, markFramebuffer_ = 0;
   glm::ivec3 layerSize_{0};
+  // The opaque surfaces' ray distances, read while projections overwrite them.
+  GLuint distanceCopy_ = 0, projectionFramebuffer_ = 0;
+  glm::ivec2 distanceSize_{0};
 };
 
 }  // namespace volscene::gl
