@@ -224,6 +224,33 @@ TEST_F(GlPaging, AFrameThatNeedsMoreThanTheBudgetDrawsTheNearestPagesOnce) {
             std::string::npos);
 }
 
+TEST_F(GlPaging, PreIntegratedStepsReadingIntoEmptyPagesReadTheirResidentNeighbours) {
+  // Voxels of 200 up to x = 14, 0 beyond: only the 16 pages at x < 16 are non-empty and
+  // resident. Seen from +x, each ray's first step into them starts in an empty page (its front
+  // at x > 15.5), which a pre-integrated step reads: in the neighbouring page's apron, as the
+  // whole texture has it, and not in whatever slot the page table's empty entry points at.
+  VolumeInstance v = volume(GeneratedVolume::marschnerLobb, 0.5f);
+  auto data = std::make_shared<VolumeData>(*v.data);
+  std::vector<std::byte> bytes(wholeBytes);
+  for (size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = std::byte{i % volumeSide <= 14 ? uint8_t{200} : uint8_t{0}};
+  data->voxels = makeOwnedVoxels(std::move(bytes));
+  v.data = data;
+  RenderList list = listOf(lookAt({3.5f, 0.6f, 0.8f}, glm::vec3(0.0f)), v);
+  GlRenderOptions options;
+  options.preIntegrated = true;
+  RgbaImage reference = whole->render(list, options, wholeDiagnostics).opaque();
+  EXPECT_EQ(wholeDiagnostics.str(), "");
+  EXPECT_GT(largestChange(reference), 0.2f);
+  options.textureBudget = wholeBytes / 2;
+  RgbaImage image = paged->render(list, options, diagnostics).opaque();
+  EXPECT_EQ(diagnostics.str(), "");
+  EXPECT_EQ(paged->stats().pageUploads, 16u);
+  double db = psnr(image, reference);
+  std::printf("GlPaging pre-integrated into empty pages: %.1f dB\n", db);
+  EXPECT_GE(db, samePsnr);
+}
+
 TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
   // The renderer's most volumes in one frame, one of them paged, pre-integrated, lit and
   // clipped: the frame binds 3 samplers per volume, one for all pre-integration tables,
@@ -264,13 +291,10 @@ TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
   EXPECT_GT(largestChange(reference), 0.2f);
   double db = psnr(image, reference);
   std::printf("GlPaging eight volumes, one paged: %.1f dB\n", db);
-  // Measured on llvmpipe (Mesa 22.3): 51 dB with one value per pre-integrated step (one
-  // pixel at the clip plane's edge differing, unexplained); 46.5 dB since a step reads its
-  // front, middle and back and a step reaching out of an empty brick is taken. A known gap:
-  // the occupancy bit does not tell a transparent brick from one whose page is not resident,
-  // so such a step may read a page that is not there (reading the ends in the middle's page
-  // instead gave 44.1 dB).
-  EXPECT_GE(db, 44.0);
+  // Once 46.5 dB: a pre-integrated step reaching out of an empty brick into another was
+  // taken, reading pages that are not resident, and the atlas's size came from textureSize
+  // of the sampler array, which gave another volume's on llvmpipe (Mesa 22.3).
+  EXPECT_GE(db, samePsnr);
 }
 
 TEST(GlCache, HeldBytesStayWithinTheBudgetAcrossManyVolumes) {

@@ -53,6 +53,7 @@ struct VolumeGpu {
   glm::ivec4 order;
   glm::vec4 slab;
   glm::vec4 paging;
+  glm::vec4 texels;
 };
 
 struct MeshEntry {
@@ -1418,6 +1419,10 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     g.slab = glm::vec4(glm::length(axes[axis]) / unit, 0.0f, 0.0f, 0.0f);
     g.paging =
         glm::vec4(static_cast<float>(voxels->pageSize), static_cast<float>(pageApron), 0.0f, 0.0f);
+    g.texels = glm::vec4(
+        glm::vec3(voxels->pageSize > 0 ? voxels->slots * (voxels->pageSize + 2 * pageApron)
+                                       : v.data->dims),
+        0.0f);
     if (voxels->pageSize > 0) {
       notePages(*voxels, cls, v, list, viewProjection);
       paged.push_back({voxels, &cls, volumeData.size()});

@@ -223,6 +223,9 @@ struct VolumeData {
   ivec4 order;     // x sorted group (-1 none), y rank in it (nearest 0), z slice (-1 whole), w its axis
   vec4 slab;       // x a slice's thickness / unitDistance
   vec4 paging;     // x voxels per page (0: one whole texture), y the pages' apron
+  // xyz the voxel texture's extent (a paged volume's atlas): textureSize of an element of the
+  // sampler array, indexed in the sampling loops, gave another's on llvmpipe (Mesa 22.3).
+  vec4 texels;
 };
 layout(std430, binding = 5) readonly buffer VolumeBuffer { VolumeData volumes[]; };
 )glsl";
@@ -475,10 +478,38 @@ vec3 voxelCoord(int v, vec3 coord) {
   if (size > 0.0) {
     vec3 index = coord * volumes[v].dims.xyz - 0.5;
     ivec3 pages = (ivec3(volumes[v].dims.xyz) + int(size) - 1) / int(size);
-    ivec3 page = clamp(ivec3(floor((index + 0.5) / size)), ivec3(0), pages - 1);
-    vec3 origin = vec3(texelFetch(pageTables, page + ivec3(volumes[v].paging.z, 0, 0), 0).xyz);
-    vec3 local = index - (vec3(page) * size - volumes[v].paging.y);
-    return (origin + local + 0.5) / vec3(textureSize(voxels[v], 0));
+    ivec3 table = ivec3(volumes[v].paging.z, 0, 0);
+    vec3 inPage = (index + 0.5) / size;
+    ivec3 page = clamp(ivec3(floor(inPage)), ivec3(0), pages - 1);
+    ivec4 entry = texelFetch(pageTables, page + table, 0);
+    if (entry.w == 0) {
+      // Not resident (empty under the classification, or culled) yet read: a pre-integrated
+      // step's end or a gradient's neighbour just across from a resident page. The value is
+      // in the apron of the nearest resident neighbour across one, two or three faces
+      // (exact within apron - 0.5 voxels of it, that slot's edge value beyond).
+      vec3 into = clamp(inPage - vec3(page), 0.0, 1.0) - 0.5;
+      ivec3 toward = clamp(page + ivec3(sign(into)), ivec3(0), pages - 1) - page;
+      vec3 across = (0.5 - abs(into)) * size;
+      float nearest = 1e30;
+      ivec3 neighbour = page;
+      for (int n = 1; n < 8; ++n) {
+        vec3 pick = vec3(n & 1, (n >> 1) & 1, n >> 2);
+        ivec3 other = page + toward * ivec3(pick);
+        ivec4 candidate = texelFetch(pageTables, other + table, 0);
+        float distance = dot(pick * across, pick * across);
+        if (other != page && candidate.w != 0 && distance < nearest) {
+          nearest = distance;
+          neighbour = other;
+        }
+      }
+      if (neighbour != page) {
+        page = neighbour;
+        entry = texelFetch(pageTables, page + table, 0);
+      }
+    }
+    float side = size + 2.0 * volumes[v].paging.y;
+    vec3 local = clamp(index - (vec3(page) * size - volumes[v].paging.y), vec3(0.0), vec3(side - 1.0));
+    return (vec3(entry.xyz) + local + 0.5) / volumes[v].texels.xyz;
   }
 #endif
   return coord;
@@ -507,7 +538,7 @@ vec3 shade(int v, vec3 coord, vec3 world, vec3 view, vec3 color) {
   if (cls.w <= 0.0) return color;
   // Central differences one voxel apart, within the sample's page when paged.
   vec3 c = voxelCoord(v, coord);
-  vec3 h = 1.0 / vec3(textureSize(voxels[v], 0));
+  vec3 h = 1.0 / volumes[v].texels.xyz;
   vec3 g = vec3(textureLod(voxels[v], c + vec3(h.x, 0, 0), 0.0).r - textureLod(voxels[v], c - vec3(h.x, 0, 0), 0.0).r,
                 textureLod(voxels[v], c + vec3(0, h.y, 0), 0.0).r - textureLod(voxels[v], c - vec3(0, h.y, 0), 0.0).r,
                 textureLod(voxels[v], c + vec3(0, 0, h.z), 0.0).r - textureLod(voxels[v], c - vec3(0, 0, h.z), 0.0).r);
@@ -851,8 +882,9 @@ void integrateVolumes(float a, float b, uint include) {
     if (!occupiedAt(probe, include)) {
       int next = int(min(ceil((probe + emptyDistance(probe, include) - reach - a) / delta - 0.5), float(n)));
       // A sample whose brick is empty is never taken (a paged volume's empty pages are not
-      // resident); a pre-integrated step reaching out of the brick is.
-      if (next > k || reach == 0.0) {
+      // resident); a pre-integrated step reaching out of the brick is when its middle or
+      // back lies in an occupied one, so that one of its reads is in a resident page.
+      if (next > k || reach == 0.0 || !(occupiedAt(t, include) || occupiedAt(t + reach, include))) {
         k = max(next, k + 1);
         continue;
       }
