@@ -407,18 +407,20 @@ TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
   v.material = SurfaceMaterial{};
   list.volumes.push_back(v);
   list.surfaces.push_back(quad(2, 0.6f, glm::vec4(0.9f, 0.9f, 0.9f, 0.3f), glm::mat4(1.0f)));
+  // A second volume, uploaded whole, overlapping its box: the slicing methods once took the
+  // paged one's atlas extent from textureSize of the indexed sampler array, which gave the
+  // other volume's on llvmpipe (43 to 56 dB), and ray casting sampled the paged one wherever
+  // the other's brick was occupied, in pages that are not resident (44.5 dB).
+  list.volumes.push_back(generated(2, GeneratedVolume::blobs, 16, {1.6f, 0.0f, 0.0f}));
   Diagnostics pagedDiagnostics;
   auto paged = GlRenderer::createHeadless(imageSize, imageSize, pagedDiagnostics);
   ASSERT_NE(paged, nullptr);
-  // Every method draws the paged volume from the same atlas, uploaded once. Floors: raycast
-  // and slices2d give the whole texture's image to the bit on llvmpipe; slices3d's samples
-  // differ in isolated pixels, by a level or two (49 dB).
-  for (auto [method, floor] :
-       {std::pair(GlMethod::raycast, 60.0), std::pair(GlMethod::slices3d, 45.0),
-        std::pair(GlMethod::slices2d, 60.0)}) {
+  // Every method draws the paged volume from the same atlas, uploaded once, and gives the
+  // whole texture's image (to the bit on llvmpipe, Mesa 22.3).
+  for (GlMethod method : {GlMethod::raycast, GlMethod::slices3d, GlMethod::slices2d}) {
     GlImage whole = render(list, method, 0.5f);
     uint64_t wholeBytes = renderer->stats().volumeBytes;
-    EXPECT_EQ(wholeBytes, 64u * 64u * 64u);
+    EXPECT_EQ(wholeBytes, 64u * 64u * 64u + 16u * 16u * 16u);
     // The ball is drawn: the centre is far from the sky colour.
     glm::vec4 middle = whole.at(imageSize / 2, imageSize / 2);
     EXPECT_GT(glm::length(glm::vec3(middle) - glm::vec3(0.1f, 0.1f, 0.15f)), 0.2f)
@@ -436,8 +438,8 @@ TEST_F(GlSlices, PagedVolumeUnderABudgetMatchesTheWholeTexture) {
     std::printf("GlSlices paged volume %s: %llu bytes uploaded against %llu whole, %.1f dB\n",
                 methodName(method), static_cast<unsigned long long>(pagedBytes),
                 static_cast<unsigned long long>(wholeBytes), db);
-    EXPECT_EQ(pagedBytes, 8u * 20u * 20u * 20u);
-    EXPECT_GE(db, floor) << methodName(method);
+    EXPECT_EQ(pagedBytes, 8u * 20u * 20u * 20u + 16u * 16u * 16u);
+    EXPECT_GE(db, 60.0) << methodName(method);
   }
 }
 

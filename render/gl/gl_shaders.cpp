@@ -747,11 +747,11 @@ ivec3 brickAt(int v, vec3 index) {
   return clamp(ivec3(floor((index + 0.5) / volumes[v].dims.w)), ivec3(0), lastBrick[v]);
 }
 
-// Whether a sample at t may be non-empty in some volume of `include` (a bit per volume): its
+// The volumes of `include` (a bit per volume) in which a sample at t may be non-empty: its
 // brick (with the voxels trilinear filtering reads beyond it) reaches a transfer entry with
 // opacity. The brick's occupancy is fetched only when the ray enters a new brick.
-bool occupiedAt(float t, uint include) {
-  bool occupied = false;
+uint occupiedAt(float t, uint include) {
+  uint occupied = 0u;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
     insideBox[v] = (include & (1u << v)) != 0u && t >= volumeEnter[v] && t < volumeExit[v];
     if (insideBox[v]) {
@@ -760,7 +760,7 @@ bool occupiedAt(float t, uint include) {
         currentBrick[v] = brick;
         brickOccupied[v] = texelFetch(occupancy[v], brick, 0).r > 0.0;
       }
-      occupied = occupied || brickOccupied[v];
+      if (brickOccupied[v]) occupied |= 1u << v;
     }
   }
   return occupied;
@@ -879,23 +879,30 @@ void integrateVolumes(float a, float b, uint include) {
     // One fetch per brick entered; the jump is worked out only where a brick is empty, so
     // that dense volumes pay little for the skipping.
     float probe = t - reach;
-    if (!occupiedAt(probe, include)) {
+    uint occupied = occupiedAt(probe, include);
+    if (occupied == 0u) {
       int next = int(min(ceil((probe + emptyDistance(probe, include) - reach - a) / delta - 0.5), float(n)));
-      // A sample whose brick is empty is never taken (a paged volume's empty pages are not
-      // resident); a pre-integrated step reaching out of the brick is when its middle or
-      // back lies in an occupied one, so that one of its reads is in a resident page.
-      if (next > k || reach == 0.0 || !(occupiedAt(t, include) || occupiedAt(t + reach, include))) {
+      if (next > k || reach == 0.0) {
         k = max(next, k + 1);
         continue;
       }
     }
+    // A volume's sample is taken only where its brick is occupied (a paged volume's empty
+    // pages are not resident, their reads meaningless); a pre-integrated step's where one of
+    // its reads is (the others then lie in a resident page's apron or its neighbour's).
+#if PRE_INTEGRATED
+    if (VOLUME_COUNT > 1 || occupied == 0u) occupied |= occupiedAt(t, include) | occupiedAt(t + reach, include);
+    if (occupied == 0u) {
+      ++k;
+      continue;
+    }
+#endif
     float sigma = 0.0;
     vec3 emission = vec3(0.0);
     for (int v = 0; v < VOLUME_COUNT; ++v) {
+      if ((occupied & (1u << v)) == 0u) continue;
 #if VOLUME_COUNT > 1 || PRE_INTEGRATED
-      if ((include & (1u << v)) == 0u || t < volumeEnter[v] || t >= volumeExit[v]) continue;
-#else
-      if (!insideBox[v]) continue;
+      if (t < volumeEnter[v] || t >= volumeExit[v]) continue;
 #endif
       vec3 world = worldOrigin[v] + t * worldStep[v];
 #if CLIPPED
