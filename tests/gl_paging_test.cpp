@@ -26,6 +26,8 @@ constexpr uint64_t slotBytes = 20u * 20u * 20u;
 // Paged and whole images agree within 1e-5 on llvmpipe (Mesa 22.3: over 100 dB, often to the
 // bit); the atlas coordinates round differently from the whole texture's.
 constexpr double samePsnr = 60.0;
+// A pre-integration table: 256² RGBA floats.
+constexpr uint64_t tableLayerBytes = 256u * 256u * 16u;
 
 /// A camera at `position` looking at `target`, y up.
 Camera lookAt(glm::vec3 position, glm::vec3 target, float fieldOfView = 0.785398f) {
@@ -337,9 +339,50 @@ TEST(GlCache, HeldBytesStayWithinTheBudgetAcrossManyVolumes) {
                 static_cast<unsigned long long>(s.cacheBytes),
                 static_cast<unsigned long long>(s.gpuBytesHeld));
     EXPECT_EQ(s.cacheBytes, budget > 0 ? 4 * perVolume : 40 * perVolume);
-    // Besides the cache, the 8 pre-integration layers of 256² RGBA floats.
-    EXPECT_EQ(s.gpuBytesHeld, s.cacheBytes + 8u * 256u * 256u * 16u);
+    // Besides the cache, one pre-integration layer of 256² RGBA floats (one volume a frame).
+    EXPECT_EQ(s.gpuBytesHeld, s.cacheBytes + tableLayerBytes);
   }
+}
+
+TEST(GlCache, PreIntegrationLayersGrowWithTheVolumesOfAFrame) {
+  // Ray casting's pre-integration tables lie in one layered texture, a layer per volume of
+  // the frame: held for as many as a frame has needed (not for the 8 a frame may have), and
+  // laid afresh when grown.
+  auto scene = [](int count) {
+    RenderList list =
+        listOf(lookAt({0.0f, 1.0f, 4.0f}, glm::vec3(0.0f)), volume(GeneratedVolume::blobs, 0.2f));
+    list.volumes[0].data = generateVolume(GeneratedVolume::blobs, glm::ivec3(16));
+    list.volumes[0].indexToWorld = glm::mat4(list.volumes[0].data->indexToLocal());
+    for (int i = 1; i < count; ++i) {
+      VolumeInstance v = list.volumes[0];
+      v.id = static_cast<uint64_t>(i + 1);
+      v.transfer.color[2] = glm::vec3(0.1f * static_cast<float>(i), 0.2f, 0.9f);
+      v.indexToWorld = glm::translate(glm::mat4(1.0f), {1.5f * static_cast<float>(i), 0.0f, 0.0f}) *
+                       v.indexToWorld;
+      list.volumes.push_back(v);
+    }
+    return list;
+  };
+  Diagnostics diagnostics;
+  auto renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+  ASSERT_NE(renderer, nullptr);
+  GlRenderOptions options;
+  options.preIntegrated = true;
+  auto tableBytes = [&] { return renderer->stats().gpuBytesHeld - renderer->stats().cacheBytes; };
+  RgbaImage one = renderer->render(scene(1), options, diagnostics).opaque();
+  EXPECT_EQ(tableBytes(), tableLayerBytes);
+  RgbaImage three = renderer->render(scene(3), options, diagnostics).opaque();
+  EXPECT_EQ(tableBytes(), 3 * tableLayerBytes);
+  RgbaImage oneAgain = renderer->render(scene(1), options, diagnostics).opaque();
+  EXPECT_EQ(tableBytes(), 3 * tableLayerBytes);
+  EXPECT_EQ(diagnostics.str(), "");
+  // The grown texture holds every volume's table: the images are those of a fresh renderer.
+  auto fresh = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+  ASSERT_NE(fresh, nullptr);
+  RgbaImage freshThree = fresh->render(scene(3), options, diagnostics).opaque();
+  EXPECT_GT(largestChange(freshThree), 0.2f);
+  EXPECT_EQ(psnr(three, freshThree), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(psnr(oneAgain, one), std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

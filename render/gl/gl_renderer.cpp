@@ -334,9 +334,10 @@ struct GlRenderer::Impl {
   GLuint pageTables = 0;
   glm::ivec3 pageTablesExtent{0};
   std::vector<std::array<uint64_t, 3>> pageTablesHeld;
-  /// Ray casting's pre-integration tables, volume v's in layer v, and the classification id
-  /// and table serial each layer holds.
+  /// Ray casting's pre-integration tables, volume v's in layer v, as many layers as the
+  /// frames so far needed, and the classification id and table serial each layer holds.
   GLuint tableLayers = 0;
+  int tableLayerCount = 0;
   std::array<std::pair<uint64_t, uint64_t>, maxVolumes> layerHeld{};
   gl::SliceRenderer slices;
   gl::ClipMaskAtlas clipMasks;
@@ -559,13 +560,18 @@ struct GlRenderer::Impl {
       c.tableThickness = thickness;
       c.tableSerial = ++serials;
     }
-    if (tableLayers == 0) {
+    if (static_cast<int>(layer) >= tableLayerCount) {
+      // Grown to the frame's volumes (1 MiB a layer); the new texture's layers are all laid
+      // afresh.
+      gl.DeleteTextures(1, &tableLayers);
+      tableLayerCount = static_cast<int>(layer) + 1;
       gl.CreateTextures(GL_TEXTURE_2D_ARRAY, 1, &tableLayers);
-      gl.TextureStorage3D(tableLayers, 1, GL_RGBA32F, tableSize, tableSize, maxVolumes);
+      gl.TextureStorage3D(tableLayers, 1, GL_RGBA32F, tableSize, tableSize, tableLayerCount);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      layerHeld.fill({});
     }
     std::pair<uint64_t, uint64_t> held(v.id, c.tableSerial);
     if (layerHeld[layer] == held) return;
@@ -1099,13 +1105,12 @@ struct GlRenderer::Impl {
       if (which == 3) evict(classes, static_cast<uint64_t>(key), releaseClassEntry);
     }
     stats.cacheBytes = held;
-    stats.gpuBytesHeld =
-        held +
-        static_cast<uint64_t>(pageTablesExtent.x) * static_cast<uint64_t>(pageTablesExtent.y) *
-            static_cast<uint64_t>(pageTablesExtent.z) * sizeof(glm::ivec4) +
-        (tableLayers != 0
-             ? static_cast<uint64_t>(tableSize) * tableSize * maxVolumes * sizeof(glm::vec4)
-             : 0);
+    stats.gpuBytesHeld = held +
+                         static_cast<uint64_t>(pageTablesExtent.x) *
+                             static_cast<uint64_t>(pageTablesExtent.y) *
+                             static_cast<uint64_t>(pageTablesExtent.z) * sizeof(glm::ivec4) +
+                         static_cast<uint64_t>(tableSize) * tableSize *
+                             static_cast<uint64_t>(tableLayerCount) * sizeof(glm::vec4);
   }
 
   /// The opaque (or, with `capture`, the fragment capture) surface program.
@@ -1595,8 +1600,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   float stepLength = step * (volumeCount > 0 ? smallestSpacing : 1.0f);
   if (variant.paged) gl.BindTextureUnit(static_cast<GLuint>(3 + 3 * volumeCount), pageTables);
   if (variant.preIntegrated) {
-    // A step is two slabs (preIntegratedSample).
-    for (size_t v = 0; v < volumeInstances.size(); ++v)
+    // A step is two slabs (preIntegratedSample). Laid from the last layer, so that a
+    // texture grown for it is grown once.
+    for (size_t v = volumeInstances.size(); v-- > 0;)
       layTable(v, *volumeClasses[v], *volumeInstances[v], 0.5f * stepLength);
     gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount), tableLayers);
   }
