@@ -385,5 +385,32 @@ TEST(GlCache, PreIntegrationLayersGrowWithTheVolumesOfAFrame) {
   EXPECT_EQ(psnr(oneAgain, one), std::numeric_limits<double>::infinity());
 }
 
+TEST(GlCache, SwitchingBetweenTwoStepsBuildsEachPreIntegrationTableOnce) {
+  // A viewer coarsens the step while the user moves and restores it after: ray casting and
+  // slices3d keep a volume's tables for both steps instead of building one again at every switch.
+  RenderList list =
+      listOf(lookAt({0.0f, 1.0f, 4.0f}, glm::vec3(0.0f)), volume(GeneratedVolume::blobs, 0.2f));
+  for (GlMethod method : {GlMethod::raycast, GlMethod::slices3d}) {
+    Diagnostics diagnostics;
+    auto renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+    ASSERT_NE(renderer, nullptr);
+    GlRenderOptions options;
+    options.method = method;
+    options.preIntegrated = true;
+    std::vector<RgbaImage> images;
+    for (float step : {1.0f, 2.0f, 1.0f, 2.0f, 1.0f}) {
+      options.step = step;
+      images.push_back(renderer->render(list, options, diagnostics).opaque());
+    }
+    EXPECT_EQ(diagnostics.str(), "");
+    EXPECT_EQ(renderer->stats().preIntegrationTables, 2u) << static_cast<int>(method);
+    // The kept tables are those of their steps: each image is the first of its step's.
+    EXPECT_LT(psnr(images[0], images[1]), 100.0) << static_cast<int>(method);
+    for (size_t i = 2; i < images.size(); ++i)
+      EXPECT_EQ(psnr(images[i], images[i % 2]), std::numeric_limits<double>::infinity())
+          << static_cast<int>(method) << " frame " << i;
+  }
+}
+
 }  // namespace
 }  // namespace volscene

@@ -121,11 +121,16 @@ struct ClassEntry {
   /// that are not resident cleared, as of the voxels' `residency` in `maskedFor`.
   std::vector<uint8_t> occupied, pageOccupied;
   uint64_t maskedFor = 0;
-  /// Ray casting's pre-integration table (gl_slices.h) and what it was built for.
-  std::vector<glm::vec4> table;
-  TransferFunction tableTransfer;
-  float tableExtinction = 0.0f, tableThickness = 0.0f;
-  uint64_t tableSerial = 0;
+  /// Ray casting's pre-integration tables (gl_slices.h) and what each was built for: the
+  /// last two thicknesses, so that a viewer switching between its coarse step while moving
+  /// and its full one builds neither again.
+  struct Table {
+    std::vector<glm::vec4> values;
+    TransferFunction transfer;
+    float extinction = 0.0f, thickness = 0.0f;
+    uint64_t serial = 0;
+  };
+  std::array<Table, 2> tables;
   /// GL bytes held: transfer table and occupancy.
   uint64_t bytes = 0;
   uint64_t lastFrame = 0;
@@ -552,13 +557,22 @@ struct GlRenderer::Impl {
     float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
     float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : spacing;
     float extinction = (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
-    if (c.table.empty() || c.tableTransfer != v.transfer || c.tableExtinction != extinction ||
-        c.tableThickness != thickness) {
-      c.table = gl::preIntegrationTable(v.transfer, extinction, thickness, tableSize);
-      c.tableTransfer = v.transfer;
-      c.tableExtinction = extinction;
-      c.tableThickness = thickness;
-      c.tableSerial = ++serials;
+    auto fits = [&](const ClassEntry::Table& t) {
+      return !t.values.empty() && t.transfer == v.transfer && t.extinction == extinction &&
+             t.thickness == thickness;
+    };
+    // The matching table, else the older one rebuilt.
+    ClassEntry::Table& table = fits(c.tables[0])                          ? c.tables[0]
+                               : fits(c.tables[1])                        ? c.tables[1]
+                               : c.tables[0].serial <= c.tables[1].serial ? c.tables[0]
+                                                                          : c.tables[1];
+    if (!fits(table)) {
+      table.values = gl::preIntegrationTable(v.transfer, extinction, thickness, tableSize);
+      table.transfer = v.transfer;
+      table.extinction = extinction;
+      table.thickness = thickness;
+      table.serial = ++serials;
+      ++stats.preIntegrationTables;
     }
     if (static_cast<int>(layer) >= tableLayerCount) {
       // Grown to the frame's volumes (1 MiB a layer); the new texture's layers are all laid
@@ -573,10 +587,10 @@ struct GlRenderer::Impl {
       gl.TextureParameteri(tableLayers, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
       layerHeld.fill({});
     }
-    std::pair<uint64_t, uint64_t> held(v.id, c.tableSerial);
+    std::pair<uint64_t, uint64_t> held(v.id, table.serial);
     if (layerHeld[layer] == held) return;
     gl.TextureSubImage3D(tableLayers, 0, 0, 0, static_cast<GLint>(layer), tableSize, tableSize, 1,
-                         GL_RGBA, GL_FLOAT, c.table.data());
+                         GL_RGBA, GL_FLOAT, table.values.data());
     layerHeld[layer] = held;
   }
   void releaseClass(ClassEntry& e) {
@@ -1661,7 +1675,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     f.compile = [&](const std::string& vertex, const std::string& fragment, const char* what) {
       return compile(vertex, fragment, what, diagnostics);
     };
+    uint64_t tablesBefore = slices.tablesBuilt();
     slices.draw(gl, f, diagnostics);
+    stats.preIntegrationTables += slices.tablesBuilt() - tablesBefore;
   }
   sweepCache(options.cacheBudget);
 }

@@ -77,6 +77,8 @@ struct GlStats {
   uint64_t cacheBytes = 0;
   uint64_t gpuBytesHeld = 0;
   uint64_t transferUploads = 0;
+  /// Pre-integration tables built (ray casting's and the slicing methods').
+  uint64_t preIntegrationTables = 0;
   uint64_t occupancyUpdates = 0;
   /// Uploads of the meshed clip shapes' mask atlas.
   uint64_t clipMaskUploads = 0;

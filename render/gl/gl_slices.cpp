@@ -386,12 +386,18 @@ void SliceRenderer::prepareLayers(Functions& gl, glm::ivec2 size, int layers) {
 }
 
 GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, float thickness) {
-  Table& t = tables_[volume.id];
-  t.lastFrame = frame_;
+  std::array<Table, 2>& pair = tables_[volume.id];
   float extinction = extinctionScale(volume);
-  if (t.texture != 0 && t.transfer == volume.transfer && t.extinction == extinction &&
-      t.thickness == thickness)
-    return t.texture;
+  auto fits = [&](const Table& t) {
+    return t.texture != 0 && t.transfer == volume.transfer && t.extinction == extinction &&
+           t.thickness == thickness;
+  };
+  Table& t = fits(pair[0])                            ? pair[0]
+             : fits(pair[1])                          ? pair[1]
+             : pair[0].lastFrame <= pair[1].lastFrame ? pair[0]
+                                                      : pair[1];
+  t.lastFrame = frame_;
+  if (fits(t)) return t.texture;
   if (t.texture == 0) {
     gl.CreateTextures(GL_TEXTURE_2D, 1, &t.texture);
     gl.TextureStorage2D(t.texture, 1, GL_RGBA32F, tableSize, tableSize);
@@ -403,6 +409,7 @@ GLuint SliceRenderer::tableFor(Functions& gl, const VolumeInstance& volume, floa
   std::vector<glm::vec4> table =
       preIntegrationTable(volume.transfer, extinction, thickness, tableSize);
   gl.TextureSubImage2D(t.texture, 0, 0, 0, tableSize, tableSize, GL_RGBA, GL_FLOAT, table.data());
+  ++tablesBuilt_;
   t.transfer = volume.transfer;
   t.extinction = extinction;
   t.thickness = thickness;
@@ -413,7 +420,8 @@ void SliceRenderer::release(Functions& gl) {
   for (auto& [key, p] : programs_)
     for (GLuint program : {p.slices, p.rectangles, p.rectangleMarks}) gl.DeleteProgram(program);
   programs_.clear();
-  for (auto& [id, t] : tables_) gl.DeleteTextures(1, &t.texture);
+  for (auto& [id, pair] : tables_)
+    for (Table& t : pair) gl.DeleteTextures(1, &t.texture);
   tables_.clear();
   for (GLuint program : {surfacePrograms_[0], surfacePrograms_[1], surfaceMarkProgram_,
                          flushProgram_, flushAllProgram_})
@@ -851,13 +859,17 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   gl.Disable(GL_DEPTH_TEST);
   gl.Disable(GL_BLEND);
   gl.BindVertexArray(0);
-  for (auto it = tables_.begin(); it != tables_.end();)
-    if (frame_ - it->second.lastFrame > tableLifetime) {
-      gl.DeleteTextures(1, &it->second.texture);
+  for (auto it = tables_.begin(); it != tables_.end();) {
+    for (Table& t : it->second)
+      if (t.texture != 0 && frame_ - t.lastFrame > tableLifetime) {
+        gl.DeleteTextures(1, &t.texture);
+        t = Table{};
+      }
+    if (it->second[0].texture == 0 && it->second[1].texture == 0)
       it = tables_.erase(it);
-    } else {
+    else
       ++it;
-    }
+  }
 }
 
 }  // namespace volscene::gl

@@ -17,6 +17,7 @@
 // rank order, between the box faces (and fragments) that cut a ray: each slice keeps the
 // layers of the piece of ray it is in in a per-pixel layer image, flushed at each cut.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -91,9 +92,12 @@ class SliceRenderer {
   void draw(Functions& gl, const SliceFrame& frame, Diagnostics& diagnostics);
   /// Deletes the GL objects (the context must be current).
   void release(Functions& gl);
-  /// `volume`'s pre-integration table for slabs `thickness` world units thick, rebuilt when
-  /// its classification or the thickness changes.
+  /// `volume`'s pre-integration table for slabs `thickness` world units thick: one of the
+  /// last two it was built for (a viewer's coarse step while moving and its full one), else
+  /// the older of them rebuilt.
   GLuint tableFor(Functions& gl, const VolumeInstance& volume, float thickness);
+  /// Pre-integration tables built so far.
+  uint64_t tablesBuilt() const { return tablesBuilt_; }
 
  private:
   /// One volume's pre-integration table and what it was built for.
@@ -118,7 +122,8 @@ class SliceRenderer {
   void prepareLayers(Functions& gl, glm::ivec2 size, int layers);
 
   std::map<int, Programs> programs_;  // by SliceVariant::key()
-  std::unordered_map<uint64_t, Table> tables_;
+  std::unordered_map<uint64_t, std::array<Table, 2>> tables_;
+  uint64_t tablesBuilt_ = 0;
   uint64_t frame_ = 0;
   GLuint surfacePrograms_[2] = {0, 0};  // unfogged, fogged
   GLuint surfaceMarkProgram_ = 0;
