@@ -26,6 +26,8 @@ constexpr uint64_t slotBytes = 20u * 20u * 20u;
 // Paged and whole images agree within 1e-5 on llvmpipe (Mesa 22.3: over 100 dB, often to the
 // bit); the atlas coordinates round differently from the whole texture's.
 constexpr double samePsnr = 60.0;
+// A pre-integration table: 256² RGBA floats.
+constexpr uint64_t tableLayerBytes = 256u * 256u * 16u;
 
 /// A camera at `position` looking at `target`, y up.
 Camera lookAt(glm::vec3 position, glm::vec3 target, float fieldOfView = 0.785398f) {
@@ -224,6 +226,33 @@ TEST_F(GlPaging, AFrameThatNeedsMoreThanTheBudgetDrawsTheNearestPagesOnce) {
             std::string::npos);
 }
 
+TEST_F(GlPaging, PreIntegratedStepsReadingIntoEmptyPagesReadTheirResidentNeighbours) {
+  // Voxels of 200 up to x = 14, 0 beyond: only the 16 pages at x < 16 are non-empty and
+  // resident. Seen from +x, each ray's first step into them starts in an empty page (its front
+  // at x > 15.5), which a pre-integrated step reads: in the neighbouring page's apron, as the
+  // whole texture has it, and not in whatever slot the page table's empty entry points at.
+  VolumeInstance v = volume(GeneratedVolume::marschnerLobb, 0.5f);
+  auto data = std::make_shared<VolumeData>(*v.data);
+  std::vector<std::byte> bytes(wholeBytes);
+  for (size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = std::byte{i % volumeSide <= 14 ? uint8_t{200} : uint8_t{0}};
+  data->voxels = makeOwnedVoxels(std::move(bytes));
+  v.data = data;
+  RenderList list = listOf(lookAt({3.5f, 0.6f, 0.8f}, glm::vec3(0.0f)), v);
+  GlRenderOptions options;
+  options.preIntegrated = true;
+  RgbaImage reference = whole->render(list, options, wholeDiagnostics).opaque();
+  EXPECT_EQ(wholeDiagnostics.str(), "");
+  EXPECT_GT(largestChange(reference), 0.2f);
+  options.textureBudget = wholeBytes / 2;
+  RgbaImage image = paged->render(list, options, diagnostics).opaque();
+  EXPECT_EQ(diagnostics.str(), "");
+  EXPECT_EQ(paged->stats().pageUploads, 16u);
+  double db = psnr(image, reference);
+  std::printf("GlPaging pre-integrated into empty pages: %.1f dB\n", db);
+  EXPECT_GE(db, samePsnr);
+}
+
 TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
   // The renderer's most volumes in one frame, one of them paged, pre-integrated, lit and
   // clipped: the frame binds 3 samplers per volume, one for all pre-integration tables,
@@ -264,13 +293,10 @@ TEST_F(GlPaging, EightVolumesWithOnePagedRenderPreIntegratedAndClipped) {
   EXPECT_GT(largestChange(reference), 0.2f);
   double db = psnr(image, reference);
   std::printf("GlPaging eight volumes, one paged: %.1f dB\n", db);
-  // Measured on llvmpipe (Mesa 22.3): 51 dB with one value per pre-integrated step (one
-  // pixel at the clip plane's edge differing, unexplained); 46.5 dB since a step reads its
-  // front, middle and back and a step reaching out of an empty brick is taken. A known gap:
-  // the occupancy bit does not tell a transparent brick from one whose page is not resident,
-  // so such a step may read a page that is not there (reading the ends in the middle's page
-  // instead gave 44.1 dB).
-  EXPECT_GE(db, 44.0);
+  // Once 46.5 dB: a pre-integrated step reaching out of an empty brick into another was
+  // taken, reading pages that are not resident, and the atlas's size came from textureSize
+  // of the sampler array, which gave another volume's on llvmpipe (Mesa 22.3).
+  EXPECT_GE(db, samePsnr);
 }
 
 TEST(GlCache, HeldBytesStayWithinTheBudgetAcrossManyVolumes) {
@@ -313,8 +339,76 @@ TEST(GlCache, HeldBytesStayWithinTheBudgetAcrossManyVolumes) {
                 static_cast<unsigned long long>(s.cacheBytes),
                 static_cast<unsigned long long>(s.gpuBytesHeld));
     EXPECT_EQ(s.cacheBytes, budget > 0 ? 4 * perVolume : 40 * perVolume);
-    // Besides the cache, the 8 pre-integration layers of 256² RGBA floats.
-    EXPECT_EQ(s.gpuBytesHeld, s.cacheBytes + 8u * 256u * 256u * 16u);
+    // Besides the cache, one pre-integration layer of 256² RGBA floats (one volume a frame).
+    EXPECT_EQ(s.gpuBytesHeld, s.cacheBytes + tableLayerBytes);
+  }
+}
+
+TEST(GlCache, PreIntegrationLayersGrowWithTheVolumesOfAFrame) {
+  // Ray casting's pre-integration tables lie in one layered texture, a layer per volume of
+  // the frame: held for as many as a frame has needed (not for the 8 a frame may have), and
+  // laid afresh when grown.
+  auto scene = [](int count) {
+    RenderList list =
+        listOf(lookAt({0.0f, 1.0f, 4.0f}, glm::vec3(0.0f)), volume(GeneratedVolume::blobs, 0.2f));
+    list.volumes[0].data = generateVolume(GeneratedVolume::blobs, glm::ivec3(16));
+    list.volumes[0].indexToWorld = glm::mat4(list.volumes[0].data->indexToLocal());
+    for (int i = 1; i < count; ++i) {
+      VolumeInstance v = list.volumes[0];
+      v.id = static_cast<uint64_t>(i + 1);
+      v.transfer.color[2] = glm::vec3(0.1f * static_cast<float>(i), 0.2f, 0.9f);
+      v.indexToWorld = glm::translate(glm::mat4(1.0f), {1.5f * static_cast<float>(i), 0.0f, 0.0f}) *
+                       v.indexToWorld;
+      list.volumes.push_back(v);
+    }
+    return list;
+  };
+  Diagnostics diagnostics;
+  auto renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+  ASSERT_NE(renderer, nullptr);
+  GlRenderOptions options;
+  options.preIntegrated = true;
+  auto tableBytes = [&] { return renderer->stats().gpuBytesHeld - renderer->stats().cacheBytes; };
+  RgbaImage one = renderer->render(scene(1), options, diagnostics).opaque();
+  EXPECT_EQ(tableBytes(), tableLayerBytes);
+  RgbaImage three = renderer->render(scene(3), options, diagnostics).opaque();
+  EXPECT_EQ(tableBytes(), 3 * tableLayerBytes);
+  RgbaImage oneAgain = renderer->render(scene(1), options, diagnostics).opaque();
+  EXPECT_EQ(tableBytes(), 3 * tableLayerBytes);
+  EXPECT_EQ(diagnostics.str(), "");
+  // The grown texture holds every volume's table: the images are those of a fresh renderer.
+  auto fresh = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+  ASSERT_NE(fresh, nullptr);
+  RgbaImage freshThree = fresh->render(scene(3), options, diagnostics).opaque();
+  EXPECT_GT(largestChange(freshThree), 0.2f);
+  EXPECT_EQ(psnr(three, freshThree), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(psnr(oneAgain, one), std::numeric_limits<double>::infinity());
+}
+
+TEST(GlCache, SwitchingBetweenTwoStepsBuildsEachPreIntegrationTableOnce) {
+  // A viewer coarsens the step while the user moves and restores it after: ray casting and
+  // slices3d keep a volume's tables for both steps instead of building one again at every switch.
+  RenderList list =
+      listOf(lookAt({0.0f, 1.0f, 4.0f}, glm::vec3(0.0f)), volume(GeneratedVolume::blobs, 0.2f));
+  for (GlMethod method : {GlMethod::raycast, GlMethod::slices3d}) {
+    Diagnostics diagnostics;
+    auto renderer = GlRenderer::createHeadless(imageSize, imageSize, diagnostics);
+    ASSERT_NE(renderer, nullptr);
+    GlRenderOptions options;
+    options.method = method;
+    options.preIntegrated = true;
+    std::vector<RgbaImage> images;
+    for (float step : {1.0f, 2.0f, 1.0f, 2.0f, 1.0f}) {
+      options.step = step;
+      images.push_back(renderer->render(list, options, diagnostics).opaque());
+    }
+    EXPECT_EQ(diagnostics.str(), "");
+    EXPECT_EQ(renderer->stats().preIntegrationTables, 2u) << static_cast<int>(method);
+    // The kept tables are those of their steps: each image is the first of its step's.
+    EXPECT_LT(psnr(images[0], images[1]), 100.0) << static_cast<int>(method);
+    for (size_t i = 2; i < images.size(); ++i)
+      EXPECT_EQ(psnr(images[i], images[i % 2]), std::numeric_limits<double>::infinity())
+          << static_cast<int>(method) << " frame " << i;
   }
 }
 

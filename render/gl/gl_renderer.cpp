@@ -53,6 +53,7 @@ struct VolumeGpu {
   glm::ivec4 order;
   glm::vec4 slab;
   glm::vec4 paging;
+  glm::vec4 texels;
 };
 
 struct MeshEntry {
@@ -120,11 +121,16 @@ struct ClassEntry {
   /// that are not resident cleared, as of the voxels' `residency` in `maskedFor`.
   std::vector<uint8_t> occupied, pageOccupied;
   uint64_t maskedFor = 0;
-  /// Ray casting's pre-integration table (gl_slices.h) and what it was built for.
-  std::vector<glm::vec4> table;
-  TransferFunction tableTransfer;
-  float tableExtinction = 0.0f, tableThickness = 0.0f;
-  uint64_t tableSerial = 0;
+  /// Ray casting's pre-integration tables (gl_slices.h) and what each was built for: the
+  /// last two thicknesses, so that a viewer switching between its coarse step while moving
+  /// and its full one builds neither again.
+  struct Table {
+    std::vector<glm::vec4> values;
+    TransferFunction transfer;
+    float extinction = 0.0f, thickness = 0.0f;
+    uint64_t serial = 0;
+  };
+  std::array<Table, 2> tables;
   /// GL bytes held: transfer table and occupancy.
   uint64_t bytes = 0;
   uint64_t lastFrame = 0;
@@ -333,9 +339,10 @@ struct GlRenderer::Impl {
   GLuint pageTables = 0;
   glm::ivec3 pageTablesExtent{0};
   std::vector<std::array<uint64_t, 3>> pageTablesHeld;
-  /// Ray casting's pre-integration tables, volume v's in layer v, and the classification id
-  /// and table serial each layer holds.
+  /// Ray casting's pre-integration tables, volume v's in layer v, as many layers as the
+  /// frames so far needed, and the classification id and table serial each layer holds.
   GLuint tableLayers = 0;
+  int tableLayerCount = 0;
   std::array<std::pair<uint64_t, uint64_t>, maxVolumes> layerHeld{};
   gl::SliceRenderer slices;
   gl::ClipMaskAtlas clipMasks;
@@ -550,26 +557,40 @@ struct GlRenderer::Impl {
     float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
     float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : spacing;
     float extinction = (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
-    if (c.table.empty() || c.tableTransfer != v.transfer || c.tableExtinction != extinction ||
-        c.tableThickness != thickness) {
-      c.table = gl::preIntegrationTable(v.transfer, extinction, thickness, tableSize);
-      c.tableTransfer = v.transfer;
-      c.tableExtinction = extinction;
-      c.tableThickness = thickness;
-      c.tableSerial = ++serials;
+    auto fits = [&](const ClassEntry::Table& t) {
+      return !t.values.empty() && t.transfer == v.transfer && t.extinction == extinction &&
+             t.thickness == thickness;
+    };
+    // The matching table, else the older one rebuilt.
+    ClassEntry::Table& table = fits(c.tables[0])                          ? c.tables[0]
+                               : fits(c.tables[1])                        ? c.tables[1]
+                               : c.tables[0].serial <= c.tables[1].serial ? c.tables[0]
+                                                                          : c.tables[1];
+    if (!fits(table)) {
+      table.values = gl::preIntegrationTable(v.transfer, extinction, thickness, tableSize);
+      table.transfer = v.transfer;
+      table.extinction = extinction;
+      table.thickness = thickness;
+      table.serial = ++serials;
+      ++stats.preIntegrationTables;
     }
-    if (tableLayers == 0) {
+    if (static_cast<int>(layer) >= tableLayerCount) {
+      // Grown to the frame's volumes (1 MiB a layer); the new texture's layers are all laid
+      // afresh.
+      gl.DeleteTextures(1, &tableLayers);
+      tableLayerCount = static_cast<int>(layer) + 1;
       gl.CreateTextures(GL_TEXTURE_2D_ARRAY, 1, &tableLayers);
-      gl.TextureStorage3D(tableLayers, 1, GL_RGBA32F, tableSize, tableSize, maxVolumes);
+      gl.TextureStorage3D(tableLayers, 1, GL_RGBA32F, tableSize, tableSize, tableLayerCount);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
       gl.TextureParameteri(tableLayers, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      layerHeld.fill({});
     }
-    std::pair<uint64_t, uint64_t> held(v.id, c.tableSerial);
+    std::pair<uint64_t, uint64_t> held(v.id, table.serial);
     if (layerHeld[layer] == held) return;
     gl.TextureSubImage3D(tableLayers, 0, 0, 0, static_cast<GLint>(layer), tableSize, tableSize, 1,
-                         GL_RGBA, GL_FLOAT, c.table.data());
+                         GL_RGBA, GL_FLOAT, table.values.data());
     layerHeld[layer] = held;
   }
   void releaseClass(ClassEntry& e) {
@@ -1098,13 +1119,12 @@ struct GlRenderer::Impl {
       if (which == 3) evict(classes, static_cast<uint64_t>(key), releaseClassEntry);
     }
     stats.cacheBytes = held;
-    stats.gpuBytesHeld =
-        held +
-        static_cast<uint64_t>(pageTablesExtent.x) * static_cast<uint64_t>(pageTablesExtent.y) *
-            static_cast<uint64_t>(pageTablesExtent.z) * sizeof(glm::ivec4) +
-        (tableLayers != 0
-             ? static_cast<uint64_t>(tableSize) * tableSize * maxVolumes * sizeof(glm::vec4)
-             : 0);
+    stats.gpuBytesHeld = held +
+                         static_cast<uint64_t>(pageTablesExtent.x) *
+                             static_cast<uint64_t>(pageTablesExtent.y) *
+                             static_cast<uint64_t>(pageTablesExtent.z) * sizeof(glm::ivec4) +
+                         static_cast<uint64_t>(tableSize) * tableSize *
+                             static_cast<uint64_t>(tableLayerCount) * sizeof(glm::vec4);
   }
 
   /// The opaque (or, with `capture`, the fragment capture) surface program.
@@ -1420,6 +1440,10 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     g.slab = glm::vec4(glm::length(axes[axis]) / unit, 0.0f, 0.0f, 0.0f);
     g.paging =
         glm::vec4(static_cast<float>(voxels->pageSize), static_cast<float>(pageApron), 0.0f, 0.0f);
+    g.texels = glm::vec4(
+        glm::vec3(voxels->pageSize > 0 ? voxels->slots * (voxels->pageSize + 2 * pageApron)
+                                       : v.data->dims),
+        0.0f);
     if (voxels->pageSize > 0) {
       notePages(*voxels, cls, v, list, viewProjection);
       paged.push_back({voxels, &cls, volumeData.size()});
@@ -1600,8 +1624,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
   float stepLength = step * (volumeCount > 0 ? smallestSpacing : 1.0f);
   if (variant.paged) gl.BindTextureUnit(static_cast<GLuint>(3 + 3 * volumeCount), pageTables);
   if (variant.preIntegrated) {
-    // A step is two slabs (preIntegratedSample).
-    for (size_t v = 0; v < volumeInstances.size(); ++v)
+    // A step is two slabs (preIntegratedSample). Laid from the last layer, so that a
+    // texture grown for it is grown once.
+    for (size_t v = volumeInstances.size(); v-- > 0;)
       layTable(v, *volumeClasses[v], *volumeInstances[v], 0.5f * stepLength);
     gl.BindTextureUnit(static_cast<GLuint>(2 + 3 * volumeCount), tableLayers);
   }
@@ -1661,7 +1686,9 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     f.compile = [&](const std::string& vertex, const std::string& fragment, const char* what) {
       return compile(vertex, fragment, what, diagnostics);
     };
+    uint64_t tablesBefore = slices.tablesBuilt();
     slices.draw(gl, f, diagnostics);
+    stats.preIntegrationTables += slices.tablesBuilt() - tablesBefore;
   }
   sweepCache(options.cacheBudget);
 }
