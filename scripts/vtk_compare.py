@@ -11,7 +11,7 @@ one's frame at the world's viewpoint against `volscene render --method reference
 
 `--check` first renders small analytic cases (a constant volume, a ramp, a translucent
 sphere in a constant volume) with both and compares them to the closed-form image, which
-is how the conventions below were matched.
+is how the conventions in make_mapper and load_volume were matched.
 
 VTK is not a volscene dependency. Install it for this script only (Debian 12):
     apt-get install -y --no-install-recommends python3-vtk9 python3-numpy xvfb xauth
@@ -19,8 +19,9 @@ and run it with Debian's python (/usr/bin/python3). Without a DISPLAY the script
 itself under `xvfb-run -a` (VTK's Debian build renders through GLX; on this machine that is
 Mesa's llvmpipe, the same rasteriser volscene's OSMesa uses).
 
-usage: scripts/vtk_compare.py [--out DIR] [--frames N] [--size WxH] [--worlds a,b]
-                              [--mappers gpu,fixed,smart] [--check] [--no-bench]
+usage: scripts/vtk_compare.py [--out DIR] [--frames N] [--repeat R] [--size WxH]
+                              [--worlds a,b] [--mappers gpu,fixed,smart]
+                              [--check [--check-dims N]] [--no-bench]
 """
 
 import argparse
@@ -315,6 +316,11 @@ def volume_property(scene, spacing, value_range):
 
 
 def make_mapper(name, data, box, spacing, step):
+    """The mapper called name (gpu, fixed, smart) sampling every step world units.
+
+    The smart mapper cannot be held to the step: VTK 9.1 locks its GPU mapper's sample
+    distance to the input spacing (half a voxel here, where its frame equals the GPU
+    mapper's at step 0.5 exactly) and offers no switch for it."""
     if name == "gpu":
         mapper = vtk.vtkGPUVolumeRayCastMapper()
         mapper.SetLockSampleDistanceToInputSpacing(0)
@@ -530,6 +536,21 @@ def psnr(a, b):
     return math.inf if rmse == 0 else 20 * math.log10(1 / rmse)
 
 
+def write_mosaic(paths, path):
+    """The frames side by side at half size, for the docs (the full frames stay beside)."""
+    tiles = []
+    for frame in paths:
+        rgb = read_rgb(frame)
+        h, w = rgb.shape[0] // 2 * 2, rgb.shape[1] // 2 * 2
+        tiles.append(rgb[:h, :w].reshape(h // 2, 2, w // 2, 2, 3).mean(axis=(1, 3)))
+    mosaic = np.concatenate(tiles, axis=1)
+    pixels = np.ascontiguousarray((mosaic[::-1] * 255 + 0.5).astype(np.uint8))
+    image = vtk.vtkImageData()
+    image.SetDimensions(mosaic.shape[1], mosaic.shape[0], 1)
+    image.GetPointData().SetScalars(numpy_support.numpy_to_vtk(pixels.reshape(-1, 3), deep=True))
+    write_png(image, path)
+
+
 def load_average():
     with open("/proc/loadavg", encoding="ascii") as f:
         return " ".join(f.read().split()[:3])
@@ -631,12 +652,20 @@ def analytic_image(case, scene, width, height, n):
 
 
 def run_check(volscene, mappers, work, out, n, width=128, height=128):
+    probes = [(height // 2, width // 2), (height // 4, width // 3),
+              (3 * height // 4, 2 * width // 3)]
+
+    def at_probes(image):
+        return "; ".join(" ".join(f"{v:.3f}" for v in np.clip(image[y, x], 0, 1))
+                         for y, x in probes)
+
     rows = []
     for case, (voxels, tf, range_field, extra) in CHECK_CASES.items():
         write_nrrd(os.path.join(work, f"{case}.nrrd"), voxels(n))
         world = os.path.join(work, f"{case}.wrl")
+        headlight = "TRUE" if extra else "FALSE"
         with open(world, "w", encoding="utf-8") as f:
-            f.write(f"#VRML V2.0 utf8\nNavigationInfo {{ headlight {'TRUE' if extra else 'FALSE'} }}\n"
+            f.write(f"#VRML V2.0 utf8\nNavigationInfo {{ headlight {headlight} }}\n"
                     f"{CHECK_VIEW}\nShape {{ appearance Appearance {{ texture TransferFunction "
                     f"{{ {tf} }} }} geometry Volume {{ url \"{case}.nrrd\" {range_field} }} }}\n"
                     f"{extra}\n")
@@ -653,23 +682,14 @@ def run_check(volscene, mappers, work, out, n, width=128, height=128):
             write_png(view.render(0.0), png)
             images[f"VTK {mapper}"] = read_rgb(png)
             view.window.Finalize()
-        probes = [(height // 2, width // 2), (height // 4, width // 3), (3 * height // 4, 2 * width // 3)]
         for name, image in images.items():
-            values = "; ".join(
-                " ".join(f"{v:.3f}" for v in image[y, x]) for y, x in probes)
-            rows.append((case, name, psnr(image, truth), values))
-        rows.append((case, "analytic", math.inf,
-                     "; ".join(" ".join(f"{v:.3f}" for v in np.clip(truth[y, x], 0, 1))
-                               for y, x in probes)))
-    lines = [f"Convention check: {n}³ volumes in the box [-1, 1]³, {width}×{height}, step 1 voxel; "
-             "PSNR against the closed-form image; RGB at pixels (row, column) "
-             + ", ".join(f"({y}, {x})" for y, x in
-                         [(height // 2, width // 2), (height // 4, width // 3),
-                          (3 * height // 4, 2 * width // 3)]),
-             "", "| case | renderer | PSNR dB | RGB at the probes |", "|---|---|---:|---|"]
-    for case, name, value, probes in rows:
-        lines.append(f"| {case} | {name} | {'' if math.isinf(value) else f'{value:.1f}'} | {probes} |")
-    text = "\n".join(lines) + "\n"
+            rows.append(f"| {case} | {name} | {psnr(image, truth):.1f} | {at_probes(image)} |")
+        rows.append(f"| {case} | analytic |  | {at_probes(truth)} |")
+    where = ", ".join(f"({y}, {x})" for y, x in probes)
+    text = "\n".join([
+        f"Convention check: {n}³ volumes in the box [-1, 1]³, {width}×{height}, step 1 voxel; "
+        f"PSNR against the closed-form image; RGB at pixels (row, column) {where}", "",
+        "| case | renderer | PSNR dB | RGB at the probes |", "|---|---|---:|---|", *rows]) + "\n"
     with open(os.path.join(out, "vtk-check.md"), "w", encoding="utf-8") as f:
         f.write(text)
     print(text)
@@ -677,7 +697,7 @@ def run_check(volscene, mappers, work, out, n, width=128, height=128):
 
 # --- The bench ----------------------------------------------------------------------------
 
-def run_bench(volscene, worlds, mappers, work, out, width, height, frames, orbit):
+def run_bench(volscene, worlds, mappers, work, out, width, height, frames, orbit, repeat):
     data = os.path.join(work, "data")
     bench = os.path.join(work, "bench")
     os.makedirs(data, exist_ok=True)
@@ -687,47 +707,67 @@ def run_bench(volscene, worlds, mappers, work, out, width, height, frames, orbit
                         "--dims", "256"], check=True, capture_output=True)
     for world in worlds:
         shutil.copy(os.path.join(ROOT, "worlds", "bench", f"{world}.wrl"), bench)
-    rows = []
+    # Interleaved: VTK and volscene alternate, repeat times over, so that the load the
+    # other users of the shared cores put on the machine falls on both alike.
+    order = []
+    methods = ["raycast", "shearwarp"]
+    for i in range(max(len(mappers), len(methods))):
+        if i < len(mappers):
+            order.append(("VTK", mappers[i]))
+        if i < len(methods):
+            order.append(("volscene", methods[i]))
+    runs, summary = [], []
+    frames_dir = os.path.join(out, "vtk-frames")
+    os.makedirs(frames_dir, exist_ok=True)
     for world in worlds:
         path = os.path.join(bench, f"{world}.wrl")
-        ref_png = os.path.join(work, f"{world}-reference.png")
+        ref_png = os.path.join(frames_dir, f"{world}-reference.png")
         print(f"{world}: reference ...", file=sys.stderr, flush=True)
         volscene_render(volscene, path, ref_png, width, height, "reference")
         reference = read_rgb(ref_png)
-        shutil.copy(ref_png, os.path.join(out, f"vtk-{world}-reference.png"))
-        # Interleaved: VTK and volscene alternate so that a change of load hits both.
-        order = []
-        methods = ["raycast", "shearwarp"]
-        for i in range(max(len(mappers), len(methods))):
-            if i < len(mappers):
-                order.append(("VTK", mappers[i]))
-            if i < len(methods):
-                order.append(("volscene", methods[i]))
-        for engine, name in order:
-            load = load_average()
-            png = os.path.join(out, f"vtk-{world}-{'vtk-' if engine == 'VTK' else ''}{name}.png")
-            if engine == "VTK":
-                first, median, mode = time_vtk(path, name, width, height, frames, orbit, png)
-                label = f"VTK {mode}"
-            else:
-                first, median = volscene_render(volscene, path, os.path.join(work, "orbit.png"),
-                                                width, height, name, frames, orbit)
-                volscene_render(volscene, path, png, width, height, name)
-                label = f"volscene {name}"
-            accuracy = psnr(read_rgb(png), reference)
-            rows.append((world, label, first, median, 1000 / median, accuracy, load))
-            print(f"{world} {label}: first {first:.1f} ms, median {median:.1f} ms "
-                  f"({1000 / median:.2f} fps), PSNR {accuracy:.2f} dB, load {load}",
-                  file=sys.stderr, flush=True)
+        timings = {}  # (engine, name) -> [(first, median, load)]
+        labels, accuracy = {}, {}
+        for rep in range(repeat):
+            for engine, name in order:
+                load = load_average()
+                png = os.path.join(frames_dir, f"{world}-{engine.lower()}-{name}.png")
+                if engine == "VTK":
+                    first, median, mode = time_vtk(path, name, width, height, frames, orbit, png)
+                    labels[engine, name] = f"VTK {mode}"
+                else:
+                    orbit_png = os.path.join(work, "orbit.png")
+                    first, median = volscene_render(volscene, path, orbit_png, width, height,
+                                                    name, frames, orbit)
+                    if rep == 0:
+                        volscene_render(volscene, path, png, width, height, name)
+                    labels[engine, name] = f"volscene {name}"
+                if rep == 0:
+                    accuracy[engine, name] = psnr(read_rgb(png), reference)
+                timings.setdefault((engine, name), []).append((first, median, load))
+                runs.append((world, labels[engine, name], rep, first, median, load))
+                print(f"{world} {labels[engine, name]} (run {rep + 1}): first {first:.1f} ms, "
+                      f"median {median:.1f} ms ({1000 / median:.2f} fps), "
+                      f"PSNR {accuracy[engine, name]:.2f} dB, load {load}",
+                      file=sys.stderr, flush=True)
+        write_mosaic([ref_png] + [os.path.join(frames_dir, f"{world}-{e.lower()}-{n}.png")
+                                  for e, n in order], os.path.join(out, f"vtk-{world}.png"))
+        for key in order:
+            firsts = [t[0] for t in timings[key]]
+            medians = [t[1] for t in timings[key]]
+            loads = [t[2].split()[0] for t in timings[key]]
+            summary.append((world, labels[key], statistics.median(firsts),
+                            statistics.median(medians), accuracy[key],
+                            f"{min(loads)}–{max(loads)}" if len(loads) > 1 else loads[0]))
     with open(os.path.join(out, "vtk.csv"), "w", encoding="utf-8") as f:
-        f.write("world,renderer,first_ms,median_ms,fps,psnr_db,load_1_5_15\n")
-        for world, label, first, median, fps, accuracy, load in rows:
-            f.write(f"{world},{label},{first:.1f},{median:.1f},{fps:.2f},{accuracy:.2f},{load}\n")
-    lines = [f"| world | renderer | fps | first ms | median ms | PSNR dB vs reference | "
-             f"load (1, 5, 15 min) |", "|---|---|---:|---:|---:|---:|---|"]
-    for world, label, first, median, fps, accuracy, load in rows:
-        lines.append(f"| {world} | {label} | {fps:.2f} | {first:.0f} | {median:.1f} | "
-                     f"{accuracy:.2f} | {load} |")
+        f.write("world,renderer,run,first_ms,median_ms,fps,load_1_5_15\n")
+        for world, label, rep, first, median, load in runs:
+            f.write(f"{world},{label},{rep + 1},{first:.1f},{median:.1f},{1000 / median:.2f},"
+                    f"{load}\n")
+    lines = ["| world | renderer | fps | first ms | median ms | PSNR dB vs reference | "
+             "1-min load |", "|---|---|---:|---:|---:|---:|---|"]
+    for world, label, first, median, accuracy_db, load in summary:
+        lines.append(f"| {world} | {label} | {1000 / median:.2f} | {first:.0f} | {median:.1f} | "
+                     f"{accuracy_db:.2f} | {load} |")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(out, "vtk-table.md"), "w", encoding="utf-8") as f:
         f.write(text)
@@ -742,6 +782,8 @@ def main():
     parser.add_argument("--frames", type=int, default=11,
                         help="frames per orbit, the first included (volscene's --frames)")
     parser.add_argument("--orbit", type=float, default=3.0)
+    parser.add_argument("--repeat", type=int, default=2,
+                        help="interleaved runs of each renderer; the table gives their medians")
     parser.add_argument("--worlds", default=",".join(BENCH_WORLDS))
     parser.add_argument("--mappers", default="gpu,fixed,smart")
     parser.add_argument("--check", action="store_true", help="run the convention check first")
@@ -767,7 +809,7 @@ def main():
             run_check(args.volscene, mappers, work, args.out, args.check_dims)
         if not args.no_bench:
             run_bench(args.volscene, args.worlds.split(","), mappers, work, args.out, width,
-                      height, args.frames, args.orbit)
+                      height, args.frames, args.orbit, args.repeat)
         print(f"vtk_compare.py: load at the end {load_average()}", file=sys.stderr)
 
 
