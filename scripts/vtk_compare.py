@@ -754,10 +754,10 @@ def run_bench(volscene, worlds, mappers, work, out, width, height, frames, orbit
         for key in order:
             firsts = [t[0] for t in timings[key]]
             medians = [t[1] for t in timings[key]]
-            loads = [t[2].split()[0] for t in timings[key]]
+            loads = sorted(float(t[2].split()[0]) for t in timings[key])
             summary.append((world, labels[key], statistics.median(firsts),
                             statistics.median(medians), accuracy[key],
-                            f"{min(loads)}–{max(loads)}" if len(loads) > 1 else loads[0]))
+                            f"{loads[0]:.2f}–{loads[-1]:.2f}"))
     with open(os.path.join(out, "vtk.csv"), "w", encoding="utf-8") as f:
         f.write("world,renderer,run,first_ms,median_ms,fps,load_1_5_15\n")
         for world, label, rep, first, median, load in runs:
