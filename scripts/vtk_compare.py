@@ -5,7 +5,7 @@ For each bench world (worlds/bench/{blobs,marschner-lobb,hybrid}.wrl, volumes ge
 256³ uint8 by `volscene generate`), builds the same scene in VTK: the same NRRD volume, box,
 camera, classification, sample distance (1 voxel), background and lighting, and for hybrid
 the translucent sphere and opaque box with depth peeling for volumes. Times each VTK volume
-mapper and volscene's raycast and shearwarp over the same orbit, interleaved in one run so
+mapper and volscene's raycast, cpuraycast and shearwarp over the same orbit, interleaved in one run so
 that the other engineers' load on the shared cores falls on both alike, and measures each
 one's frame at the world's viewpoint against `volscene render --method reference`.
 
@@ -672,7 +672,7 @@ def run_check(volscene, mappers, work, out, n, width=128, height=128):
         scene = Scene(world)
         truth = analytic_image(case, scene, width, height, n)
         images = {}
-        for method in ("reference", "raycast", "shearwarp"):
+        for method in ("reference", "raycast", "cpuraycast", "shearwarp"):
             png = os.path.join(work, f"{case}-{method}.png")
             volscene_render(volscene, world, png, width, height, method)
             images[f"volscene {method}"] = read_rgb(png)
@@ -710,7 +710,7 @@ def run_bench(volscene, worlds, mappers, work, out, width, height, frames, orbit
     # Interleaved: VTK and volscene alternate, repeat times over, so that the load the
     # other users of the shared cores put on the machine falls on both alike.
     order = []
-    methods = ["raycast", "shearwarp"]
+    methods = ["raycast", "cpuraycast", "shearwarp"]
     for i in range(max(len(mappers), len(methods))):
         if i < len(mappers):
             order.append(("VTK", mappers[i]))
