@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <thread>
+#include <type_traits>
 #include <unordered_map>
 
 #include "render/cpu/bvh.h"
@@ -1106,17 +1107,42 @@ inline __attribute__((always_inline)) Lanes trilinear(const std::byte* bytes, gl
   }
   size_t nx = static_cast<size_t>(dims.x), nxy = nx * static_cast<size_t>(dims.y);
   size_t dx = dims.x > 1 ? 1 : 0, dy = dims.y > 1 ? nx : 0, dz = dims.z > 1 ? nxy : 0;
-  // Read lane by lane into memory, then loaded as vectors: inserting lanes one at a time
-  // costs more than the reads.
+  // Read lane by lane into memory, then loaded and converted as vectors: inserting and
+  // converting lanes one at a time costs more than the reads. 8- and 16-bit voxels stay
+  // integers until then, and both x neighbours of a row come in one read.
   const size_t corner[8] = {0, dx, dy, dy + dx, dz, dz + dx, dz + dy, dz + dy + dx};
-  float read[8][kLanes];
+  constexpr bool narrow = std::is_integral_v<T> && sizeof(T) <= 2;
+  using Read = std::conditional_t<narrow, int32_t, float>;
+  Read read[8][kLanes];
   for (int l = 0; l < kLanes; ++l) {
     const T* v = voxels + static_cast<size_t>(cell[2][l]) * nxy +
                  static_cast<size_t>(cell[1][l]) * nx + static_cast<size_t>(cell[0][l]);
-    for (int i = 0; i < 8; ++i) read[i][l] = static_cast<float>(v[corner[i]]);
+    if constexpr (narrow) {
+      if (dx == 1) {
+        using Pair = std::conditional_t<sizeof(T) == 1, uint16_t, uint32_t>;
+        for (int i = 0; i < 8; i += 2) {
+          Pair pair;
+          std::memcpy(&pair, v + corner[i], sizeof pair);
+          T both[2];
+          std::memcpy(both, &pair, sizeof both);
+          read[i][l] = both[0];
+          read[i + 1][l] = both[1];
+        }
+        continue;
+      }
+    }
+    for (int i = 0; i < 8; ++i) read[i][l] = static_cast<Read>(v[corner[i]]);
   }
   Lanes c[8];
-  std::memcpy(c, read, sizeof c);
+  if constexpr (narrow) {
+    for (int i = 0; i < 8; ++i) {
+      LaneInts ints;
+      std::memcpy(&ints, read[i], sizeof ints);
+      c[i] = __builtin_convertvector(ints, Lanes);
+    }
+  } else {
+    std::memcpy(c, read, sizeof c);
+  }
   Lanes c00 = c[0] + f[0] * (c[1] - c[0]), c10 = c[2] + f[0] * (c[3] - c[2]);
   Lanes c01 = c[4] + f[0] * (c[5] - c[4]), c11 = c[6] + f[0] * (c[7] - c[6]);
   Lanes c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
@@ -1404,6 +1430,23 @@ __attribute__((target_clones("avx2,fma", "default"))) void castInterval(const Ca
       if (!s.occupied) continue;
       const CastVolume& cv = *s.volume;
       LaneInts entry = cv.entries(trilinearOf(cv.type, cv.voxels, cv.dims, s.p0, s.dp, k));
+      if (!cv.lit && !fog) {
+        // Every lane, without a branch (those past `end` are not composited); the entries
+        // read into memory and loaded as vectors, as the voxels are.
+        float read[4][kLanes];
+        for (int l = 0; l < kLanes; ++l) {
+          const glm::vec4& c = cv.table[static_cast<size_t>(entry[l])];
+          for (int i = 0; i < 4; ++i) read[i][l] = c[i];
+        }
+        Lanes entries[4];
+        std::memcpy(entries, read, sizeof entries);
+        Lanes extinction = entries[3] * s.pathScale;
+        sigma += extinction;
+        red += extinction * entries[0];
+        green += extinction * entries[1];
+        blue += extinction * entries[2];
+        continue;
+      }
       for (int l = 0; l < end - k; ++l) {
         const glm::vec4& c = cv.table[static_cast<size_t>(entry[l])];
         if (!(c.a > 0.0f)) continue;
@@ -1435,9 +1478,15 @@ __attribute__((target_clones("avx2,fma", "default"))) void castInterval(const Ca
     Lanes kept = expNonPositive(-sigma * hf);
     // Colour per unit opacity of each sample (its emission over its extinction).
     Lanes weight = sigma > 0.0f ? (1.0f - kept) / (sigma > 0.0f ? sigma : 1.0f) : 0.0f;
+    float r[kLanes], g[kLanes], b[kLanes], t[kLanes];
+    Lanes weighted[] = {weight * red, weight * green, weight * blue};
+    std::memcpy(r, &weighted[0], sizeof r);
+    std::memcpy(g, &weighted[1], sizeof g);
+    std::memcpy(b, &weighted[2], sizeof b);
+    std::memcpy(t, &kept, sizeof t);
     for (int l = 0; l < end - k; ++l) {
-      color += transmittance * weight[l] * glm::vec3(red[l], green[l], blue[l]);
-      transmittance *= kept[l];
+      color += transmittance * glm::vec3(r[l], g[l], b[l]);
+      transmittance *= t[l];
     }
     k = end;
   }
