@@ -49,8 +49,8 @@ constexpr MethodPurpose purposes[] = {
      "classifies voxels before interpolating and takes one sample per slice; overlapping "
      "volumes are composited each whole"},
     {RenderMethod::cpuraycast,
-     "CPU ray casting in the reference's exact order, a sample per voxel: the fastest method "
-     "where OpenGL runs on llvmpipe",
+     "CPU ray casting in the reference's exact order, a sample per voxel: raycast's speed and "
+     "more than its accuracy with no GPU",
      "at step 1 it undersamples as raycast does; no pre-integration"},
 };
 

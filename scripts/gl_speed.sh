@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The GL renderer's frame rates at the sizes issue #5 names: the bench worlds (worlds/bench)
+# Frame rates (GL and CPU methods) at the sizes issue #5 names: the bench worlds (worlds/bench)
 # with their volumes generated at 256³ uint8, at 512×512 and 1024×768, sample distance 1 and
 # 0.5 voxel, first frame and median of an orbit (`volscene render --frames N --orbit 3`).
 # Writes OUT/speed.csv and OUT/speed.md; the VTK 9.1 figures the issue quotes for this
@@ -50,12 +50,13 @@ for world in blobs marschner-lobb hybrid; do
 done
 
 {
-  echo "# GL frame rates, 256³ uint8 volumes"
+  echo "# Frame rates, 256³ uint8 volumes"
   echo
   echo "\`scripts/gl_speed.sh $out $frames $methods\` on $(nproc) cores, $(uname -m), llvmpipe"
   echo "(OSMesa); median of $frames orbit frames 3° apart after the first. The VTK column is the"
   echo "issue's figure for VTK 9.1's best mapper on this machine at 512×512, step 1; the target"
-  echo "is 2× it (3× for hybrid) at equal or better PSNR against the reference."
+  echo "is 2× it (3× for hybrid) at equal or better PSNR against the reference. VTK measured on"
+  echo "this machine at matched settings, with PSNR, is in vtk.md (scripts/vtk_compare.py)."
   echo
   echo "| world | method | size | step | first ms | median ms | fps | VTK fps | ratio |"
   echo "|---|---|---|---|---:|---:|---:|---:|---:|"
