@@ -50,30 +50,15 @@ TEST(CpuRaycastAnalytic, ConstantBoxGivesTheClosedFormIntegral) {
     }
 }
 
-TEST(CpuRaycastAnalytic, TranslucentQuadHalfwaySplitsTheIntegral) {
-  glm::vec3 q(0.1f, 0.8f, 0.3f);
-  RenderList list = constantBoxScene(0.0f);
-  list.surfaces.push_back(quad(1.0f, 0.1f, glm::vec4(q, 0.5f)));
-  glm::vec3 got(cast(list, kOdd).at(kOdd / 2, kOdd / 2));
-  double sigma = -std::log(1.0 - 0.3) / 0.5;
-  double front = std::exp(-sigma * 0.9), back = std::exp(-sigma * 1.1);
-  glm::dvec3 c(0.9, 0.5, 0.2), dq(q);
-  glm::dvec3 exact = c * (1.0 - front) + front * (0.5 * dq + 0.5 * c * (1.0 - back));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], exact[k], kTolerance);
-}
-
-TEST(CpuRaycastAnalytic, OpaqueQuadInsideEndsTheRayAndSetsTheDepth) {
-  glm::vec3 q(0.1f, 0.8f, 0.3f);
-  RenderList list = constantBoxScene(0.0f);
-  list.surfaces.push_back(quad(1.0f, 0.3f, glm::vec4(q, 1.0f)));
-  DepthImage depth;
-  CpuRaycastOptions options;
-  options.depth = &depth;
-  glm::vec3 got(cast(list, kOdd, options).at(kOdd / 2, kOdd / 2));
-  double front = std::exp(std::log(1.0 - 0.3) / 0.5 * 0.7);
-  glm::dvec3 exact = glm::dvec3(0.9, 0.5, 0.2) * (1.0 - front) + front * glm::dvec3(q);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], exact[k], kTolerance);
-  EXPECT_NEAR(depth.at(kOdd / 2, kOdd / 2), 9.7f, 1e-4f);
+TEST(CpuRaycastAnalytic, QuadInsideSplitsOrEndsTheIntegral) {
+  for (float opacity : {0.5f, 1.0f}) {
+    AnalyticCase scene = quadInsideConstantBox(opacity < 1.0f ? 0.1f : 0.3f, opacity);
+    DepthImage depth;
+    CpuRaycastOptions options;
+    options.depth = &depth;
+    SCOPED_TRACE(opacity);
+    expectCentre(cast(scene.list, kOdd, options), depth, scene, kTolerance);
+  }
 }
 
 /// A generated 64³ volume seen obliquely, its transfer function `below` opaque under

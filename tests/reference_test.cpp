@@ -8,6 +8,7 @@
 #include <string>
 
 #include "render/image.h"
+#include "tests/analytic_scenes.h"
 
 namespace volscene {
 namespace {
@@ -15,32 +16,6 @@ namespace {
 constexpr float kTolerance = 1.0f / 255.0f;
 constexpr int kSize = 33;  // odd: the centre pixel's ray is the view axis
 constexpr int kCentre = kSize / 2;
-
-/// A volume of one uint8 value everywhere.
-std::shared_ptr<VolumeData> constantData(glm::ivec3 dims, uint8_t value) {
-  auto data = std::make_shared<VolumeData>();
-  data->dims = dims;
-  data->type = VoxelType::uint8;
-  data->valueRange = glm::dvec2(value);
-  data->voxels = makeOwnedVoxels(
-      std::vector<std::byte>(static_cast<size_t>(dims.x * dims.y * dims.z), std::byte{value}));
-  return data;
-}
-
-/// A constant box from `lo` to `hi` (world), classified to colour `color` and opacity
-/// `alpha` over `unit` world units.
-VolumeInstance constantBox(glm::vec3 lo, glm::vec3 hi, glm::vec3 color, float alpha, float unit,
-                           glm::ivec3 dims = {4, 4, 8}) {
-  VolumeInstance v;
-  v.data = constantData(dims, 200);
-  glm::vec3 voxel = (hi - lo) / glm::vec3(dims);
-  v.indexToWorld = glm::scale(glm::translate(glm::mat4(1.0f), lo + 0.5f * voxel), voxel);
-  v.valueRange = {0.0f, 255.0f};
-  v.transfer.color = {color, color};
-  v.transfer.opacity = {alpha, alpha};
-  v.unitDistanceWorld = unit;
-  return v;
-}
 
 /// A square facing +z at depth z, two triangles whose shared diagonal crosses the axis.
 SurfaceBatch quad(glm::vec2 lo, glm::vec2 hi, float z, glm::vec4 color) {

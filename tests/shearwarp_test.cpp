@@ -209,34 +209,15 @@ TEST(ShearWarpAnalytic, ConstantBoxGivesTheClosedFormIntegral) {
   EXPECT_GT(expected.r, 0.5);
 }
 
-TEST(ShearWarpAnalytic, TranslucentQuadHalfwaySplitsTheIntegral) {
-  glm::vec3 color(0.9f, 0.5f, 0.2f), q(0.1f, 0.8f, 0.3f);
-  RenderList list;
-  list.camera.fieldOfView = 0.5f;
-  list.volumes.push_back(constantBox({-3, -3, -1}, {3, 3, 1}, color, 0.3f, 0.5f, {6, 6, 8}));
-  list.surfaces.push_back(quad(1.0f, 0.1f, glm::vec4(q, 0.5f)));
-  glm::vec3 got(shearWarp(list, kOdd).at(kOdd / 2, kOdd / 2));
-  double sigma = -std::log(1.0 - 0.3) / 0.5;
-  double front = std::exp(-sigma * 0.9), back = std::exp(-sigma * 1.1);
-  glm::dvec3 c(color), dq(q);
-  glm::dvec3 exact = c * (1.0 - front) + front * (0.5 * dq + 0.5 * c * (1.0 - back));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], exact[k], kAnalyticTolerance);
-}
-
-TEST(ShearWarpAnalytic, OpaqueQuadInsideEndsTheRay) {
-  glm::vec3 color(0.9f, 0.5f, 0.2f), q(0.1f, 0.8f, 0.3f);
-  RenderList list;
-  list.camera.fieldOfView = 0.5f;
-  list.volumes.push_back(constantBox({-3, -3, -1}, {3, 3, 1}, color, 0.3f, 0.5f, {6, 6, 8}));
-  list.surfaces.push_back(quad(1.0f, 0.3f, glm::vec4(q, 1.0f)));
-  DepthImage depth;
-  ShearWarpOptions options;
-  options.depth = &depth;
-  glm::vec3 got(shearWarp(list, kOdd, options).at(kOdd / 2, kOdd / 2));
-  double front = std::exp(std::log(1.0 - 0.3) / 0.5 * 0.7);
-  glm::dvec3 exact = glm::dvec3(color) * (1.0 - front) + front * glm::dvec3(q);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], exact[k], kAnalyticTolerance);
-  EXPECT_NEAR(depth.at(kOdd / 2, kOdd / 2), 9.7f, 1e-4f);
+TEST(ShearWarpAnalytic, QuadInsideSplitsOrEndsTheIntegral) {
+  for (float opacity : {0.5f, 1.0f}) {
+    AnalyticCase scene = quadInsideConstantBox(opacity < 1.0f ? 0.1f : 0.3f, opacity);
+    DepthImage depth;
+    ShearWarpOptions options;
+    options.depth = &depth;
+    SCOPED_TRACE(opacity);
+    expectCentre(shearWarp(scene.list, kOdd, options), depth, scene, kAnalyticTolerance);
+  }
 }
 
 TEST(ShearWarpIntermediate, ShowsTheShearedBasePlane) {
