@@ -16,10 +16,6 @@
 #include "render/cpu/lines.h"
 #include "render/cpu/shading.h"
 
-// The CPU ray caster's 8-lane vectors never cross a function boundary that is not inlined
-// into this file, so the ABI GCC warns of (32-byte vectors without AVX) is never seen.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
 namespace volscene {
 
 namespace {
@@ -1078,26 +1074,30 @@ struct BrickRanges {
 };
 
 // Eight samples of one ray at a time, as vectors: the arithmetic runs in SIMD lanes and only
-// the voxel and table reads go lane by lane.
+// the voxel and table reads go lane by lane. The vectors pass between functions by
+// reference, never by value: castInterval's plain clone has no AVX, whose registers a
+// by-value 32-byte vector would need (GCC warns of the ABI, clang refuses).
 constexpr int kLanes = 8;
 using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
 using LaneInts = int32_t __attribute__((vector_size(kLanes * sizeof(int32_t))));
 
-inline __attribute__((always_inline)) Lanes clampLanes(Lanes x, float lo, float hi) {
+inline __attribute__((always_inline)) void clampLanes(Lanes& x, float lo, float hi) {
   x = x < lo ? lo : x;
-  return x > hi ? hi : x;
+  x = x > hi ? hi : x;
 }
 
 /// Trilinear values (clamped to the edge voxels) of the samples p0 + (k + l)·dp, l < kLanes.
 template <class T>
-inline __attribute__((always_inline)) Lanes trilinear(const std::byte* bytes, glm::ivec3 dims,
-                                                      glm::vec3 p0, glm::vec3 dp, int k) {
+inline __attribute__((always_inline)) void trilinear(const std::byte* bytes, glm::ivec3 dims,
+                                                     glm::vec3 p0, glm::vec3 dp, int k,
+                                                     Lanes& values) {
   const T* voxels = reinterpret_cast<const T*>(bytes);
   const Lanes lane = Lanes{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<float>(k);
   LaneInts cell[3];
   Lanes f[3];
   for (int axis = 0; axis < 3; ++axis) {
-    Lanes x = clampLanes(p0[axis] + lane * dp[axis], 0.0f, static_cast<float>(dims[axis] - 1));
+    Lanes x = p0[axis] + lane * dp[axis];
+    clampLanes(x, 0.0f, static_cast<float>(dims[axis] - 1));
     // Non-negative, so truncation is the floor; the last cell is [n − 2, n − 1].
     LaneInts i = __builtin_convertvector(x, LaneInts);
     int last = std::max(dims[axis] - 2, 0);
@@ -1146,33 +1146,32 @@ inline __attribute__((always_inline)) Lanes trilinear(const std::byte* bytes, gl
   Lanes c00 = c[0] + f[0] * (c[1] - c[0]), c10 = c[2] + f[0] * (c[3] - c[2]);
   Lanes c01 = c[4] + f[0] * (c[5] - c[4]), c11 = c[6] + f[0] * (c[7] - c[6]);
   Lanes c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
-  return c0 + f[2] * (c1 - c0);
+  values = c0 + f[2] * (c1 - c0);
 }
 
 /// trilinear() for the voxel type: a switch, not a function pointer, so that the lanes stay
 /// in registers of the caller's instruction set (castInterval's AVX2 clone included).
-inline __attribute__((always_inline)) Lanes trilinearOf(VoxelType type, const std::byte* bytes,
-                                                        glm::ivec3 dims, glm::vec3 p0, glm::vec3 dp,
-                                                        int k) {
+inline __attribute__((always_inline)) void trilinearOf(VoxelType type, const std::byte* bytes,
+                                                       glm::ivec3 dims, glm::vec3 p0, glm::vec3 dp,
+                                                       int k, Lanes& values) {
   switch (type) {
     case VoxelType::uint8:
-      return trilinear<uint8_t>(bytes, dims, p0, dp, k);
+      return trilinear<uint8_t>(bytes, dims, p0, dp, k, values);
     case VoxelType::int8:
-      return trilinear<int8_t>(bytes, dims, p0, dp, k);
+      return trilinear<int8_t>(bytes, dims, p0, dp, k, values);
     case VoxelType::uint16:
-      return trilinear<uint16_t>(bytes, dims, p0, dp, k);
+      return trilinear<uint16_t>(bytes, dims, p0, dp, k, values);
     case VoxelType::int16:
-      return trilinear<int16_t>(bytes, dims, p0, dp, k);
+      return trilinear<int16_t>(bytes, dims, p0, dp, k, values);
     case VoxelType::uint32:
-      return trilinear<uint32_t>(bytes, dims, p0, dp, k);
+      return trilinear<uint32_t>(bytes, dims, p0, dp, k, values);
     case VoxelType::int32:
-      return trilinear<int32_t>(bytes, dims, p0, dp, k);
+      return trilinear<int32_t>(bytes, dims, p0, dp, k, values);
     case VoxelType::float32:
-      return trilinear<float>(bytes, dims, p0, dp, k);
+      return trilinear<float>(bytes, dims, p0, dp, k, values);
     case VoxelType::float64:
-      return trilinear<double>(bytes, dims, p0, dp, k);
+      return trilinear<double>(bytes, dims, p0, dp, k, values);
   }
-  return Lanes{};
 }
 
 template <class T>
@@ -1248,10 +1247,10 @@ struct CastVolume {
     float e = std::clamp(stored * entryScale + entryOffset, 0.0f, kCastTableSize - 1.0f);
     return static_cast<int>(e + 0.5f);
   }
-  inline __attribute__((always_inline)) LaneInts entries(Lanes stored) const {
-    return __builtin_convertvector(
-        clampLanes(stored * entryScale + entryOffset, 0.0f, kCastTableSize - 1.0f) + 0.5f,
-        LaneInts);
+  inline __attribute__((always_inline)) void entries(const Lanes& stored, LaneInts& out) const {
+    Lanes e = stored * entryScale + entryOffset;
+    clampLanes(e, 0.0f, kCastTableSize - 1.0f);
+    out = __builtin_convertvector(e + 0.5f, LaneInts);
   }
   bool occupiedBrick(glm::ivec3 b) const {
     return occupied[(static_cast<size_t>(b.z) * static_cast<size_t>(bricks.y) +
@@ -1349,7 +1348,7 @@ struct CastFrame {
 
 /// e^x for x ≤ 0 in each lane, within 2·10⁻⁷ relative: 2^(x·log₂e) split into a power of
 /// two and a polynomial on [−½, ½], so that the sample loop takes no libm call.
-inline __attribute__((always_inline)) Lanes expNonPositive(Lanes x) {
+inline __attribute__((always_inline)) void expNonPositive(const Lanes& x, Lanes& out) {
   Lanes y = (x < -80.0f ? -80.0f : x) * 1.44269504f;
   // Round to nearest through truncation of a positive number.
   LaneInts i = __builtin_convertvector(y + 128.5f, LaneInts) - 128;
@@ -1362,16 +1361,15 @@ inline __attribute__((always_inline)) Lanes expNonPositive(Lanes x) {
   LaneInts bits = (i + 127) << 23;
   Lanes scale;
   std::memcpy(&scale, &bits, sizeof scale);
-  return p * scale;
+  out = p * scale;
 }
 
 /// Integrates the volumes over [ta, tb] as the GL ray caster does: equal steps no longer
 /// than the step, one sample at each centre, whole empty bricks jumped. Clip regions cannot
 /// change inside an interval (their crossings are events), so they are tested once.
-__attribute__((target_clones("avx2,fma", "default"))) void castInterval(const CastFrame& cast,
-                                                                        double ta, double tb,
-                                                                        Scratch& scratch,
-                                                                        Radiance& radiance) {
+__attribute__((target_clones("avx2,default"))) void castInterval(const CastFrame& cast, double ta,
+                                                                 double tb, Scratch& scratch,
+                                                                 Radiance& radiance) {
   const Frame& frame = cast.frame;
   if (radiance.transmittance < kCastTermination || !(tb > ta)) return;
   double tm = 0.5 * (ta + tb);
@@ -1429,7 +1427,10 @@ __attribute__((target_clones("avx2,fma", "default"))) void castInterval(const Ca
     for (CastSpan& s : spans) {
       if (!s.occupied) continue;
       const CastVolume& cv = *s.volume;
-      LaneInts entry = cv.entries(trilinearOf(cv.type, cv.voxels, cv.dims, s.p0, s.dp, k));
+      Lanes values{};
+      trilinearOf(cv.type, cv.voxels, cv.dims, s.p0, s.dp, k, values);
+      LaneInts entry;
+      cv.entries(values, entry);
       if (!cv.lit && !fog) {
         // Every lane, without a branch (those past `end` are not composited); the entries
         // read into memory and loaded as vectors, as the voxels are.
@@ -1475,7 +1476,8 @@ __attribute__((target_clones("avx2,fma", "default"))) void castInterval(const Ca
         blue[l] += extinction * sampleColor.b;
       }
     }
-    Lanes kept = expNonPositive(-sigma * hf);
+    Lanes kept, exponent = -sigma * hf;
+    expNonPositive(exponent, kept);
     // Colour per unit opacity of each sample (its emission over its extinction).
     Lanes weight = sigma > 0.0f ? (1.0f - kept) / (sigma > 0.0f ? sigma : 1.0f) : 0.0f;
     float r[kLanes], g[kLanes], b[kLanes], t[kLanes];
