@@ -2,12 +2,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 namespace volscene {
 
@@ -16,13 +15,39 @@ enum class VoxelType : uint8_t { uint8, int8, uint16, int16, uint32, int32, floa
 
 /// Bytes per voxel.
 size_t voxelSize(VoxelType type);
+
+/// Returns `visit(T{})`, T the C++ type that stores `type`'s values: one switch for code
+/// templated on the voxel type. Always inlined, with the visitor, so that a caller compiled
+/// for wider vectors (the CPU ray caster's AVX2 clone) keeps them in its own registers.
+template <class Visit>
+inline __attribute__((always_inline)) decltype(auto) visitVoxelType(VoxelType type, Visit&& visit) {
+  switch (type) {
+    case VoxelType::uint8:
+      return visit(uint8_t{});
+    case VoxelType::int8:
+      return visit(int8_t{});
+    case VoxelType::uint16:
+      return visit(uint16_t{});
+    case VoxelType::int16:
+      return visit(int16_t{});
+    case VoxelType::uint32:
+      return visit(uint32_t{});
+    case VoxelType::int32:
+      return visit(int32_t{});
+    case VoxelType::float32:
+      return visit(float{});
+    case VoxelType::float64:
+      return visit(double{});
+  }
+  return visit(uint8_t{});
+}
 /// "uint8", "int16", "float32", … as SPEC §4 names them.
 std::string_view voxelTypeName(VoxelType type);
 
 /// Read-only voxel bytes, either owned or memory-mapped from a file; immutable once made,
 /// so volumes that share it (a url used twice, USEd nodes) never copy it.
 class VoxelBuffer {
-public:
+ public:
   virtual ~VoxelBuffer() = default;
   virtual const std::byte* data() const = 0;
   virtual size_t size() const = 0;

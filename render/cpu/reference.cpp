@@ -281,33 +281,8 @@ double sampleVolume(const VolumeData& data, const glm::dvec3& index) {
     at[c] = ((c & 4) ? i1[2] : i0[2]) * nxy + ((c & 2) ? i1[1] : i0[1]) * nx +
             ((c & 1) ? i1[0] : i0[0]);
   const std::byte* voxels = data.voxels->data();
-  double stored = 0.0;
-  switch (data.type) {
-    case VoxelType::uint8:
-      stored = interpolate<uint8_t>(voxels, at, f);
-      break;
-    case VoxelType::int8:
-      stored = interpolate<int8_t>(voxels, at, f);
-      break;
-    case VoxelType::uint16:
-      stored = interpolate<uint16_t>(voxels, at, f);
-      break;
-    case VoxelType::int16:
-      stored = interpolate<int16_t>(voxels, at, f);
-      break;
-    case VoxelType::uint32:
-      stored = interpolate<uint32_t>(voxels, at, f);
-      break;
-    case VoxelType::int32:
-      stored = interpolate<int32_t>(voxels, at, f);
-      break;
-    case VoxelType::float32:
-      stored = interpolate<float>(voxels, at, f);
-      break;
-    case VoxelType::float64:
-      stored = interpolate<double>(voxels, at, f);
-      break;
-  }
+  double stored = visitVoxelType(
+      data.type, [&](auto type) { return interpolate<decltype(type)>(voxels, at, f); });
   return stored * data.valueScale + data.valueOffset;
 }
 
@@ -1149,31 +1124,6 @@ inline __attribute__((always_inline)) void trilinear(const std::byte* bytes, glm
   values = c0 + f[2] * (c1 - c0);
 }
 
-/// trilinear() for the voxel type: a switch, not a function pointer, so that the lanes stay
-/// in registers of the caller's instruction set (castInterval's AVX2 clone included).
-inline __attribute__((always_inline)) void trilinearOf(VoxelType type, const std::byte* bytes,
-                                                       glm::ivec3 dims, glm::vec3 p0, glm::vec3 dp,
-                                                       int k, Lanes& values) {
-  switch (type) {
-    case VoxelType::uint8:
-      return trilinear<uint8_t>(bytes, dims, p0, dp, k, values);
-    case VoxelType::int8:
-      return trilinear<int8_t>(bytes, dims, p0, dp, k, values);
-    case VoxelType::uint16:
-      return trilinear<uint16_t>(bytes, dims, p0, dp, k, values);
-    case VoxelType::int16:
-      return trilinear<int16_t>(bytes, dims, p0, dp, k, values);
-    case VoxelType::uint32:
-      return trilinear<uint32_t>(bytes, dims, p0, dp, k, values);
-    case VoxelType::int32:
-      return trilinear<int32_t>(bytes, dims, p0, dp, k, values);
-    case VoxelType::float32:
-      return trilinear<float>(bytes, dims, p0, dp, k, values);
-    case VoxelType::float64:
-      return trilinear<double>(bytes, dims, p0, dp, k, values);
-  }
-}
-
 template <class T>
 void brickRangesOf(const std::byte* bytes, glm::ivec3 dims, BrickRanges& out) {
   const T* voxels = reinterpret_cast<const T*>(bytes);
@@ -1208,25 +1158,9 @@ void brickRangesOf(const std::byte* bytes, glm::ivec3 dims, BrickRanges& out) {
 }
 
 void brickRangesFor(const VolumeData& data, BrickRanges& out) {
-  const std::byte* bytes = data.voxels->data();
-  switch (data.type) {
-    case VoxelType::uint8:
-      return brickRangesOf<uint8_t>(bytes, data.dims, out);
-    case VoxelType::int8:
-      return brickRangesOf<int8_t>(bytes, data.dims, out);
-    case VoxelType::uint16:
-      return brickRangesOf<uint16_t>(bytes, data.dims, out);
-    case VoxelType::int16:
-      return brickRangesOf<int16_t>(bytes, data.dims, out);
-    case VoxelType::uint32:
-      return brickRangesOf<uint32_t>(bytes, data.dims, out);
-    case VoxelType::int32:
-      return brickRangesOf<int32_t>(bytes, data.dims, out);
-    case VoxelType::float32:
-      return brickRangesOf<float>(bytes, data.dims, out);
-    case VoxelType::float64:
-      return brickRangesOf<double>(bytes, data.dims, out);
-  }
+  visitVoxelType(data.type, [&](auto type) {
+    brickRangesOf<decltype(type)>(data.voxels->data(), data.dims, out);
+  });
 }
 
 /// A volume of the frame as the caster samples it: stored value → table entry, the table
@@ -1239,9 +1173,6 @@ struct CastVolume {
   std::vector<glm::vec4> table;
   glm::ivec3 bricks{0};
   std::vector<uint8_t> occupied;
-  bool lit = false;
-  /// Integrated here; false for styled volumes, which the reference's rule classifies.
-  bool plain = true;
 
   int entry(float stored) const {
     float e = std::clamp(stored * entryScale + entryOffset, 0.0f, kCastTableSize - 1.0f);
@@ -1334,8 +1265,6 @@ CastVolume castVolume(const PreparedVolume& v, const BrickRanges& ranges) {
     cast.occupied[b] =
         opaqueBefore[static_cast<size_t>(e1) + 1] > opaqueBefore[static_cast<size_t>(e0)];
   }
-  cast.lit = v.instance->material.has_value();
-  cast.plain = v.styling == nullptr;
   return cast;
 }
 
@@ -1383,7 +1312,7 @@ __attribute__((target_clones("avx2,default"))) void castInterval(const CastFrame
     const CastVolume& cv = cast.volumes[static_cast<size_t>(&v - frame.volumes.data())];
     int g = v.instance->sortedGroup;
     // Styles, and members of one sorted group sharing the interval, go by the reference's rule.
-    if (!cv.plain || (g >= 0 && g == group))
+    if (v.styling || (g >= 0 && g == group))
       return integrateInterval(frame, ta, tb, scratch, radiance);
     if (g >= 0) group = g;
     if (!keptByClips(frame, v.instance->clipRegions, span.worldA + tm * span.worldB)) continue;
@@ -1427,11 +1356,16 @@ __attribute__((target_clones("avx2,default"))) void castInterval(const CastFrame
     for (CastSpan& s : spans) {
       if (!s.occupied) continue;
       const CastVolume& cv = *s.volume;
-      Lanes values{};
-      trilinearOf(cv.type, cv.voxels, cv.dims, s.p0, s.dp, k, values);
+      Lanes values;
+      visitVoxelType(
+          cv.type, [&](auto type) __attribute__((always_inline)) {
+            trilinear<decltype(type)>(cv.voxels, cv.dims, s.p0, s.dp, k, values);
+          });
       LaneInts entry;
       cv.entries(values, entry);
-      if (!cv.lit && !fog) {
+      const PreparedVolume& v = *s.span->volume;
+      const bool lit = v.instance->material.has_value();
+      if (!lit && !fog) {
         // Every lane, without a branch (those past `end` are not composited); the entries
         // read into memory and loaded as vectors, as the voxels are.
         float read[4][kLanes];
@@ -1452,22 +1386,21 @@ __attribute__((target_clones("avx2,default"))) void castInterval(const CastFrame
         const glm::vec4& c = cv.table[static_cast<size_t>(entry[l])];
         if (!(c.a > 0.0f)) continue;
         glm::vec3 sampleColor(c);
-        if (cv.lit || fog) {
-          const PreparedVolume& v = *s.span->volume;
+        if (lit || fog) {
           double t = ta + (k + l + 0.5) * h;
           glm::dvec3 world = s.span->worldA + t * s.span->worldB;
           glm::dvec3 toViewer =
               s.span->parallel ? -frame.forward : glm::normalize(frame.eye - world);
-          glm::dvec3 lit(sampleColor);
-          if (cv.lit) {
+          glm::dvec3 shaded(sampleColor);
+          if (lit) {
             glm::dvec3 index = s.span->indexA + t * s.span->indexB;
             glm::dvec3 normal = normalOf(v, gradientAt(*v.data, index), toViewer);
             if (glm::dot(normal, normal) > 0.0)
-              lit = glm::clamp(
-                  vrmlLighting(v.lights, *v.instance->material, lit, world, normal, toViewer), 0.0,
-                  1.0);
+              shaded = glm::clamp(
+                  vrmlLighting(v.lights, *v.instance->material, shaded, world, normal, toViewer),
+                  0.0, 1.0);
           }
-          sampleColor = glm::vec3(applyFog(frame, lit, world));
+          sampleColor = glm::vec3(applyFog(frame, shaded, world));
         }
         float extinction = c.a * s.pathScale;
         sigma[l] += extinction;

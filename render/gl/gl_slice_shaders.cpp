@@ -51,6 +51,16 @@ vec2 boxSpan(int v, vec3 origin, vec3 step) {
   vec3 lo = min(e0, e1), hi = max(e0, e1);
   return vec2(max(max(lo.x, lo.y), lo.z), min(min(hi.x, hi.y), hi.z));
 }
+
+// volumeLine, and the same line in volume v's index space (`origin` at t = 0, `step` per
+// unit t): where it runs through the box (boxSpan).
+vec2 indexLine(int v, vec3 dir, out vec3 worldOrigin, out vec3 worldStep, out float pathScale,
+               out vec3 origin, out vec3 step) {
+  volumeLine(v, dir, worldOrigin, worldStep, pathScale);
+  origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
+  step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
+  return boxSpan(v, origin, step);
+}
 )glsl";
 
 // The pixel's ray, shared by slices and projections: its direction, and the distances
@@ -183,12 +193,9 @@ void main() {
 #else
     if ((flags & (1 << v)) == 0) continue;
 #endif
-    vec3 worldOrigin, worldStep;
+    vec3 worldOrigin, worldStep, origin, step;
     float pathScale;
-    volumeLine(v, dir, worldOrigin, worldStep, pathScale);
-    vec3 origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
-    vec3 step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
-    vec2 span = boxSpan(v, origin, step);
+    vec2 span = indexLine(v, dir, worldOrigin, worldStep, pathScale, origin, step);
     float boxEnter = max(span.x, tNear);
     float boxExit = min(span.y, tEnd);
     // A `slice k` volume is a rectangle drawn with the translucent surfaces.
@@ -332,12 +339,9 @@ void main() {
   vec3 color = vec3(0.0);
   for (int v = 0; v < VOLUME_COUNT; ++v) {
     if (styleRanges[v].z == 0) continue;
-    vec3 worldOrigin, worldStep;
+    vec3 worldOrigin, worldStep, origin, step;
     float pathScale;
-    volumeLine(v, dir, worldOrigin, worldStep, pathScale);
-    vec3 origin = (volumes[v].worldToIndex * vec4(worldOrigin, 1.0)).xyz;
-    vec3 step = (volumes[v].worldToIndex * vec4(worldStep, 0.0)).xyz;
-    vec2 span = boxSpan(v, origin, step);
+    vec2 span = indexLine(v, dir, worldOrigin, worldStep, pathScale, origin, step);
     vec3 dims = volumes[v].dims.xyz;
     float tBest, grey;
     if (!projectLine(v, worldOrigin, worldStep, (origin + 0.5) / dims, step / dims,
