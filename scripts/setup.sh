@@ -10,6 +10,10 @@ packages=(
   libfreetype-dev libfontconfig-dev fonts-dejavu-core
   libvolpack1-dev  # optional: the bench sets shear-warp beside VolPack where it is found
   libgtest-dev libgmock-dev libbenchmark-dev
+  duktape-dev      # ECMAScript for Script nodes
+  libexpat1-dev    # the X3D XML encoding
+  libgdcm-dev      # DICOM series
+  libcli11-dev     # the command line's argument parser
   clang libclang-rt-14-dev
   xvfb xauth
 )
