@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
+#include <memory>
+#include <string_view>
 
 namespace volscene {
 
@@ -14,14 +17,15 @@ namespace {
 /// Larger files are refused before their pixels are allocated (a lying header).
 constexpr int64_t kMaxPixels = int64_t{1} << 26;
 
-std::string lowerExtension(const std::string& path) {
-  size_t dot = path.find_last_of('.');
-  size_t slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-  std::string ext = path.substr(dot + 1);
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
+// Formats whose pixels are floats: they store v. Every other format stores 8-bit
+// round(255·v), TIFF included (it can hold floats, and does for depth images).
+bool storesFloat(std::string_view format) {
+  return format == "openexr" || format == "hdr" || format == "pfm";
+}
+
+// Formats that hold one float channel, for depth images.
+bool holdsFloatChannel(std::string_view format) {
+  return format == "openexr" || format == "tiff";
 }
 
 uint8_t toByte(float v) {
@@ -30,30 +34,59 @@ uint8_t toByte(float v) {
   return static_cast<uint8_t>(std::lround(c * 255.0f));
 }
 
+std::string extensionOf(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  return ext.empty() ? "no extension" : "\"" + ext + "\"";
+}
+
+// The writer for `path`'s format, or null with `error` saying why there is none.
+std::unique_ptr<OIIO::ImageOutput> outputFor(const std::string& path, ImageContent content,
+                                             std::string& error) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) {
+    error = path + ": is a directory, not an image file";
+    return nullptr;
+  }
+  auto out = OIIO::ImageOutput::create(path);
+  if (!out) {
+    OIIO::geterror();  // the message is ours; clears OIIO's
+    error = path + ": no image format is written with " + extensionOf(path) +
+            " (use .png, .jpg, .tif, .exr or another extension OpenImageIO writes)";
+    return nullptr;
+  }
+  if (content == ImageContent::depth && !holdsFloatChannel(out->format_name())) {
+    error = path + ": depth images need a float format (.exr, .tif, .tiff)";
+    return nullptr;
+  }
+  return out;
+}
+
 /// Writes `channels` interleaved float values per pixel, rows from the top.
 std::string writeChannels(const std::string& path, int width, int height, int channels,
-                          const float* values, bool allowEightBit) {
-  std::string ext = lowerExtension(path);
-  bool eightBit = ext == "png" || ext == "tif" || ext == "tiff";
-  bool isFloat = ext == "exr";
-  if (!eightBit && !isFloat)
-    return path + ": unsupported image extension \"" + ext + "\" (use .png, .tif, .tiff or .exr)";
-  if (eightBit && !allowEightBit) {
-    if (ext == "png") return path + ": depth images need a float format (.exr, .tif, .tiff)";
-    isFloat = true;
-    eightBit = false;
-  }
+                          const float* values, ImageContent content) {
+  std::string error;
+  auto out = outputFor(path, content, error);
+  if (!out) return error;
   if (width <= 0 || height <= 0) return path + ": cannot write an empty image";
-  auto out = OIIO::ImageOutput::create(path);
-  if (!out) return path + ": " + OIIO::geterror();
-  OIIO::TypeDesc type = isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8;
-  OIIO::ImageSpec spec(width, height, channels, type);
+  const bool isFloat = content == ImageContent::depth || storesFloat(out->format_name());
+  // Formats without alpha (JPEG, HDR) get the colour alone.
+  const int written = channels == 4 && !out->supports("alpha") ? 3 : channels;
+  OIIO::ImageSpec spec(width, height, written,
+                       isFloat ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
   if (channels == 1) spec.channelnames = {"Z"};
   // Values are stored as given: no premultiplication by alpha on the way out.
   spec.attribute("oiio:UnassociatedAlpha", 1);
   if (!out->open(path, spec)) return path + ": " + out->geterror();
-  size_t count =
-      static_cast<size_t>(width) * static_cast<size_t>(height) * static_cast<size_t>(channels);
+  const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+  std::vector<float> kept;
+  if (written != channels) {
+    kept.resize(pixels * static_cast<size_t>(written));
+    for (size_t i = 0; i < pixels; ++i)
+      std::copy_n(values + i * static_cast<size_t>(channels), written,
+                  kept.begin() + static_cast<std::ptrdiff_t>(i * static_cast<size_t>(written)));
+    values = kept.data();
+  }
+  const size_t count = pixels * static_cast<size_t>(written);
   bool ok = false;
   if (isFloat) {
     ok = out->write_image(OIIO::TypeDesc::FLOAT, values);
@@ -62,7 +95,7 @@ std::string writeChannels(const std::string& path, int width, int height, int ch
     std::transform(values, values + count, bytes.begin(), toByte);
     ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
   }
-  std::string error = ok ? std::string() : path + ": " + out->geterror();
+  if (!ok) error = path + ": " + out->geterror();
   if (!out->close() && error.empty()) error = path + ": " + out->geterror();
   return error;
 }
@@ -76,11 +109,17 @@ RgbaImage::RgbaImage(int w, int h, glm::vec4 fill)
 
 std::string writeImage(const RgbaImage& image, const std::string& path) {
   return writeChannels(path, image.width, image.height, 4,
-                       reinterpret_cast<const float*>(image.pixels.data()), true);
+                       reinterpret_cast<const float*>(image.pixels.data()), ImageContent::colour);
 }
 
 std::string writeDepthImage(const DepthImage& depth, const std::string& path) {
-  return writeChannels(path, depth.width, depth.height, 1, depth.depth.data(), false);
+  return writeChannels(path, depth.width, depth.height, 1, depth.depth.data(), ImageContent::depth);
+}
+
+std::string checkImageOutput(const std::string& path, ImageContent content) {
+  std::string error;
+  outputFor(path, content, error);
+  return error;
 }
 
 ImageReadResult readImage(const std::string& path) {

@@ -53,12 +53,21 @@ struct ImageReadResult {
   std::string error;
 };
 
-/// Writes `image` to `path`, the format chosen by its extension: .png and .tif/.tiff as
-/// 8-bit round(255·v), .exr as float. Returns an empty string or the error.
+/// What an image file is to hold: a colour image, or one float channel (depth).
+enum class ImageContent { colour, depth };
+
+/// Writes `image` to `path` in any format OpenImageIO writes, chosen by its extension:
+/// float formats (.exr, .hdr, .pfm) store v, all others 8-bit round(255·v); formats without
+/// alpha (.jpg) store RGB. Returns an empty string or the error.
 std::string writeImage(const RgbaImage& image, const std::string& path);
 
 /// Writes one float channel ("Z") to .exr or .tif/.tiff. Returns an empty string or the error.
 std::string writeDepthImage(const DepthImage& depth, const std::string& path);
+
+/// Why `path` cannot take an image of `content` (a directory, an extension no format
+/// writes, an 8-bit format for depth), or empty; writes nothing. For refusing a
+/// command before any work.
+std::string checkImageOutput(const std::string& path, ImageContent content);
 
 /// Reads any format OpenImageIO knows as RGBA float (8-bit values become v/255; grey
 /// fills R, G and B; a missing alpha is 1).

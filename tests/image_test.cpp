@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 namespace volscene {
@@ -57,6 +59,50 @@ TEST(ReferenceImageIO, ExrStoresFloats) {
   ImageReadResult read = readImage(path);
   ASSERT_EQ(read.error, "");
   EXPECT_EQ(maxAbsDifference(read.image, image), 0.0f);
+}
+
+TEST(ReferenceImageIO, JpegStoresTheColourWithoutAlpha) {
+  // A flat colour, which JPEG's blocks keep to within a step of 8 bits.
+  RgbaImage image(16, 16, glm::vec4(0.2f, 0.5f, 0.8f, 0.4f));
+  std::string path = tempPath("flat.jpg");
+  ASSERT_EQ(writeImage(image, path), "");
+  ImageReadResult read = readImage(path);
+  ASSERT_EQ(read.error, "");
+  EXPECT_EQ(read.channels, 3);
+  for (const glm::vec4& p : read.image.pixels) {
+    EXPECT_NEAR(p.r * 255.0f, std::round(0.2f * 255.0f), 1.5f);
+    EXPECT_NEAR(p.g * 255.0f, std::round(0.5f * 255.0f), 1.5f);
+    EXPECT_NEAR(p.b * 255.0f, std::round(0.8f * 255.0f), 1.5f);
+    EXPECT_EQ(p.a, 1.0f);
+  }
+}
+
+TEST(ReferenceImageIO, HdrStoresFloatsAboveOne) {
+  // Radiance RGBE: a shared exponent, 8 bits of mantissa; values above 1 are kept.
+  RgbaImage image(2, 1, glm::vec4(3.0f, 0.5f, 0.125f, 1.0f));
+  std::string path = tempPath("float.hdr");
+  ASSERT_EQ(writeImage(image, path), "");
+  ImageReadResult read = readImage(path);
+  ASSERT_EQ(read.error, "");
+  EXPECT_NEAR(read.image.at(1, 0).r, 3.0f, 3.0f / 128.0f);
+  EXPECT_NEAR(read.image.at(1, 0).g, 0.5f, 3.0f / 128.0f);
+}
+
+TEST(ReferenceImageIO, CheckImageOutputRefusesWhatCannotBeWritten) {
+  EXPECT_NE(checkImageOutput(testing::TempDir(), ImageContent::colour).find("is a directory"),
+            std::string::npos);
+  std::string unknown = tempPath("image.nope");
+  EXPECT_EQ(checkImageOutput(unknown, ImageContent::colour),
+            unknown +
+                ": no image format is written with \".nope\" (use .png, .jpg, .tif, .exr "
+                "or another extension OpenImageIO writes)");
+  EXPECT_NE(checkImageOutput(tempPath("depth.jpg"), ImageContent::depth).find("float format"),
+            std::string::npos);
+  std::string fine = tempPath("checked.png");
+  std::remove(fine.c_str());
+  EXPECT_EQ(checkImageOutput(fine, ImageContent::colour), "");
+  EXPECT_EQ(checkImageOutput(tempPath("checked.exr"), ImageContent::depth), "");
+  EXPECT_FALSE(std::ifstream(fine).good()) << "a check writes nothing";
 }
 
 TEST(ReferenceImageIO, DepthWritesOneFloatChannel) {
