@@ -126,9 +126,12 @@ endif()
 
 file(GLOB VOLSCENE_TOOL_SOURCES CONFIGURE_DEPENDS tools/*.cpp)
 if(VOLSCENE_TOOL_SOURCES)
+  # The command line's one argument parser (Debian libcli11-dev, header-only).
+  find_package(CLI11 CONFIG REQUIRED)
   add_executable(volscene_cli ${VOLSCENE_TOOL_SOURCES})
   set_target_properties(volscene_cli PROPERTIES OUTPUT_NAME volscene)
-  target_link_libraries(volscene_cli PRIVATE volscene volscene_warnings)
+  target_link_libraries(volscene_cli PRIVATE volscene volscene_warnings CLI11::CLI11)
+  target_compile_definitions(volscene_cli PRIVATE VOLSCENE_VERSION="${PROJECT_VERSION}")
   if(TARGET volscene_viewer)
     target_link_libraries(volscene_cli PRIVATE volscene_viewer)
 endif()

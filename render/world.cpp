@@ -12,11 +12,27 @@
 namespace volscene {
 namespace {
 
-constexpr std::pair<std::string_view, RenderMethod> methodNames[] = {
-    {"reference", RenderMethod::reference}, {"raycast", RenderMethod::raycast},
-    {"slices3d", RenderMethod::slices3d},   {"slices2d", RenderMethod::slices2d},
-    {"shearwarp", RenderMethod::shearwarp}, {"cpuraycast", RenderMethod::cpuraycast},
+// What each method is called and what it can produce besides the image.
+struct MethodTraits {
+  std::string_view name;
+  RenderMethod method;
+  bool writesDepth;
+  bool preIntegration;
 };
+constexpr MethodTraits methodTraits[] = {
+    {"reference", RenderMethod::reference, true, false},
+    {"raycast", RenderMethod::raycast, false, true},
+    {"slices3d", RenderMethod::slices3d, false, true},
+    {"slices2d", RenderMethod::slices2d, false, true},
+    {"shearwarp", RenderMethod::shearwarp, true, false},
+    {"cpuraycast", RenderMethod::cpuraycast, true, false},
+};
+
+const MethodTraits& traitsOf(RenderMethod method) {
+  for (const MethodTraits& traits : methodTraits)
+    if (traits.method == method) return traits;
+  return methodTraits[0];
+}
 
 // Image files become textures with rows from the bottom, as texture coordinates count them.
 std::shared_ptr<const TextureImage> loadTexture(const std::string& path, Diagnostics& diagnostics) {
@@ -59,15 +75,27 @@ RenderList eyeCentred(RenderList list) {
 }  // namespace
 
 std::string_view renderMethodName(RenderMethod method) {
-  for (const auto& [name, m] : methodNames)
-    if (m == method) return name;
-  return "reference";
+  return traitsOf(method).name;
 }
 
 std::optional<RenderMethod> renderMethodFromName(std::string_view name) {
-  for (const auto& [n, method] : methodNames)
-    if (n == name) return method;
+  for (const MethodTraits& traits : methodTraits)
+    if (traits.name == name) return traits.method;
   return std::nullopt;
+}
+
+std::vector<RenderMethod> renderMethods() {
+  std::vector<RenderMethod> methods;
+  for (const MethodTraits& traits : methodTraits) methods.push_back(traits.method);
+  return methods;
+}
+
+bool methodWritesDepth(RenderMethod method) {
+  return traitsOf(method).writesDepth;
+}
+
+bool methodHasPreIntegration(RenderMethod method) {
+  return traitsOf(method).preIntegration;
 }
 
 std::unique_ptr<World> World::load(const std::string& path, const ParseOptions& options) {
@@ -298,7 +326,7 @@ RenderResult World::render(const RenderSettings& settings) {
 RenderResult World::renderGl(const RenderList& list, const RenderSettings& settings) {
   RenderResult result;
   if (settings.depth) {
-    result.error = "--depth is written by the reference method only";
+    result.error = "the GL methods write no depth image";
     return result;
   }
   if (gl_ && glPlatform_ != settings.platform) gl_.reset();

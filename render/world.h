@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
@@ -24,6 +25,12 @@ enum class RenderMethod { reference, raycast, slices3d, slices2d, shearwarp, cpu
 
 std::string_view renderMethodName(RenderMethod method);
 std::optional<RenderMethod> renderMethodFromName(std::string_view name);
+/// Every method, in SPEC §6 order.
+std::vector<RenderMethod> renderMethods();
+/// Whether `method` fills RenderSettings::depth.
+bool methodWritesDepth(RenderMethod method);
+/// Whether `method` has pre-integrated classification (RenderSettings::preIntegrated).
+bool methodHasPreIntegration(RenderMethod method);
 
 /// How one frame is rendered.
 struct RenderSettings {

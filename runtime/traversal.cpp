@@ -259,16 +259,7 @@ class Traverser {
   void bindCamera(const Bindables& bindables) {
     const ViewpointInfo* bound = bindables.viewpoints.empty() ? nullptr : &bindables.viewpoints[0];
     if (!options_.viewpoint.empty()) {
-      bound = nullptr;
-      for (const ViewpointInfo& v : bindables.viewpoints)
-        if (v.name == options_.viewpoint || v.description == options_.viewpoint) bound = &v;
-      size_t index = 0;
-      auto [end, error] = std::from_chars(
-          options_.viewpoint.data(), options_.viewpoint.data() + options_.viewpoint.size(), index);
-      if (!bound && error == std::errc() &&
-          end == options_.viewpoint.data() + options_.viewpoint.size() &&
-          index < bindables.viewpoints.size())
-        bound = &bindables.viewpoints[index];
+      bound = findViewpoint(bindables.viewpoints, options_.viewpoint);
       if (!bound)
         diagnostics_.warning({std::make_shared<const std::string>(root_.url)},
                              "no Viewpoint named \"" + options_.viewpoint + "\"; using the first");
@@ -1125,6 +1116,20 @@ class Traverser {
 };
 
 }  // namespace
+
+const ViewpointInfo* findViewpoint(const std::vector<ViewpointInfo>& viewpoints,
+                                   std::string_view nameOrIndex) {
+  const ViewpointInfo* found = nullptr;
+  for (const ViewpointInfo& v : viewpoints)
+    if (v.name == nameOrIndex || v.description == nameOrIndex) found = &v;
+  size_t index = 0;
+  auto [end, error] =
+      std::from_chars(nameOrIndex.data(), nameOrIndex.data() + nameOrIndex.size(), index);
+  if (!found && error == std::errc() && end == nameOrIndex.data() + nameOrIndex.size() &&
+      index < viewpoints.size())
+    found = &viewpoints[index];
+  return found;
+}
 
 std::vector<ViewpointInfo> listViewpoints(const Scene& scene) {
   Bindables bindables;

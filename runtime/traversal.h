@@ -4,6 +4,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "nodes/scene.h"
 #include "parser/diagnostics.h"
@@ -93,6 +95,10 @@ struct ViewpointInfo {
 
 /// Every Viewpoint of the world in file order (not those inside Inlines).
 std::vector<ViewpointInfo> listViewpoints(const Scene& scene);
+/// The viewpoint `nameOrIndex` names (its DEF name, its description, or its index in
+/// `viewpoints`; the last of several with that name), or null.
+const ViewpointInfo* findViewpoint(const std::vector<ViewpointInfo>& viewpoints,
+                                   std::string_view nameOrIndex);
 
 /// The bindable nodes of the world by type, each list in file order (not those inside
 /// Inlines): the first of each is bound at load (VRML97 §4.6.10).

@@ -57,11 +57,113 @@ if(VOLSCENE_EGL AND EGL_FOUND)
 endif()
 
 # `volscene view` says what it needs when it was built without GLFW or imgui.
-if(TARGET volscene_viewer)
-  add_test(NAME View.WantsAWorld COMMAND volscene_cli view)
-  set_tests_properties(View.WantsAWorld PROPERTIES PASS_REGULAR_EXPRESSION "WORLD is required")
-else()
+if(NOT TARGET volscene_viewer)
   add_test(NAME View.SaysItWasBuiltWithoutTheViewer COMMAND volscene_cli view world.wrl)
   set_tests_properties(View.SaysItWasBuiltWithoutTheViewer PROPERTIES
     PASS_REGULAR_EXPRESSION "built without the viewer")
 endif()
+
+# The command line (tools/): help, version, refusals before any work, image formats.
+# add_cli_test(NAME EXIT N [OUTPUT REGEX] [WRITES FILE [MAGIC HEX]] [WRITES_NOTHING FILE]
+#              ARGS ...) runs `volscene ARGS` through cli_run.cmake, which says what each means.
+function(add_cli_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 cli "" "EXIT;OUTPUT;WRITES;MAGIC;WRITES_NOTHING" "ARGS")
+  set(defines -DEXIT=${cli_EXIT})
+  foreach(key OUTPUT WRITES MAGIC WRITES_NOTHING)
+    if(DEFINED cli_${key})
+      list(APPEND defines "-D${key}=${cli_${key}}")
+    endif()
+  endforeach()
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} ${defines} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_run.cmake
+            -- $<TARGET_FILE:volscene_cli> ${cli_ARGS})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endfunction()
+
+set(cli_world ${PROJECT_BINARY_DIR}/worlds/example.wrl)
+set(cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli)
+file(MAKE_DIRECTORY ${cli_out})
+# A small reference render: fast, and the method with a depth output.
+set(cli_small --method reference --size 8x6)
+
+add_cli_test(Cli.HelpAtTheTop EXIT 0 ARGS --help
+  OUTPUT "Usage: volscene .*Subcommands:.*check.*render.*view.*bench.*generate")
+add_cli_test(Cli.ShortHelpAtTheTop EXIT 0 ARGS -h OUTPUT "Subcommands:")
+foreach(command check render view bench generate)
+  add_cli_test(Cli.HelpOn.${command} EXIT 0 ARGS ${command} --help
+    OUTPUT "Usage: volscene ${command} .*--help")
+  add_cli_test(Cli.ShortHelpOn.${command} EXIT 0 ARGS ${command} -h
+    OUTPUT "Usage: volscene ${command} ")
+endforeach()
+add_cli_test(Cli.PrintsTheVersion EXIT 0 ARGS --version OUTPUT "^volscene ${PROJECT_VERSION}\n$")
+add_cli_test(Cli.WantsASubcommand EXIT 2 OUTPUT "subcommand is required")
+add_cli_test(Cli.RefusesAnUnknownSubcommand EXIT 2 ARGS frobnicate
+  OUTPUT "\"frobnicate\" is not a subcommand \\(check, render, view, bench, generate\\)")
+add_cli_test(Cli.CheckWantsAWorld EXIT 2 ARGS check OUTPUT "WORLD is required")
+add_cli_test(Cli.ViewWantsAWorld EXIT 2 ARGS view OUTPUT "WORLD is required")
+add_cli_test(Cli.RenderWantsAnOutput EXIT 2 ARGS render ${cli_world} OUTPUT "--output is required")
+
+add_cli_test(Cli.RefusesAnUnknownOption EXIT 2 WRITES_NOTHING ${cli_out}/unknown.png
+  ARGS render ${cli_world} -o ${cli_out}/unknown.png --colour red OUTPUT "--colour")
+add_cli_test(Cli.RefusesDepthFromAMethodWithoutDepth EXIT 2
+  WRITES_NOTHING ${cli_out}/gl-depth.png
+  ARGS render ${cli_world} -o ${cli_out}/gl-depth.png --method raycast --depth ${cli_out}/d.exr
+  OUTPUT "volscene render: --depth: raycast writes no depth image \\(reference, shearwarp, cpuraycast do\\)")
+add_cli_test(Cli.RefusesOrbitWithoutFrames EXIT 2 WRITES_NOTHING ${cli_out}/orbit.png
+  ARGS render ${cli_world} -o ${cli_out}/orbit.png --orbit 10 OUTPUT "--orbit requires --frames")
+add_cli_test(Cli.RefusesPreintegratedWithoutPreIntegration EXIT 2
+  WRITES_NOTHING ${cli_out}/pre.png
+  ARGS render ${cli_world} -o ${cli_out}/pre.png ${cli_small} --preintegrated
+  OUTPUT "--preintegrated: reference has no pre-integration \\(raycast, slices3d, slices2d have\\)")
+add_cli_test(Cli.RefusesAnOutputThatIsADirectory EXIT 2
+  ARGS render ${cli_world} -o ${cli_out} ${cli_small} OUTPUT "cli: is a directory")
+add_cli_test(Cli.RefusesAnExtensionNoFormatWrites EXIT 2 WRITES_NOTHING ${cli_out}/image.nope
+  ARGS render ${cli_world} -o ${cli_out}/image.nope ${cli_small}
+  OUTPUT "image.nope: no image format is written with \".nope\"")
+add_cli_test(Cli.RefusesDepthInAnEightBitFormat EXIT 2 WRITES_NOTHING ${cli_out}/depth8.png
+  ARGS render ${cli_world} -o ${cli_out}/depth8.png ${cli_small} --depth ${cli_out}/depth.png
+  OUTPUT "--depth .*depth.png: depth images need a float format")
+add_cli_test(Cli.RefusesABadSize EXIT 2 WRITES_NOTHING ${cli_out}/size.png
+  ARGS render ${cli_world} -o ${cli_out}/size.png --size 0x6 OUTPUT "--size: wants WxH")
+add_cli_test(Cli.RefusesAnUnknownMethod EXIT 2 WRITES_NOTHING ${cli_out}/method.png
+  ARGS render ${cli_world} -o ${cli_out}/method.png --method fast
+  OUTPUT "\"fast\" is not one of: reference raycast slices3d slices2d shearwarp cpuraycast")
+add_cli_test(Cli.RefusesAFrameCountOfZero EXIT 2 WRITES_NOTHING ${cli_out}/frames.png
+  ARGS render ${cli_world} -o ${cli_out}/frames.png --frames 0 OUTPUT "--frames")
+add_cli_test(Cli.ViewRefusesAMethodWithoutAWindow EXIT 2
+  ARGS view ${cli_world} --method shearwarp OUTPUT "not one of: raycast slices3d slices2d")
+add_cli_test(Cli.ViewRefusesAfterWithoutScreenshot EXIT 2
+  ARGS view ${cli_world} --after 3 OUTPUT "--after requires --screenshot")
+add_cli_test(Cli.GenerateRefusesAnUnknownKind EXIT 2
+  ARGS generate teapot ${cli_out}/teapot.nrrd WRITES_NOTHING ${cli_out}/teapot.nrrd
+  OUTPUT "\"teapot\" is not one of: .*engine-block")
+add_cli_test(Cli.GenerateRefusesBadDims EXIT 2
+  ARGS generate blobs ${cli_out}/blobs.nrrd --dims 4x4 WRITES_NOTHING ${cli_out}/blobs.nrrd
+  OUTPUT "--dims: wants N or XxYxZ")
+add_cli_test(Cli.GenerateTakesOptionsFirst EXIT 0
+  ARGS generate --dims=4x5x6 --gzip blobs ${cli_out}/blobs-first.nrrd
+  WRITES ${cli_out}/blobs-first.nrrd MAGIC 4e52524430)
+add_cli_test(Cli.BenchWantsSomethingToMeasure EXIT 2
+  ARGS bench --out ${cli_out}/bench --no-scaling OUTPUT "nothing to measure")
+
+add_cli_test(Cli.RefusesAnUnknownViewpoint EXIT 1 WRITES_NOTHING ${cli_out}/top.png
+  ARGS render ${PROJECT_BINARY_DIR}/worlds/drag-clip.wrl -o ${cli_out}/top.png ${cli_small}
+       --viewpoint Top
+  OUTPUT "drag-clip.wrl has no Viewpoint \"Top\"\; its viewpoints are: 0 Front \"front\", 1 Side \"side\"")
+add_cli_test(Cli.RendersAViewpointByIndex EXIT 0 WRITES ${cli_out}/side.png
+  ARGS render ${PROJECT_BINARY_DIR}/worlds/drag-clip.wrl -o ${cli_out}/side.png ${cli_small}
+       --viewpoint 1)
+add_cli_test(Cli.TakesOptionEqualsValue EXIT 0 WRITES ${cli_out}/equals.png MAGIC 89504e47
+  ARGS render --output=${cli_out}/equals.png --method=reference --size=8x6 ${cli_world})
+add_cli_test(Cli.TakesOptionsBeforeTheWorld EXIT 0 WRITES ${cli_out}/before.png
+  ARGS render ${cli_small} -o ${cli_out}/before.png ${cli_world})
+# Each format by its magic number; image_test.cpp reads them back value by value.
+foreach(format "png;89504e47" "jpg;ffd8ff" "exr;762f3101" "tif;49492a00")
+  list(GET format 0 extension)
+  list(GET format 1 magic)
+  add_cli_test(Cli.WritesImageFormat.${extension} EXIT 0 WRITES ${cli_out}/image.${extension}
+    MAGIC ${magic} ARGS render ${cli_world} -o ${cli_out}/image.${extension} ${cli_small})
+endforeach()
+add_cli_test(Cli.WritesDepthAsEXR EXIT 0 WRITES ${cli_out}/depth.exr MAGIC 762f3101
+  ARGS render ${cli_world} -o ${cli_out}/with-depth.png ${cli_small} --depth ${cli_out}/depth.exr)

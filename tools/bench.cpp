@@ -4,10 +4,10 @@
 // and in the README), as tables and charts.
 #include "render/bench.h"
 
-#include <charconv>
 #include <cstdio>
+#include <memory>
 #include <string>
-#include <string_view>
+#include <vector>
 
 #include "render/bench_scaling.h"
 #include "render/method_table.h"
@@ -15,67 +15,48 @@
 #ifdef VOLSCENE_HAVE_VOLPACK
 #include "render/volpack/volpack_bench.h"
 #endif
-#include "tools/commands.h"
+#include "tools/cli.h"
 
 namespace volscene {
+namespace {
 
-int runBenchCommand(int argc, char** argv) {
+struct BenchCommandOptions {
+  std::vector<std::string> worlds;
+  std::string out, readme;
+  bool quick = false, noScaling = false, sweeps = false;
+  int width = 256, height = 256, frames = 5;
+  const CLI::Option* size = nullptr;
+  const CLI::Option* framesOption = nullptr;
+};
+
+int bench(const CLI::App& command, const BenchCommandOptions& o) {
   BenchOptions options;
   ScalingOptions scaling;
-  bool runScalingCharts = true;
-  std::string out;
-  bool sweeps = false;
-  std::string readme;
-  for (int i = 0; i < argc; ++i) {
-    std::string_view arg = argv[i];
-    if (arg == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    } else if (arg == "--readme" && i + 1 < argc) {
-      readme = argv[++i];
-    } else if (arg == "--sweeps") {
-      sweeps = true;
-    } else if (arg == "--quick") {
-      // About a minute: one size down, three steps, two timed frames.
-      options.width = options.height = 128;
-      options.steps = {2.0f, 1.0f, 0.5f};
-      options.frames = 2;
-      // The large sizes take minutes: they are left to the full run.
-      scaling.volumeSizes = {64, 128};
-      scaling.imageSizes = {64, 128, 256};
-      scaling.triangleCounts = {10, 100, 1000, 10000};
-    } else if (arg == "--no-scaling") {
-      runScalingCharts = false;
-    } else if (arg == "--frames" && i + 1 < argc) {
-      std::string_view v = argv[++i];
-      if (std::from_chars(v.data(), v.data() + v.size(), options.frames).ec != std::errc() ||
-          options.frames < 1) {
-        std::fprintf(stderr, "volscene bench: --frames wants a count >= 1\n");
-        return 2;
-      }
-    } else if (arg == "--size" && i + 1 < argc) {
-      std::string_view v = argv[++i];
-      size_t x = v.find('x');
-      if (x == std::string_view::npos ||
-          std::from_chars(v.data(), v.data() + x, options.width).ec != std::errc() ||
-          std::from_chars(v.data() + x + 1, v.data() + v.size(), options.height).ec !=
-              std::errc() ||
-          options.width <= 0 || options.height <= 0) {
-        std::fprintf(stderr, "volscene bench: --size wants WxH\n");
-        return 2;
-      }
-    } else if (arg.starts_with("-")) {
-      std::fprintf(stderr, "volscene bench: unknown option %s\n", argv[i]);
-      return 2;
-    } else {
-      options.worlds.emplace_back(arg);
-    }
+  options.worlds = o.worlds;
+  if (o.quick) {
+    // About a minute: one size down, three steps, two timed frames.
+    options.width = options.height = 128;
+    options.steps = {2.0f, 1.0f, 0.5f};
+    options.frames = 2;
+    // The large sizes take minutes: they are left to the full run.
+    scaling.volumeSizes = {64, 128};
+    scaling.imageSizes = {64, 128, 256};
+    scaling.triangleCounts = {10, 100, 1000, 10000};
   }
-  if (out.empty() || (options.worlds.empty() && !runScalingCharts && !sweeps && readme.empty())) {
-    std::fprintf(stderr,
-                 "usage: volscene bench [WORLD...] --out DIR [--quick] [--size WxH] [--frames N] "
-                 "[--no-scaling] [--sweeps] [--readme README.md]\n");
-    return 2;
+  // Given sizes and counts win over --quick's, wherever they stand.
+  if (o.size->count() > 0) {
+    options.width = o.width;
+    options.height = o.height;
   }
+  if (o.framesOption->count() > 0) options.frames = o.frames;
+  const bool runScalingCharts = !o.noScaling;
+  const bool sweeps = o.sweeps;
+  const std::string& out = o.out;
+  const std::string& readme = o.readme;
+  if (options.worlds.empty() && !runScalingCharts && !sweeps && readme.empty())
+    return usageError(command,
+                      "nothing to measure: name worlds, or drop --no-scaling, or add "
+                      "--sweeps or --readme");
   auto progress = [](const std::string& line) {
     std::fprintf(stderr, "bench: %s\n", line.c_str());
   };
@@ -129,6 +110,29 @@ int runBenchCommand(int argc, char** argv) {
   std::printf("wrote %s/methods.md%s%s\n", out.c_str(), readme.empty() ? "" : " and its table in ",
               readme.c_str());
   return 0;
+}
+
+}  // namespace
+
+Subcommand addBenchCommand(CLI::App& top) {
+  auto o = std::make_shared<BenchCommandOptions>();
+  CLI::App* app = top.add_subcommand(
+      "bench", "measure every method's speed against accuracy; tables, charts, the method table");
+  app->add_option("WORLD", o->worlds, "worlds to measure the methods on");
+  app->add_option("--out", o->out, "folder for the tables and charts")
+      ->required()
+      ->type_name("DIR");
+  app->add_flag("--quick", o->quick, "about a minute: smaller sizes, fewer steps and frames");
+  o->size = addSizeOption(*app, o->width, o->height);
+  o->framesOption = app->add_option("--frames", o->frames, "timed frames after a warm-up one")
+                        ->type_name("N")
+                        ->check(CLI::PositiveNumber)
+                        ->capture_default_str();
+  app->add_flag("--no-scaling", o->noScaling, "leave out the cost-as-the-scene-grows charts");
+  app->add_flag("--sweeps", o->sweeps, "also run the stability sweeps");
+  app->add_option("--readme", o->readme, "also write the method table into this README")
+      ->type_name("README.md");
+  return {app, [app, o] { return bench(*app, *o); }};
 }
 
 }  // namespace volscene

@@ -1,16 +1,21 @@
 // `volscene check [--print] WORLD…`: parse and validate worlds, print their diagnostics and
 // sizes; with --print, the normalised world instead of the sizes.
 #include <cstdio>
-#include <cstring>
+#include <memory>
 
 #include "parser/parser.h"
 #include "parser/writer.h"
 #include "runtime/scene_walk.h"
 #include "runtime/volume_cache.h"
-#include "tools/commands.h"
+#include "tools/cli.h"
 
 namespace volscene {
 namespace {
+
+struct CheckOptions {
+  std::vector<std::string> worlds;
+  bool print = false;
+};
 
 // One line per volume file the world names: what it holds, or why it cannot be read.
 // Returns false when any named volume has an error.
@@ -32,35 +37,36 @@ bool reportVolumes(const Scene& scene, VolumeCache& cache) {
   return ok;
 }
 
-}  // namespace
-
-/// Runs `volscene check [--print] FILE…`; returns 1 if any file has errors, 2 on bad usage.
-int runCheck(int argc, char** argv) {
-  const bool print = argc > 0 && std::strcmp(argv[0], "--print") == 0;
-  if (print) {
-    --argc;
-    ++argv;
-  }
-  if (argc < 1) {
-    std::fprintf(stderr, "usage: volscene check [--print] WORLD...\n");
-    return 2;
-  }
+// Returns 1 if any world has errors.
+int check(const CheckOptions& options) {
   int status = 0;
   VolumeCache volumes;
-  for (int i = 0; i < argc; ++i) {
-    ParseResult result = loadWorld(argv[i]);
+  for (const std::string& path : options.worlds) {
+    ParseResult result = loadWorld(path);
     // Diagnostics go to stderr with --print, so that stdout holds only the world.
-    std::fputs(result.diagnostics.str().c_str(), print ? stderr : stdout);
-    if (print)
+    std::fputs(result.diagnostics.str().c_str(), options.print ? stderr : stdout);
+    if (options.print)
       std::fputs(writeWorld(*result.scene).c_str(), stdout);
     else
-      std::printf("%s: %zu nodes, %zu routes, %zu errors, %zu warnings\n", argv[i],
+      std::printf("%s: %zu nodes, %zu routes, %zu errors, %zu warnings\n", path.c_str(),
                   result.scene->nodeCount(), result.scene->routes.size(),
                   result.diagnostics.errorCount(), result.diagnostics.warningCount());
-    if (!print && !reportVolumes(*result.scene, volumes)) status = 1;
+    if (!options.print && !reportVolumes(*result.scene, volumes)) status = 1;
     if (!result.ok()) status = 1;
   }
   return status;
+}
+
+}  // namespace
+
+Subcommand addCheckCommand(CLI::App& top) {
+  auto options = std::make_shared<CheckOptions>();
+  CLI::App* app = top.add_subcommand(
+      "check", "parse and validate worlds, report their volumes; exit 1 on errors");
+  app->add_option("WORLD", options->worlds, "world files (.wrl, .x3dv)")->required();
+  app->add_flag("--print", options->print,
+                "print the normalised world on stdout (diagnostics on stderr)");
+  return {app, [options] { return check(*options); }};
 }
 
 }  // namespace volscene

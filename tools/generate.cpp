@@ -1,12 +1,13 @@
 // `volscene generate KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]`: writes a procedural volume.
 #include <charconv>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <string_view>
 
 #include "runtime/volume_generate.h"
 #include "runtime/volume_write.h"
-#include "tools/commands.h"
+#include "tools/cli.h"
 
 namespace volscene {
 namespace {
@@ -29,47 +30,51 @@ bool parseDims(std::string_view text, glm::ivec3& dims) {
   return true;
 }
 
-}  // namespace
-
-int runGenerate(int argc, char** argv) {
-  std::string kindName, out;
-  glm::ivec3 dims(128);
+struct GenerateOptions {
+  std::string kind, out;
+  glm::ivec3 dims{128};
   bool gzip = false;
-  for (int i = 0; i < argc; ++i) {
-    std::string_view arg = argv[i];
-    if (arg == "--gzip") {
-      gzip = true;
-    } else if (arg == "--dims" && i + 1 < argc) {
-      if (!parseDims(argv[++i], dims)) {
-        std::fprintf(stderr, "volscene generate: --dims wants N or XxYxZ (1..4096), got \"%s\"\n",
-                     argv[i]);
-        return 2;
-      }
-    } else if (kindName.empty()) {
-      kindName = arg;
-    } else if (out.empty()) {
-      out = arg;
-    } else {
-      std::fprintf(stderr, "volscene generate: unexpected argument \"%s\"\n", argv[i]);
-      return 2;
-    }
-  }
-  auto kind = generatedVolumeFromName(kindName);
-  if (!kind || out.empty()) {
-    std::fprintf(stderr,
-                 "usage: volscene generate KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]\nkinds:");
-    for (const auto& [name, unused] : generatedVolumeNames())
-      std::fprintf(stderr, " %.*s", int(name.size()), name.data());
-    std::fprintf(stderr, "\n");
-    return 2;
-  }
-  auto volume = generateVolume(*kind, dims);
-  std::string error = writeNrrd(out, *volume, gzip);
+};
+
+int generate(const GenerateOptions& o) {
+  auto volume = generateVolume(*generatedVolumeFromName(o.kind), o.dims);
+  std::string error = writeNrrd(o.out, *volume, o.gzip);
   if (!error.empty()) {
     std::fprintf(stderr, "volscene generate: %s\n", error.c_str());
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+Subcommand addGenerateCommand(CLI::App& top) {
+  auto o = std::make_shared<GenerateOptions>();
+  CLI::App* app = top.add_subcommand("generate", "write a procedural volume as NRRD");
+  std::string kinds;
+  for (const auto& [name, unused] : generatedVolumeNames())
+    kinds += (kinds.empty() ? "" : " ") + std::string(name);
+  app->add_option("KIND", o->kind, "what to generate: " + kinds)
+      ->required()
+      ->check(
+          [kinds](const std::string& name) {
+            return generatedVolumeFromName(name) ? std::string()
+                                                 : "\"" + name + "\" is not one of: " + kinds;
+          },
+          "KIND");
+  app->add_option("OUT", o->out, "the .nrrd file to write")->required();
+  app->add_option_function<std::string>(
+         "--dims",
+         [o](const std::string& text) {
+           if (!parseDims(text, o->dims))
+             throw CLI::ValidationError("--dims",
+                                        "wants N or XxYxZ (1..4096), got \"" + text + "\"");
+         },
+         "voxels per side")
+      ->type_name("N|XxYxZ")
+      ->default_str("128");
+  app->add_flag("--gzip", o->gzip, "gzip-encode the voxels");
+  return {app, [o] { return generate(*o); }};
 }
 
 }  // namespace volscene

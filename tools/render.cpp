@@ -1,20 +1,24 @@
-// `volscene render WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S]
-//  [--preintegrated] [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]
-//  [--platform osmesa|egl] [--texture-budget BYTES] [--stats]` (SPEC §7).
+// `volscene render WORLD -o OUT` (SPEC §7): renders frames of a world to image files.
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
-#include <string_view>
 #include <vector>
 
-#include "render/world.h"
-#include "tools/args.h"
-#include "tools/commands.h"
+#include "tools/cli.h"
 
 namespace volscene {
 namespace {
+
+struct RenderCommandOptions {
+  std::string world, out, depth;
+  RenderSettings settings;
+  int frames = 1;
+  float orbit = 0.0f;
+  double time = 0.0;
+  bool stats = false;
+};
 
 // OUT may hold %d: each frame is written with its number.
 std::string framePath(const std::string& pattern, int frame) {
@@ -23,85 +27,38 @@ std::string framePath(const std::string& pattern, int frame) {
   return pattern.substr(0, at) + std::to_string(frame) + pattern.substr(at + 2);
 }
 
-int usage(const char* message) {
-  std::fprintf(stderr,
-               "volscene render: %s\nusage: volscene render WORLD -o OUT [--size WxH] "
-               "[--viewpoint NAME|N] [--method M] [--step S] [--preintegrated] [--time T] "
-               "[--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N] "
-               "[--platform osmesa|egl] [--texture-budget BYTES] [--stats]\n",
-               message);
-  return 2;
+std::string methodsWhere(bool (*has)(RenderMethod)) {
+  std::string names;
+  for (RenderMethod m : renderMethods())
+    if (has(m)) names += (names.empty() ? "" : ", ") + std::string(renderMethodName(m));
+  return names;
 }
 
-}  // namespace
+// Why the options cannot be rendered, before anything is loaded; empty when they can.
+std::string unusable(const RenderCommandOptions& o) {
+  const std::string method(renderMethodName(o.settings.method));
+  if (!o.depth.empty() && !methodWritesDepth(o.settings.method))
+    return "--depth: " + method + " writes no depth image (" + methodsWhere(methodWritesDepth) +
+           " do)";
+  if (o.settings.preIntegrated && !methodHasPreIntegration(o.settings.method))
+    return "--preintegrated: " + method + " has no pre-integration (" +
+           methodsWhere(methodHasPreIntegration) + " have)";
+  if (std::string error = checkImageOutput(framePath(o.out, 0), ImageContent::colour);
+      !error.empty())
+    return "-o " + error;
+  if (!o.depth.empty())
+    if (std::string error = checkImageOutput(framePath(o.depth, 0), ImageContent::depth);
+        !error.empty())
+      return "--depth " + error;
+  return {};
+}
 
-int runRender(int argc, char** argv) {
-  std::string worldPath, out, depthPath;
-  RenderSettings settings;
-  int frames = 1;
-  float orbit = 0.0f;
-  double time = 0.0;
-  bool printStats = false;
-  for (int i = 0; i < argc; ++i) {
-    std::string_view arg = argv[i];
-    if (arg == "--stats") {
-      printStats = true;
-      continue;
-    }
-    bool hasValue = i + 1 < argc;
-    std::string_view value = hasValue ? argv[i + 1] : "";
-    if (arg == "--preintegrated") {  // the one switch without a value
-      settings.preIntegrated = true;
-      continue;
-    }
-    if (arg.starts_with("--") || arg == "-o") {
-      if (!hasValue) return usage(("missing value after " + std::string(arg)).c_str());
-      ++i;
-    }
-    if (arg == "-o") {
-      out = value;
-    } else if (arg == "--size") {
-      if (!parseSize(value, settings.width, settings.height)) return usage("--size wants WxH");
-    } else if (arg == "--viewpoint") {
-      settings.traversal.viewpoint = value;
-    } else if (arg == "--method") {
-      auto method = renderMethodFromName(value);
-      if (!method) return usage("unknown --method (reference raycast slices3d slices2d shearwarp cpuraycast)");
-      settings.method = *method;
-    } else if (arg == "--step") {
-      if (!parseNumber(value, settings.step) || !(settings.step > 0.0f))
-        return usage("--step wants a positive number");
-    } else if (arg == "--frames") {
-      if (!parseNumber(value, frames) || frames < 1) return usage("--frames wants a count >= 1");
-    } else if (arg == "--orbit") {
-      if (!parseNumber(value, orbit)) return usage("--orbit wants degrees");
-    } else if (arg == "--depth") {
-      depthPath = value;
-    } else if (arg == "--threads") {
-      if (!parseNumber(value, settings.threads) || settings.threads < 0)
-        return usage("--threads wants a count");
-    } else if (arg == "--platform") {
-      auto platform = gl::headlessPlatformFromName(value);
-      if (!platform) return usage("unknown --platform (osmesa egl)");
-      settings.platform = *platform;
-    } else if (arg == "--texture-budget") {
-      if (!parseNumber(value, settings.textureBudget))
-        return usage("--texture-budget wants a byte count");
-    } else if (arg == "--time") {
-      if (!parseNumber(value, time) || !(time >= 0.0)) return usage("--time wants seconds >= 0");
-    } else if (arg.starts_with("-")) {
-      return usage(("unknown option " + std::string(arg)).c_str());
-    } else if (worldPath.empty()) {
-      worldPath = arg;
-    } else {
-      return usage(("unexpected argument " + std::string(arg)).c_str());
-    }
-  }
-  if (worldPath.empty() || out.empty()) return usage("WORLD and -o OUT are required");
-
+int render(const CLI::App& command, RenderCommandOptions& o) {
+  if (std::string error = unusable(o); !error.empty()) return usageError(command, error);
+  RenderSettings& settings = o.settings;
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  auto world = World::load(worldPath);
+  auto world = World::load(o.world);
   size_t reported = 0;
   auto report = [&] {
     const auto& all = world->diagnostics().all();
@@ -110,20 +67,25 @@ int runRender(int argc, char** argv) {
   };
   report();
   if (!world->ok()) return 1;
+  if (std::string error = unknownViewpoint(*world, o.world, settings.traversal.viewpoint);
+      !error.empty()) {
+    std::fprintf(stderr, "volscene render: %s\n", error.c_str());
+    return 1;
+  }
 
   std::vector<double> frameMs;
   DepthImage depth;
   // Frame k shows world time T + k/30 s.
   constexpr double frameSeconds = 1.0 / 30.0;
-  for (int frame = 0; frame < frames; ++frame) {
+  for (int frame = 0; frame < o.frames; ++frame) {
     const auto frameStart = frame == 0 ? start : Clock::now();
-    std::string timeError = world->setTime(time + frameSeconds * frame);
+    std::string timeError = world->setTime(o.time + frameSeconds * frame);
     if (!timeError.empty()) {
       std::fprintf(stderr, "volscene render: %s\n", timeError.c_str());
       return 1;
     }
-    settings.orbitDegrees = orbit * static_cast<float>(frame);
-    settings.depth = depthPath.empty() ? nullptr : &depth;
+    settings.orbitDegrees = o.orbit * static_cast<float>(frame);
+    settings.depth = o.depth.empty() ? nullptr : &depth;
     RenderResult result = world->render(settings);
     report();
     if (!result.error.empty()) {
@@ -134,11 +96,11 @@ int runRender(int argc, char** argv) {
     if (frame == 0 && !world->glDescription().empty())
       std::fprintf(stderr, "volscene render: GL %s\n", world->glDescription().c_str());
     frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count());
-    bool every = out.find("%d") != std::string::npos;
-    if (every || frame == frames - 1) {
-      std::string error = writeImage(result.image, framePath(out, frame));
-      if (error.empty() && !depthPath.empty())
-        error = writeDepthImage(depth, framePath(depthPath, frame));
+    bool every = o.out.find("%d") != std::string::npos;
+    if (every || frame == o.frames - 1) {
+      std::string error = writeImage(result.image, framePath(o.out, frame));
+      if (error.empty() && !o.depth.empty())
+        error = writeDepthImage(depth, framePath(o.depth, frame));
       if (!error.empty()) {
         std::fprintf(stderr, "volscene render: %s\n", error.c_str());
         return 1;
@@ -146,13 +108,13 @@ int runRender(int argc, char** argv) {
     }
   }
   if (!world->ok()) return 1;
-  if (frames > 1) {
+  if (o.frames > 1) {
     std::vector<double> rest(frameMs.begin() + 1, frameMs.end());
     std::nth_element(rest.begin(), rest.begin() + static_cast<long>(rest.size() / 2), rest.end());
-    std::printf("frames %d first_ms %.1f median_ms %.1f\n", frames, frameMs[0],
+    std::printf("frames %d first_ms %.1f median_ms %.1f\n", o.frames, frameMs[0],
                 rest[rest.size() / 2]);
   }
-  if (const GlStats* s = world->glStats(); printStats && s)
+  if (const GlStats* s = world->glStats(); o.stats && s)
     std::printf(
         "gl volume_bytes_uploaded %llu pages_uploaded %llu pages_evicted %llu "
         "resident_page_bytes %llu gpu_bytes_held %llu\n",
@@ -162,6 +124,60 @@ int runRender(int argc, char** argv) {
         static_cast<unsigned long long>(s->residentPageBytes),
         static_cast<unsigned long long>(s->gpuBytesHeld));
   return 0;
+}
+
+}  // namespace
+
+Subcommand addRenderCommand(CLI::App& top) {
+  auto o = std::make_shared<RenderCommandOptions>();
+  RenderSettings& s = o->settings;
+  CLI::App* app = top.add_subcommand("render", "render frames of a world to image files");
+  app->add_option("WORLD", o->world, "the world file")->required();
+  app->add_option("-o,--output", o->out,
+                  "image file, any format OpenImageIO writes (.png, .jpg, .tif, .exr...); "
+                  "%d is replaced by the frame number and writes every frame")
+      ->required()
+      ->type_name("OUT");
+  addSizeOption(*app, s.width, s.height);
+  app->add_option("--viewpoint", s.traversal.viewpoint,
+                  "the Viewpoint to bind: DEF name, description or index in file order")
+      ->type_name("NAME|N");
+  addMethodOption(*app, s.method, renderMethods());
+  addStepOption(*app, s.step);
+  app->add_flag("--preintegrated", s.preIntegrated,
+                "pre-integrated classification (" + methodsWhere(methodHasPreIntegration) + ")");
+  app->add_option("--time", o->time, "world time of the first frame, in seconds")
+      ->type_name("T")
+      ->check(CLI::NonNegativeNumber);
+  CLI::Option* frames =
+      app->add_option("--frames", o->frames,
+                      "render N frames, world time advancing 1/30 s per frame; prints timings")
+          ->type_name("N")
+          ->check(CLI::PositiveNumber);
+  app->add_option("--orbit", o->orbit, "turn the camera DEG degrees per frame about the world")
+      ->type_name("DEG")
+      ->needs(frames);
+  app->add_option("--depth", o->depth,
+                  "also write the eye-space depth of the first opaque hit (.exr, .tif; " +
+                      methodsWhere(methodWritesDepth) + ")")
+      ->type_name("OUT");
+  app->add_option("--threads", s.threads, "worker threads of the CPU methods (0: all cores)")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option_function<std::string>(
+         "--platform",
+         [&s](const std::string& name) {
+           auto platform = gl::headlessPlatformFromName(name);
+           if (!platform) throw CLI::ValidationError("--platform", "wants osmesa or egl");
+           s.platform = *platform;
+         },
+         "where the GL methods get their context: osmesa or egl")
+      ->type_name("P");
+  app->add_option("--texture-budget", s.textureBudget,
+                  "GL methods: voxel texture bytes per volume before it is paged (0: none)")
+      ->type_name("BYTES");
+  app->add_flag("--stats", o->stats, "print the GL renderer's upload counters");
+  return {app, [app, o] { return render(*app, *o); }};
 }
 
 }  // namespace volscene

@@ -1,82 +1,57 @@
-// `volscene view WORLD [--method M] [--step S] [--size WxH] [--viewpoint NAME|N]
-//  [--screenshot FILE [--after N]] [--replay FILE] [--record FILE]` (SPEC §7).
+// `volscene view WORLD` (SPEC §7): the interactive window. Its options parse the same in a
+// build without the viewer, which then says what it lacks.
 #include <cstdio>
+#include <memory>
 #include <string>
-#include <string_view>
 
-#include "render/world.h"
-#include "tools/args.h"
-#include "tools/commands.h"
+#include "tools/cli.h"
 #ifdef VOLSCENE_HAVE_VIEWER
 #include "viewer/viewer.h"
 #endif
 
 namespace volscene {
-
-#ifdef VOLSCENE_HAVE_VIEWER
 namespace {
 
-int usage(const std::string& message) {
-  std::fprintf(stderr,
-               "volscene view: %s\nusage: volscene view WORLD [--method raycast|slices3d|slices2d] "
-               "[--step S] [--size WxH] [--viewpoint NAME|N] [--screenshot FILE [--after N]] "
-               "[--replay FILE] [--record FILE]\n",
-               message.c_str());
-  return 2;
-}
+struct ViewCommandOptions {
+  std::string world;
+  RenderMethod method = RenderMethod::raycast;
+  float step = 1.0f;
+  bool preIntegrated = false;
+  int width = 1100, height = 640;
+  std::string viewpoint, screenshot, replay, record;
+  int screenshotAfter = 1;
+};
 
-}  // namespace
+#ifdef VOLSCENE_HAVE_VIEWER
 
-int runView(int argc, char** argv) {
-  std::string worldPath;
+int view(const CLI::App& command, const ViewCommandOptions& o) {
   ViewerOptions options;
-  for (int i = 0; i < argc; ++i) {
-    std::string_view arg = argv[i];
-    std::string_view value = i + 1 < argc ? argv[i + 1] : "";
-    if (arg.starts_with("--")) {
-      if (i + 1 >= argc) return usage("missing value after " + std::string(arg));
-      ++i;
-    }
-    if (arg == "--method") {
-      auto method = renderMethodFromName(value);
-      if (method == RenderMethod::raycast)
-        options.render.method = GlMethod::raycast;
-      else if (method == RenderMethod::slices3d)
-        options.render.method = GlMethod::slices3d;
-      else if (method == RenderMethod::slices2d)
-        options.render.method = GlMethod::slices2d;
-      else
-        return usage("the viewer draws with the GL methods: raycast, slices3d, slices2d");
-    } else if (arg == "--step") {
-      if (!parseNumber(value, options.render.step) || !(options.render.step > 0.0f))
-        return usage("--step wants a positive number");
-    } else if (arg == "--size") {
-      if (!parseSize(value, options.width, options.height)) return usage("--size wants WxH");
-    } else if (arg == "--viewpoint") {
-      options.viewpoint = value;
-    } else if (arg == "--screenshot") {
-      options.screenshot = value;
-    } else if (arg == "--after") {
-      if (!parseNumber(value, options.screenshotAfter) || options.screenshotAfter < 1)
-        return usage("--after wants a frame count >= 1");
-    } else if (arg == "--replay") {
-      InputScript script = readInputScript(std::string(value));
-      if (!script.error.empty()) return usage(script.error);
-      options.replay = std::move(script.events);
-    } else if (arg == "--record") {
-      options.record = value;
-    } else if (arg.starts_with("-")) {
-      return usage("unknown option " + std::string(arg));
-    } else if (worldPath.empty()) {
-      worldPath = arg;
-    } else {
-      return usage("unexpected argument " + std::string(arg));
-    }
+  options.render.method = o.method == RenderMethod::slices3d   ? GlMethod::slices3d
+                          : o.method == RenderMethod::slices2d ? GlMethod::slices2d
+                                                               : GlMethod::raycast;
+  options.render.step = o.step;
+  options.render.preIntegrated = o.preIntegrated;
+  options.width = o.width;
+  options.height = o.height;
+  options.viewpoint = o.viewpoint;
+  options.screenshot = o.screenshot;
+  options.screenshotAfter = o.screenshotAfter;
+  options.record = o.record;
+  if (!o.screenshot.empty())
+    if (std::string error = checkImageOutput(o.screenshot, ImageContent::colour); !error.empty())
+      return usageError(command, "--screenshot " + error);
+  if (!o.replay.empty()) {
+    InputScript script = readInputScript(o.replay);
+    if (!script.error.empty()) return usageError(command, script.error);
+    options.replay = std::move(script.events);
   }
-  if (worldPath.empty()) return usage("WORLD is required");
-  auto world = World::load(worldPath);
+  auto world = World::load(o.world);
   for (const auto& d : world->diagnostics().all()) std::fprintf(stderr, "%s\n", d.str().c_str());
   if (!world->ok()) return 1;
+  if (std::string error = unknownViewpoint(*world, o.world, o.viewpoint); !error.empty()) {
+    std::fprintf(stderr, "volscene view: %s\n", error.c_str());
+    return 1;
+  }
   Diagnostics diagnostics;
   auto viewer = Viewer::open(*world, options, diagnostics);
   if (!viewer) {
@@ -95,7 +70,7 @@ int runView(int argc, char** argv) {
 
 #else
 
-int runView(int, char**) {
+int view(const CLI::App&, const ViewCommandOptions&) {
   std::fprintf(stderr,
                "volscene view: this volscene was built without the viewer; it needs GLFW "
                "(libglfw3-dev) and Dear ImGui (libimgui-dev) when CMake runs\n");
@@ -103,5 +78,33 @@ int runView(int, char**) {
 }
 
 #endif
+
+}  // namespace
+
+Subcommand addViewCommand(CLI::App& top) {
+  auto o = std::make_shared<ViewCommandOptions>();
+  CLI::App* app = top.add_subcommand("view", "show a world in a window: navigation, inspector");
+  app->add_option("WORLD", o->world, "the world file")->required();
+  addMethodOption(*app, o->method,
+                  {RenderMethod::raycast, RenderMethod::slices3d, RenderMethod::slices2d});
+  addStepOption(*app, o->step);
+  app->add_flag("--preintegrated", o->preIntegrated, "pre-integrated classification");
+  addSizeOption(*app, o->width, o->height);
+  app->add_option("--viewpoint", o->viewpoint,
+                  "the Viewpoint to bind first: DEF name, description or index in file order")
+      ->type_name("NAME|N");
+  CLI::Option* screenshot =
+      app->add_option("--screenshot", o->screenshot, "write the window to FILE, then close")
+          ->type_name("FILE");
+  app->add_option("--after", o->screenshotAfter, "take the screenshot after N frames")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber)
+      ->needs(screenshot);
+  app->add_option("--replay", o->replay, "play the input events of FILE (see --record)")
+      ->type_name("FILE");
+  app->add_option("--record", o->record, "write every input event handled to FILE")
+      ->type_name("FILE");
+  return {app, [app, o] { return view(*app, *o); }};
+}
 
 }  // namespace volscene
