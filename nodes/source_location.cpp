@@ -3,8 +3,9 @@
 namespace volscene {
 
 std::string SourceLocation::str() const {
-  std::string out = file ? *file : std::string("<input>");
-  if (line > 0) out += ":" + std::to_string(line) + ":" + std::to_string(column);
+  // Without a file (a world parsed from a string with no name) the line still locates it.
+  std::string out = file ? *file : std::string();
+  if (line > 0) out += (file ? ":" : "line ") + std::to_string(line) + ":" + std::to_string(column);
   return out;
 }
 

@@ -5,7 +5,9 @@
 namespace volscene {
 
 std::string Diagnostic::str() const {
-  return location.str() + (severity == Severity::error ? ": error: " : ": warning: ") + message;
+  std::string where = location.str();
+  return where + (where.empty() ? "" : ": ") +
+         (severity == Severity::error ? "error: " : "warning: ") + message;
 }
 
 void Diagnostics::error(const SourceLocation& where, std::string message) {

@@ -52,7 +52,7 @@ if(VOLSCENE_EGL AND EGL_FOUND)
     COMMAND volscene_cli render ${PROJECT_BINARY_DIR}/worlds/example.wrl
             -o ${CMAKE_CURRENT_BINARY_DIR}/no-egl.png --platform egl)
   set_tests_properties(Render.SaysWhyEglGivesNoContext PROPERTIES
-    PASS_REGULAR_EXPRESSION "error: EGL: no OpenGL 4.5 core context could be created"
+    PASS_REGULAR_EXPRESSION "example.wrl: error: EGL: no OpenGL 4.5 core context could be created"
     ENVIRONMENT "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
 
@@ -158,6 +158,11 @@ add_cli_test(Cli.TakesOptionEqualsValue EXIT 0 WRITES ${cli_out}/equals.png MAGI
   ARGS render --output=${cli_out}/equals.png --method=reference --size=8x6 ${cli_world})
 add_cli_test(Cli.TakesOptionsBeforeTheWorld EXIT 0 WRITES ${cli_out}/before.png
   ARGS render ${cli_small} -o ${cli_out}/before.png ${cli_world})
+# A renderer's message, which has no location of its own, names the world.
+add_cli_test(Cli.MessagesNameTheWorld EXIT 0 WRITES ${cli_out}/styles.png
+  ARGS render ${PROJECT_BINARY_DIR}/worlds/x3d-styles.x3dv -o ${cli_out}/styles.png
+       --method shearwarp --size 8x6
+  OUTPUT "worlds/x3d-styles.x3dv: warning: shearwarp does not draw")
 # Each format by its magic number; image_test.cpp reads them back value by value.
 foreach(format "png;89504e47" "jpg;ffd8ff" "exr;762f3101" "tif;49492a00")
   list(GET format 0 extension)

@@ -28,6 +28,16 @@ Node* root(const ParseResult& r, size_t i = 0) {
   return i < r.scene->rootNodes.size() ? r.scene->rootNodes[i] : nullptr;
 }
 
+// A message names its file, and says nothing of one where there is none.
+TEST(Diagnostics, AMessageWithoutAFileIsLocatedByItsLineAlone) {
+  Diagnostics diagnostics;
+  diagnostics.error({nullptr, 3, 7}, "bad");
+  diagnostics.warning({}, "no location");
+  diagnostics.error({std::make_shared<const std::string>("w.wrl"), 2, 1}, "named");
+  EXPECT_EQ(diagnostics.str(),
+            "line 3:7: error: bad\nwarning: no location\nw.wrl:2:1: error: named\n");
+}
+
 TEST(ParseValues, VectorsRotationsAndColours) {
   auto r = parse(
       "Transform { translation 1 -2.5 +3e1 rotation 0 1 0 .5 scale 2,2,2 }\n"

@@ -16,6 +16,7 @@
 #include "render/volpack/volpack_bench.h"
 #endif
 #include "tools/cli.h"
+#include "tools/progress.h"
 
 namespace volscene {
 namespace {
@@ -23,7 +24,7 @@ namespace {
 struct BenchCommandOptions {
   std::vector<std::string> worlds;
   std::string out, readme;
-  bool quick = false, noScaling = false, sweeps = false;
+  bool quick = false, noScaling = false, sweeps = false, quiet = false;
   int width = 256, height = 256, frames = 5;
   const CLI::Option* size = nullptr;
   const CLI::Option* framesOption = nullptr;
@@ -57,9 +58,8 @@ int bench(const CLI::App& command, const BenchCommandOptions& o) {
     return usageError(command,
                       "nothing to measure: name worlds, or drop --no-scaling, or add "
                       "--sweeps or --readme");
-  auto progress = [](const std::string& line) {
-    std::fprintf(stderr, "bench: %s\n", line.c_str());
-  };
+  ProgressLine line("bench", o.quiet);
+  auto progress = [&line](const std::string& text) { line.note(text); };
   if (!options.worlds.empty()) {
     std::string error = writeBenchResults(runBench(options, progress), out);
     if (!error.empty()) {
@@ -130,6 +130,7 @@ Subcommand addBenchCommand(CLI::App& top) {
                         ->capture_default_str();
   app->add_flag("--no-scaling", o->noScaling, "leave out the cost-as-the-scene-grows charts");
   app->add_flag("--sweeps", o->sweeps, "also run the stability sweeps");
+  app->add_flag("--quiet", o->quiet, "no progress lines on stderr");
   app->add_option("--readme", o->readme, "also write the method table into this README")
       ->type_name("README.md");
   return {app, [app, o] { return bench(*app, *o); }};

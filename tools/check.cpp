@@ -44,7 +44,7 @@ int check(const CheckOptions& options) {
   for (const std::string& path : options.worlds) {
     ParseResult result = loadWorld(path);
     // Diagnostics go to stderr with --print, so that stdout holds only the world.
-    std::fputs(result.diagnostics.str().c_str(), options.print ? stderr : stdout);
+    printDiagnostics(result.diagnostics, 0, path, options.print ? stderr : stdout);
     if (options.print)
       std::fputs(writeWorld(*result.scene).c_str(), stdout);
     else

@@ -48,6 +48,18 @@ CLI::Option* addStepOption(CLI::App& command, float& step) {
       ->capture_default_str();
 }
 
+size_t printDiagnostics(const Diagnostics& diagnostics, size_t from, const std::string& worldPath,
+                        FILE* out) {
+  const std::vector<Diagnostic>& all = diagnostics.all();
+  auto world = std::make_shared<const std::string>(worldPath);
+  for (; from < all.size(); ++from) {
+    Diagnostic named = all[from];
+    if (!named.location.file) named.location.file = world;
+    std::fprintf(out, "%s\n", named.str().c_str());
+  }
+  return from;
+}
+
 std::string unknownViewpoint(const World& world, const std::string& worldPath,
                              const std::string& nameOrIndex) {
   if (nameOrIndex.empty()) return {};

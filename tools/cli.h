@@ -4,6 +4,7 @@
 // parser (tools/main.cpp) and runs once the whole command line has been read, so that a
 // command line that cannot be used is refused before any work.
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -37,6 +38,11 @@ CLI::Option* addMethodOption(CLI::App& command, RenderMethod& method,
                              const std::vector<RenderMethod>& allowed);
 /// `--step S` (S > 0, in units of the smallest voxel spacing) into `step`.
 CLI::Option* addStepOption(CLI::App& command, float& step);
+
+/// Prints `diagnostics` from index `from` on to stderr, one a line, naming `worldPath` where
+/// one has no file of its own (a renderer's, say); returns the count printed up to.
+size_t printDiagnostics(const Diagnostics& diagnostics, size_t from, const std::string& worldPath,
+                        FILE* out = stderr);
 
 /// Why `world` (loaded from `worldPath`) has no viewpoint `nameOrIndex`, naming the ones
 /// it has; empty when it has it or `nameOrIndex` is empty.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tools/cli.h"
+#include "tools/progress.h"
 
 namespace volscene {
 namespace {
@@ -18,6 +19,7 @@ struct RenderCommandOptions {
   float orbit = 0.0f;
   double time = 0.0;
   bool stats = false;
+  bool quiet = false;
 };
 
 // OUT may hold %d: each frame is written with its number.
@@ -58,20 +60,24 @@ int render(const CLI::App& command, RenderCommandOptions& o) {
   RenderSettings& settings = o.settings;
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
+  ProgressLine progress("volscene render", o.quiet);
   auto world = World::load(o.world);
   size_t reported = 0;
+  // Messages start on a line of their own, below the progress line.
   auto report = [&] {
-    const auto& all = world->diagnostics().all();
-    for (; reported < all.size(); ++reported)
-      std::fprintf(stderr, "%s\n", all[reported].str().c_str());
+    if (world->diagnostics().all().size() > reported) progress.finish();
+    reported = printDiagnostics(world->diagnostics(), reported, o.world);
+  };
+  auto fail = [&](const std::string& message) {
+    progress.finish();
+    std::fprintf(stderr, "volscene render: %s\n", message.c_str());
+    return 1;
   };
   report();
   if (!world->ok()) return 1;
   if (std::string error = unknownViewpoint(*world, o.world, settings.traversal.viewpoint);
-      !error.empty()) {
-    std::fprintf(stderr, "volscene render: %s\n", error.c_str());
-    return 1;
-  }
+      !error.empty())
+    return fail(error);
 
   std::vector<double> frameMs;
   DepthImage depth;
@@ -79,34 +85,31 @@ int render(const CLI::App& command, RenderCommandOptions& o) {
   constexpr double frameSeconds = 1.0 / 30.0;
   for (int frame = 0; frame < o.frames; ++frame) {
     const auto frameStart = frame == 0 ? start : Clock::now();
+    progress.update(
+        o.world + ": frame " + std::to_string(frame + 1) + "/" + std::to_string(o.frames),
+        static_cast<double>(frame) / o.frames);
     std::string timeError = world->setTime(o.time + frameSeconds * frame);
-    if (!timeError.empty()) {
-      std::fprintf(stderr, "volscene render: %s\n", timeError.c_str());
-      return 1;
-    }
+    if (!timeError.empty()) return fail(o.world + ": " + timeError);
     settings.orbitDegrees = o.orbit * static_cast<float>(frame);
     settings.depth = o.depth.empty() ? nullptr : &depth;
     RenderResult result = world->render(settings);
     report();
-    if (!result.error.empty()) {
-      std::fprintf(stderr, "volscene render: %s\n", result.error.c_str());
-      return 1;
-    }
+    if (!result.error.empty()) return fail(o.world + ": " + result.error);
     // Which GL it ran on, so that a user on a GPU machine sees whether they got the GPU.
-    if (frame == 0 && !world->glDescription().empty())
+    if (frame == 0 && !world->glDescription().empty()) {
+      progress.finish();
       std::fprintf(stderr, "volscene render: GL %s\n", world->glDescription().c_str());
+    }
     frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count());
     bool every = o.out.find("%d") != std::string::npos;
     if (every || frame == o.frames - 1) {
       std::string error = writeImage(result.image, framePath(o.out, frame));
       if (error.empty() && !o.depth.empty())
         error = writeDepthImage(depth, framePath(o.depth, frame));
-      if (!error.empty()) {
-        std::fprintf(stderr, "volscene render: %s\n", error.c_str());
-        return 1;
-      }
+      if (!error.empty()) return fail(error);
     }
   }
+  progress.finish();
   if (!world->ok()) return 1;
   if (o.frames > 1) {
     std::vector<double> rest(frameMs.begin() + 1, frameMs.end());
@@ -177,6 +180,7 @@ Subcommand addRenderCommand(CLI::App& top) {
                   "GL methods: voxel texture bytes per volume before it is paged (0: none)")
       ->type_name("BYTES");
   app->add_flag("--stats", o->stats, "print the GL renderer's upload counters");
+  app->add_flag("--quiet", o->quiet, "no progress line on stderr");
   return {app, [app, o] { return render(*app, *o); }};
 }
 

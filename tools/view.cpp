@@ -46,7 +46,7 @@ int view(const CLI::App& command, const ViewCommandOptions& o) {
     options.replay = std::move(script.events);
   }
   auto world = World::load(o.world);
-  for (const auto& d : world->diagnostics().all()) std::fprintf(stderr, "%s\n", d.str().c_str());
+  printDiagnostics(world->diagnostics(), 0, o.world);
   if (!world->ok()) return 1;
   if (std::string error = unknownViewpoint(*world, o.world, o.viewpoint); !error.empty()) {
     std::fprintf(stderr, "volscene view: %s\n", error.c_str());
@@ -55,11 +55,11 @@ int view(const CLI::App& command, const ViewCommandOptions& o) {
   Diagnostics diagnostics;
   auto viewer = Viewer::open(*world, options, diagnostics);
   if (!viewer) {
-    std::fprintf(stderr, "volscene view: %s\n", diagnostics.str().c_str());
+    printDiagnostics(diagnostics, 0, o.world);
     return 1;
   }
   int status = viewer->run();
-  for (const auto& d : viewer->diagnostics().all()) std::fprintf(stderr, "%s\n", d.str().c_str());
+  printDiagnostics(viewer->diagnostics(), 0, o.world);
   ViewerTimings t = viewer->timings();
   std::printf(
       "frames %llu draws %d full_median_ms %.1f interacting %d interacting_median_ms %.1f\n",
