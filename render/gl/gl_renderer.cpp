@@ -556,7 +556,7 @@ struct GlRenderer::Impl {
     glm::mat3 axes(v.indexToWorld);
     float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
     float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : spacing;
-    float extinction = (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
+    float extinction = static_cast<float>(v.extinctionScale()) / unit;
     auto fits = [&](const ClassEntry::Table& t) {
       return !t.values.empty() && t.transfer == v.transfer && t.extinction == extinction &&
              t.thickness == thickness;
@@ -1420,7 +1420,7 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     float spacing = std::min({glm::length(axes[0]), glm::length(axes[1]), glm::length(axes[2])});
     smallestSpacing = std::min(smallestSpacing, spacing);
     float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : spacing;
-    float extinction = (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
+    float extinction = static_cast<float>(v.extinctionScale()) / unit;
     glm::mat4 worldToIndex = glm::inverse(v.indexToWorld);
     VolumeGpu g{};
     g.worldToIndex = worldToIndex;
@@ -1682,6 +1682,13 @@ void GlRenderer::Impl::draw(const RenderList& list, const GlRenderOptions& optio
     f.bindSurface = [&](GLuint program, size_t i) {
       MeshEntry* mesh = useBatch(translucent[i], program, diagnostics);
       return mesh ? gl::SurfaceBinding{mesh->vao, mesh->buffers[4]} : gl::SurfaceBinding{};
+    };
+    f.heads = heads;
+    f.nodes = nodeBuffer;
+    f.counter = counterBuffer;
+    f.reserveNodes = [&](uint64_t count) {
+      if (count > nodeCapacity) reserveNodes(count);
+      return nodeCapacity;
     };
     f.compile = [&](const std::string& vertex, const std::string& fragment, const char* what) {
       return compile(vertex, fragment, what, diagnostics);

@@ -762,9 +762,10 @@ float shapeCut(ClipShapeData s, vec3 world, vec3 worldStep, float from, float be
 }
 
 // The cut nearest `from`, strictly between it and `to` (either way round); `to` where none is.
-// Volume v's box is [enter, leave] on its line lineOrigin + t lineStep.
+// Volume v's box is [enter, leave] on its line lineOrigin + t lineStep; meshed clip shapes
+// cut only with `masks`.
 float sortedCut(float from, float to, float enter[VOLUME_COUNT], float leave[VOLUME_COUNT],
-                vec3 lineOrigin[VOLUME_COUNT], vec3 lineStep[VOLUME_COUNT]) {
+                vec3 lineOrigin[VOLUME_COUNT], vec3 lineStep[VOLUME_COUNT], bool masks) {
   float best = to;
   for (int v = 0; v < VOLUME_COUNT; ++v) {
     if (!(leave[v] > enter[v])) continue;
@@ -778,11 +779,33 @@ float sortedCut(float from, float to, float enter[VOLUME_COUNT], float leave[VOL
     for (int r = 0; r < lists.w; ++r) {
       ivec4 region = clipRegions[indexLists[lists.z + r]];
       for (int i = 0; i < region.y; ++i)
-        found = shapeCut(clipShapes[region.x + i], lineOrigin[v], lineStep[v], near, found);
+        if (masks || int(clipShapes[region.x + i].size.w) != 4)
+          found = shapeCut(clipShapes[region.x + i], lineOrigin[v], lineStep[v], near, found);
     }
     if (found != far) best = found;
   }
   return best;
+}
+
+// How much of [a, b] on volume v's line world + t worldStep its clip regions keep: cut where
+// the line crosses their analytic shapes, each piece kept or not at its middle (a meshed
+// shape only there).
+float keptLength(int v, vec3 world, vec3 worldStep, float a, float b) {
+  ivec4 lists = volumes[v].lists;
+  if (lists.w == 0) return b - a;
+  float kept = 0.0, lo = a;
+  for (int i = 0; i < SORTED_CUTS && lo < b; ++i) {
+    float hi = b;
+    for (int r = 0; r < lists.w; ++r) {
+      ivec4 region = clipRegions[indexLists[lists.z + r]];
+      for (int k = 0; k < region.y; ++k)
+        if (int(clipShapes[region.x + k].size.w) != 4)
+          hi = shapeCut(clipShapes[region.x + k], world, worldStep, lo, hi);
+    }
+    if (clipKeeps(world + 0.5 * (lo + hi) * worldStep, lists.z, lists.w)) kept += hi - lo;
+    lo = hi;
+  }
+  return kept;
 }
 
 // In the piece around `middle`, the k-th nearest member of a group present there is layer
@@ -1092,16 +1115,19 @@ void integrateVolumes(float a, float b, uint include) {
   }
 }
 
-// The volumes over (a, b). Members of a `sorted` MultiVolume are composited whole, nearest
-// first: between the cuts of (a, b) (sortedCut), the k-th nearest member present goes into
-// layer k, integrated behind layers 0 … k-1 (volumes of no group mix into layer 0).
+// The volumes over (a, b), cut at every event inside it (sortedCut: a box's faces, the
+// crossings of its analytic clip shapes), so that each piece is integrated over its exact
+// length, as the reference does. Members of a `sorted` MultiVolume are composited whole,
+// nearest first: the k-th nearest member present in a piece goes into layer k, integrated
+// behind layers 0 … k-1 (volumes of no group mix into layer 0); only they cut at meshed
+// clip shapes too (a marched search: elsewhere the samples find a mesh's boundary).
 void integrate(float a, float b, vec3 dir) {
-#if SORTED
   float lo = a;
   for (int i = 0; i < SORTED_CUTS && lo < b && transmittance >= EARLY_TERMINATION; ++i) {
     float hi = i + 1 < SORTED_CUTS
-                   ? sortedCut(lo, b, volumeEnter, volumeExit, worldOrigin, worldStep)
+                   ? sortedCut(lo, b, volumeEnter, volumeExit, worldOrigin, worldStep, SORTED != 0)
                    : b;
+#if SORTED
     int layer[VOLUME_COUNT];
     int layers = sortedLayers(0.5 * (lo + hi), volumeEnter, volumeExit, layer);
     for (int l = 0; l < layers; ++l) {
@@ -1110,11 +1136,11 @@ void integrate(float a, float b, vec3 dir) {
         if (layer[v] == l) include |= 1u << v;
       integrateVolumes(lo, hi, include);
     }
+#else
+    integrateVolumes(lo, hi, 0xffffffffu);
+#endif
     lo = hi;
   }
-#else
-  integrateVolumes(a, b, 0xffffffffu);
-#endif
 }
 #else
 void setupVolumes(vec3 dir, float tNear, float tFar) {}

@@ -244,8 +244,10 @@ void main() {
     float t = atCentre ? clamp((sliceParams.z - offset) / along, a, b) : 0.5 * (a + b);
     vec3 world = worldOrigin + t * worldStep;
 #if LAYERS < 2
-    // Sorted layers clip each piece between cuts instead, the clip surfaces among the cuts.
-    if (!clipKeeps(world, volumes[v].lists.z, volumes[v].lists.w)) continue;
+    // The share of the segment the clip regions keep, cut at their surfaces (sorted layers
+    // clip each piece between cuts instead, the clip surfaces among the cuts).
+    float kept = keptLength(v, worldOrigin, worldStep, a, b);
+    if (!(kept > 0.0)) continue;
 #endif
     vec3 front = origin + (atCentre ? t : a) * step;
     vec3 back = origin + (atCentre ? t : b) * step;
@@ -260,8 +262,8 @@ void main() {
     segA[v] = a;
     segB[v] = b;
 #else
-    depth += s * (b - a);
-    emission += s * (b - a) * c;
+    depth += s * kept;
+    emission += s * kept * c;
 #endif
   }
 
@@ -282,7 +284,7 @@ void main() {
   vec4 result = vec4(0.0);
   float hi = t1;
   for (int i = 0; i < SORTED_CUTS && hi > t0; ++i) {
-    float lo = i + 1 < SORTED_CUTS ? sortedCut(hi, t0, enter, leave, lineOrigin, lineStep) : t0;
+    float lo = i + 1 < SORTED_CUTS ? sortedCut(hi, t0, enter, leave, lineOrigin, lineStep, true) : t0;
     float middle = 0.5 * (lo + hi);
     int layer[VOLUME_COUNT];
     sortedLayers(middle, enter, leave, layer);
@@ -417,6 +419,42 @@ void main() {
 }
 )glsl";
 
+// A slab's translucent fragments, captured into per-pixel lists (the surface capture shader),
+// sorted by distance and composited nearest first: premultiplied, "over" what lies behind.
+// The nearest SORTED_FRAGMENTS of a pixel are kept.
+constexpr const char* slabSortSource = R"glsl(#version 450 core
+#define SORTED_FRAGMENTS 32
+layout(binding = 0, r32ui) uniform readonly uimage2D headImage;
+layout(std430, binding = 4) readonly buffer NodeBuffer { uvec4 nodes[]; };
+layout(location = 0) out vec4 fragColor;
+void main() {
+  float t[SORTED_FRAGMENTS];
+  vec4 c[SORTED_FRAGMENTS];
+  int n = 0;
+  uint node = imageLoad(headImage, ivec2(gl_FragCoord.xy)).r;
+  // A bounded walk, as ray casting's (an unbounded one misbehaves on llvmpipe).
+  for (int j = 0; j < 4096 && node != 0xffffffffu; ++j) {
+    uvec4 f = nodes[node];
+    node = f.w;
+    float d = uintBitsToFloat(f.z);
+    int i;
+    if (n < SORTED_FRAGMENTS) i = n++;
+    else if (d < t[SORTED_FRAGMENTS - 1]) i = SORTED_FRAGMENTS - 1;
+    else continue;
+    for (; i > 0 && t[i - 1] > d; --i) {
+      t[i] = t[i - 1];
+      c[i] = c[i - 1];
+    }
+    t[i] = d;
+    c[i] = vec4(unpackHalf2x16(f.x), unpackHalf2x16(f.y));
+  }
+  if (n == 0) discard;
+  vec4 result = vec4(0.0);
+  for (int i = 0; i < n; ++i) result += (1.0 - result.a) * vec4(c[i].rgb * c[i].a, c[i].a);
+  fragColor = result;
+}
+)glsl";
+
 constexpr const char* layerFlushSource = R"glsl(
 layout(binding = 1, rgba32f) uniform coherent image2DArray layerImage;
 layout(binding = 0) uniform sampler2D markTexture;
@@ -488,6 +526,10 @@ std::string sliceRectangleFragmentShader(const SliceVariant& variant, bool mark)
 std::string slabSurfaceFragmentShader(bool mark, bool fog) {
   return withDefines(surfaceFragmentShaderWithMain(slabSurfaceMainSource, fog),
                      std::string("#define MARK ") + (mark ? "true" : "false") + "\n");
+}
+
+std::string slabSortFragmentShader() {
+  return slabSortSource;
 }
 
 std::string layerFlushFragmentShader(bool everywhere) {

@@ -74,5 +74,8 @@ std::string slabSurfaceFragmentShader(bool mark, bool fog);
 /// output and clears them, where the mark texture (unit 1) is set, or everywhere when
 /// `everywhere`.
 std::string layerFlushFragmentShader(bool everywhere);
+/// The full-screen pass that composites a slab's captured translucent fragments per pixel,
+/// nearest first (over the fullscreen vertex shader).
+std::string slabSortFragmentShader();
 
 }  // namespace volscene::gl

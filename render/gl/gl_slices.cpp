@@ -275,7 +275,7 @@ uint32_t primitiveSize(Primitive primitive) {
 
 float extinctionScale(const VolumeInstance& v) {
   float unit = v.unitDistanceWorld > 0.0f ? v.unitDistanceWorld : smallestSpacing(v);
-  return (v.material ? 1.0f - v.material->transparency : 1.0f) / unit;
+  return static_cast<float>(v.extinctionScale()) / unit;
 }
 
 }  // namespace
@@ -466,8 +466,9 @@ void SliceRenderer::release(Functions& gl) {
   for (auto& [id, pair] : tables_)
     for (Table& t : pair) gl.DeleteTextures(1, &t.texture);
   tables_.clear();
-  for (GLuint program : {surfacePrograms_[0], surfacePrograms_[1], surfaceMarkProgram_,
-                         flushProgram_, flushAllProgram_})
+  for (GLuint program :
+       {surfacePrograms_[0], surfacePrograms_[1], surfaceMarkProgram_, flushProgram_,
+        flushAllProgram_, capturePrograms_[0], capturePrograms_[1], sortProgram_})
     gl.DeleteProgram(program);
   GLuint framebuffers[] = {framebuffer_, markFramebuffer_, projectionFramebuffer_};
   gl.DeleteFramebuffers(3, framebuffers);
@@ -477,7 +478,8 @@ void SliceRenderer::release(Functions& gl) {
   gl.DeleteBuffers(3, buffers);
   GLuint textures[] = {layerImage_, markTexture_, distanceCopy_};
   gl.DeleteTextures(3, textures);
-  surfacePrograms_[0] = surfacePrograms_[1] = 0;
+  surfacePrograms_[0] = surfacePrograms_[1] = capturePrograms_[0] = capturePrograms_[1] = 0;
+  sortProgram_ = 0;
   surfaceMarkProgram_ = flushProgram_ = flushAllProgram_ = 0;
   framebuffer_ = markFramebuffer_ = vertexArray_ = rectangleArray_ = emptyArray_ = 0;
   vertexBuffer_ = indexBuffer_ = rectangleBuffer_ = layerImage_ = markTexture_ = 0;
@@ -652,11 +654,17 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
   std::vector<uint32_t> indices;
   std::vector<Run> runs;
   std::vector<std::pair<size_t, size_t>> slabRuns(slabCount, {0, 0});
+  // Slabs of two or more surface primitives (no `slice k` rectangle) sort their fragments
+  // per pixel: primitives that cross inside a slab have no one order.
+  std::vector<bool> sortSlab(slabCount, false);
   for (size_t k = 0; k < pieces.size();) {
     uint32_t slab = pieces[k].slab;
     slabRuns[slab].first = runs.size();
+    size_t first = k;
+    bool hasRectangle = false;
     for (; k < pieces.size() && pieces[k].slab == slab; ++k) {
       const Piece& piece = pieces[k];
+      hasRectangle = hasRectangle || piece.item == rectangleItem;
       const Mesh& mesh = *items[piece.item]->mesh;
       uint32_t per = primitiveSize(mesh.primitive);
       if (runs.size() == slabRuns[slab].first || runs.back().item != piece.item ||
@@ -667,6 +675,7 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
       runs.back().count += static_cast<GLsizei>(per);
     }
     slabRuns[slab].second = runs.size();
+    sortSlab[slab] = !hasRectangle && k - first > 1;
   }
 
   // Each slice's proxy: the convex hull on screen of its slab ∩ the boxes it samples (moved
@@ -727,9 +736,17 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
                 (!hasRectangles || (volumePrograms->rectangles != 0 &&
                                     (!layered || volumePrograms->rectangleMarks != 0))));
   GLuint& surfaceProgram = surfacePrograms_[fog ? 1 : 0];
+  GLuint& captureProgram = capturePrograms_[fog ? 1 : 0];
+  bool sorting = std::find(sortSlab.begin(), sortSlab.end(), true) != sortSlab.end();
   if (!frame.translucent.empty()) {
     ready = ready && program(surfaceProgram, slabSurfaceVertexShader(),
                              slabSurfaceFragmentShader(false, fog), "slab surface");
+    if (sorting)
+      ready = ready &&
+              program(captureProgram, slabSurfaceVertexShader(), surfaceFragmentShader(true, fog),
+                      "slab fragment capture") &&
+              program(sortProgram_, fullscreenVertexShader(), slabSortFragmentShader(),
+                      "slab fragment sort");
     if (layered)
       ready = ready && program(surfaceMarkProgram_, slabSurfaceVertexShader(),
                                slabSurfaceFragmentShader(true, false), "slab surface mark");
@@ -800,7 +817,8 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
           frame.pageTables);
   }
   // The uniforms the slice, rectangle and surface programs share.
-  std::vector<GLuint> slabPrograms = {slices, projections, surfaceProgram, surfaceMarkProgram_};
+  std::vector<GLuint> slabPrograms = {slices, projections, surfaceProgram, surfaceMarkProgram_,
+                                      sorting ? captureProgram : 0};
   if (volumePrograms) {
     slabPrograms.push_back(volumePrograms->rectangles);
     slabPrograms.push_back(volumePrograms->rectangleMarks);
@@ -854,14 +872,15 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
     gl.MemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
   };
   std::vector<SurfaceBinding> borrowed(frame.translucent.size());
-  // One slab's translucent runs, as colour or (`mark`) as the mark of where they lie.
-  auto drawRuns = [&](size_t slab, bool mark) {
+  // One slab's translucent runs, as colour or (`mark`) as the mark of where they lie; their
+  // surfaces with `surface`.
+  auto drawRuns = [&](size_t slab, bool mark, GLuint surface) {
     gl.Enable(GL_DEPTH_TEST);
     for (size_t r = slabRuns[slab].first; r < slabRuns[slab].second; ++r) {
       const Run& run = runs[r];
       bool rectangle = run.item == rectangleItem;
       GLuint p = rectangle ? (mark ? volumePrograms->rectangleMarks : volumePrograms->rectangles)
-                           : (mark ? surfaceMarkProgram_ : surfaceProgram);
+                           : surface;
       gl.UseProgram(p);
       if (rectangle) {
         gl.Disable(GL_CULL_FACE);
@@ -881,6 +900,45 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
                       reinterpret_cast<const void*>(run.offset * sizeof(uint32_t)));
     }
   };
+  // A slab's surfaces sorted per pixel: their fragments captured into the per-pixel lists
+  // (behind the opaque surfaces rejected early), then composited nearest first over what lies
+  // behind. The pool grows once when a slab overflows it.
+  auto drawSorted = [&](size_t slab) {
+    uint64_t capacity = frame.reserveNodes(0);
+    gl.BindImageTexture(0, frame.heads, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+    gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, frame.nodes);
+    gl.BindBufferBase(GL_ATOMIC_COUNTER_BUFFER, 0, frame.counter);
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const GLuint zero = 0, noNode = 0xffffffffu;
+      gl.ClearTexImage(frame.heads, 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &noNode);
+      gl.ClearNamedBufferData(frame.counter, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+      gl.ProgramUniform1ui(captureProgram, gl.GetUniformLocation(captureProgram, "nodeCapacity"),
+                           static_cast<GLuint>(capacity));
+      gl.ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+      drawRuns(slab, false, captureProgram);
+      gl.ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      gl.MemoryBarrier(GL_ATOMIC_COUNTER_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT |
+                       GL_SHADER_STORAGE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+      GLuint captured = 0;
+      gl.GetNamedBufferSubData(frame.counter, 0, sizeof captured, &captured);
+      if (captured <= capacity) break;
+      uint64_t grown = frame.reserveNodes(uint64_t{captured} + captured / 4);
+      if (attempt == 1 || grown == capacity) {
+        diagnostics.warnOnce("gl-slab-fragments", {},
+                             "GL: too many translucent fragments in a slab; some are dropped");
+        break;
+      }
+      capacity = grown;
+      gl.BindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, frame.nodes);
+    }
+    gl.UseProgram(sortProgram_);
+    gl.Disable(GL_DEPTH_TEST);
+    gl.Disable(GL_CULL_FACE);
+    gl.Disable(GL_CLIP_DISTANCE0);
+    gl.Disable(GL_CLIP_DISTANCE1);
+    gl.BindVertexArray(emptyArray_);
+    gl.DrawArrays(GL_TRIANGLES, 0, 3);
+  };
   for (const Event& e : events) {
     if (!e.slab) {
       if (sliceVertices[e.index].second > 0) pending.push_back(sliceVertices[e.index]);
@@ -895,12 +953,15 @@ void SliceRenderer::draw(Functions& gl, const SliceFrame& frame, Diagnostics& di
       gl.ClearTexImage(markTexture_, 0, GL_RGBA, GL_FLOAT, zero);
       gl.BindFramebuffer(GL_FRAMEBUFFER, markFramebuffer_);
       gl.Disable(GL_BLEND);
-      drawRuns(e.index, true);
+      drawRuns(e.index, true, surfaceMarkProgram_);
       gl.BindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
       gl.Enable(GL_BLEND);
       flushLayers(false);
     }
-    drawRuns(e.index, false);
+    if (sortSlab[e.index])
+      drawSorted(e.index);
+    else
+      drawRuns(e.index, false, surfaceProgram);
   }
   flushSlices();
   if (layered) flushLayers(true);

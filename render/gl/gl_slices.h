@@ -82,6 +82,11 @@ struct SliceFrame {
   /// Sets translucent[i]'s uniforms on `program` and binds its vertex array; a zero vertex
   /// array when it has nothing to draw.
   std::function<SurfaceBinding(GLuint program, size_t i)> bindSurface;
+  /// The per-pixel fragment lists (a head image of node indices, r32ui; the node pool and its
+  /// atomic counter) in which a slab's translucent fragments are sorted per pixel;
+  /// reserveNodes(n) grows the pool to at least n nodes where it can and returns its capacity.
+  GLuint heads = 0, nodes = 0, counter = 0;
+  std::function<uint64_t(uint64_t)> reserveNodes;
   /// Compiles and links a program, reporting failures; 0 on failure.
   std::function<GLuint(const std::string& vertex, const std::string& fragment, const char* what)>
       compile;
@@ -140,6 +145,8 @@ class SliceRenderer {
   uint64_t tablesBuilt_ = 0;
   uint64_t frame_ = 0;
   GLuint surfacePrograms_[2] = {0, 0};  // unfogged, fogged
+  GLuint capturePrograms_[2] = {0, 0};  // a slab's fragments into per-pixel lists
+  GLuint sortProgram_ = 0;              // and composited from them nearest first
   GLuint surfaceMarkProgram_ = 0;
   GLuint flushProgram_ = 0, flushAllProgram_ = 0;
   GLuint framebuffer_ = 0, vertexArray_ = 0, vertexBuffer_ = 0, indexBuffer_ = 0;
