@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <tuple>
 
@@ -195,12 +196,13 @@ struct LivePixels {
   void kill(int x) { next[static_cast<size_t>(x)] = x + 1; }
 };
 
-/// A surface fragment within one volume's box, at its position m along the slice sequence
-/// (slice m stands for m − ½ .. m + ½).
-struct SliceFragment {
+/// Where a base-plane pixel (column x of its row) records the colour and transmittance it
+/// has composited up to position m along the slice sequence (slice m stands for
+/// m − ½ .. m + ½): into its view's partials[slot].
+struct PartialQuery {
+  int x = 0;
   double m = 0.0;
-  glm::vec3 color{0.0f};
-  float alpha = 0.0f;
+  uint32_t slot = 0;
 };
 
 /// One volume's shear-warp factorisation for this frame and its base-plane image.
@@ -224,6 +226,11 @@ struct VolumeView {
   double u0 = 0.0, v0 = 0.0, delta = 1.0;
   int width = 0, height = 0;
   std::vector<glm::vec4> image;  ///< rgb: composited colour, a: transmittance
+  /// Per base-plane row, the partial integrals its pixels record, by column and position.
+  std::vector<std::vector<PartialQuery>> queries;
+  /// The recorded partials (rgb colour, a transmittance), four per surface fragment inside
+  /// the box: the base-plane pixels around its ray.
+  std::vector<glm::vec4> partials;
 
   /// Index-space (permuted) line of base-plane point (u, v): origin at k = kFirst, direction
   /// per unit k.
@@ -415,15 +422,35 @@ struct RowScratch {
   std::vector<float> pathScale;  ///< κ to optical depth per slice: path length / unitDistance
   std::vector<glm::dvec3> worldBase, worldStep;  ///< world point at slice kFirst, per unit k
   std::vector<double> nearM;  ///< where the near plane crosses the line, in slice positions m
-  std::vector<uint32_t> fragmentBegin, fragmentEnd;
-  std::vector<SliceFragment> fragments;
-  std::vector<BvhHit> hits;
-  std::vector<SurfaceFragment> traced;
+  std::vector<uint32_t> queryBegin, queryEnd;  ///< each pixel's queries in the row's list
+  std::vector<double> crossings;
   LivePixels live;
 };
 
-/// Composites one row of a volume's base plane, slice by slice, front to back.
-void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, RowScratch& s) {
+/// The share of the segment `along` (t from 0 to 1) that the instance's clip regions keep:
+/// cut where it crosses their shapes, each piece kept or not at its middle, so that a clip
+/// boundary inside a slice's slab removes only its part (as the reference's steps split there).
+double keptShare(const Frame& frame, const VolumeInstance& instance, const Ray& along,
+                 std::vector<double>& ts) {
+  ts.assign({0.0, 1.0});
+  for (uint32_t r : instance.clipRegions)
+    if (r < frame.clips.size()) frame.clips[r].crossings(along, 0.0, 1.0, ts);
+  std::sort(ts.begin(), ts.end());
+  double kept = 0.0;
+  for (size_t i = 0; i + 1 < ts.size(); ++i) {
+    if (!(ts[i + 1] > ts[i])) continue;
+    glm::dvec3 middle = along.origin + 0.5 * (ts[i] + ts[i + 1]) * along.direction;
+    bool keeps = true;
+    for (uint32_t r : instance.clipRegions)
+      if (r < frame.clips.size() && !frame.clips[r].keeps(middle)) keeps = false;
+    if (keeps) kept += ts[i + 1] - ts[i];
+  }
+  return kept;
+}
+
+/// Composites one row of a volume's base plane, slice by slice, front to back, recording the
+/// partial integrals its queries ask for on the way.
+void compositeRow(const Frame& frame, VolumeView& view, int y, RowScratch& s) {
   const ClassifiedVolume& cv = *view.classified;
   const VolumeInstance& instance = *view.instance;
   int w = view.width;
@@ -434,12 +461,17 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
   s.worldBase.resize(W);
   s.worldStep.resize(W);
   s.nearM.assign(W, -INFINITY);
-  s.fragmentBegin.assign(W, 0);
-  s.fragmentEnd.assign(W, 0);
-  s.fragments.clear();
+  const std::vector<PartialQuery>& queries = view.queries[static_cast<size_t>(y)];
+  s.queryBegin.assign(W, 0);
+  s.queryEnd.assign(W, 0);
+  for (uint32_t q = 0; q < queries.size();) {
+    auto X = static_cast<size_t>(queries[q].x);
+    s.queryBegin[X] = q;
+    while (q < queries.size() && static_cast<size_t>(queries[q].x) == X) ++q;
+    s.queryEnd[X] = q;
+  }
   s.live.reset(w);
   double v = view.v0 + y * view.delta;
-  bool surfaces = !frame.tracer->empty();
   const Fog& fog = frame.list->fog;
   bool perSamplePoint =
       fog.visibilityRange > 0.0f || !instance.clipRegions.empty() || instance.material.has_value();
@@ -456,23 +488,6 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
     // Perspective rays start at the near plane, as the reference's do; with the eye in or
     // just outside the box the first slices lie before it.
     if (!view.parallel) s.nearM[X] = (frame.nearDistance - z0) / (dz * view.dir);
-    if (!surfaces) continue;
-    // The pixel ray whose surfaces this base-plane pixel composites: through the line's point
-    // at the volume centre's depth (parallel), or the line itself (perspective).
-    glm::dvec3 through = view.parallel ? base + perK * ((view.centreDepth - z0) / dz) : base;
-    glm::dvec3 r = glm::normalize(through - frame.eye);
-    double cosTheta = glm::dot(r, frame.forward);
-    if (!(cosTheta > 0.0)) continue;
-    frame.tracer->trace({frame.eye, r}, frame.nearDistance / cosTheta, frame.farDistance / cosTheta,
-                        s.hits, s.traced);
-    s.fragmentBegin[X] = static_cast<uint32_t>(s.fragments.size());
-    for (const SurfaceFragment& f : s.traced) {
-      if (owner(frame, frame.eye + f.t * r) != viewIndex) continue;
-      double k = view.kFirst + (f.t * cosTheta - z0) / dz;
-      s.fragments.push_back(
-          {(k - view.kFirst) * view.dir, glm::vec3(f.color), static_cast<float>(f.alpha)});
-    }
-    s.fragmentEnd[X] = static_cast<uint32_t>(s.fragments.size());
   }
 
   // Composites `depth` (a share of one slice's optical depth) of colour c at pixel x.
@@ -481,9 +496,8 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
     s.color[x] += s.transmittance[x] * alpha * c;
     s.transmittance[x] *= 1.0f - alpha;
   };
-  auto over = [&](size_t x, const SliceFragment& f) {
-    s.color[x] += s.transmittance[x] * f.alpha * f.color;
-    s.transmittance[x] *= 1.0f - f.alpha;
+  auto record = [&](size_t x, const PartialQuery& q) {
+    view.partials[q.slot] = glm::vec4(s.color[x], s.transmittance[x]);
   };
   const Voxel* voxels = cv.voxels.data();
   int ni = cv.dims.x, nj = cv.dims.y;
@@ -555,11 +569,14 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
         continue;
       }
       glm::vec3 color = emission / kappa;
-      bool kept = true;
+      double kept = 1.0;
       if (perSamplePoint) {
         glm::dvec3 world = s.worldBase[X] + dk * s.worldStep[X];
-        for (uint32_t r : instance.clipRegions)
-          if (r < frame.clips.size() && !frame.clips[r].keeps(world)) kept = false;
+        if (!instance.clipRegions.empty())
+          kept = keptShare(
+              frame, instance,
+              {world - 0.5 * s.worldStep[X] * double(view.dir), s.worldStep[X] * double(view.dir)},
+              s.crossings);
         glm::dvec3 toViewer = view.parallel ? -frame.forward : glm::normalize(frame.eye - world);
         glm::dvec3 lit(color);
         if (instance.material) {
@@ -578,19 +595,18 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
               glm::mix(glm::dvec3(fog.color), lit, fogFactor(fog, glm::length(world - frame.eye)));
         color = glm::vec3(lit);
       }
-      float depth = kept ? kappa * s.pathScale[X] : 0.0f;
-      // Surfaces before or inside this slice's slab split it at their depth.
+      float depth = kappa * s.pathScale[X] * static_cast<float>(kept);
+      // Partials asked for before or inside this slice's slab split it at their position.
       double start = std::max(m - 0.5, s.nearM[X]);
       if (start >= m + 0.5) {
         ++x;
         continue;
       }
-      for (uint32_t& f = s.fragmentBegin[X]; f < s.fragmentEnd[X] && s.fragments[f].m <= m + 0.5;
-           ++f) {
-        double at = std::max(s.fragments[f].m, start);
+      for (uint32_t& q = s.queryBegin[X]; q < s.queryEnd[X] && queries[q].m <= m + 0.5; ++q) {
+        double at = std::max(queries[q].m, start);
         absorb(X, depth * static_cast<float>(at - start), color);
         start = at;
-        over(X, s.fragments[f]);
+        record(X, queries[q]);
       }
       absorb(X, depth * static_cast<float>(m + 0.5 - start), color);
       if (s.transmittance[X] < kOpaqueTransmittance) s.live.kill(x);
@@ -599,25 +615,36 @@ void compositeRow(const Frame& frame, VolumeView& view, int viewIndex, int y, Ro
   }
   for (int x = 0; x < w; ++x) {
     auto X = static_cast<size_t>(x);
-    for (uint32_t f = s.fragmentBegin[X]; f < s.fragmentEnd[X]; ++f) over(X, s.fragments[f]);
+    for (uint32_t q = s.queryBegin[X]; q < s.queryEnd[X]; ++q) record(X, queries[q]);
     view.image[static_cast<size_t>(y) * W + X] = glm::vec4(s.color[X], s.transmittance[X]);
   }
 }
 
-/// Bilinear lookup in a base-plane image at continuous pixel coordinates, clamped to the
-/// edge (whose pixels are empty).
-glm::vec4 sampleBase(const VolumeView& view, double fx, double fy) {
+/// The four base-plane pixels a bilinear lookup at continuous pixel coordinates reads,
+/// clamped to the edge (whose pixels are empty), and their weights.
+struct BaseFootprint {
+  glm::ivec2 at[4];
+  float w[4];
+};
+BaseFootprint baseFootprint(const VolumeView& view, double fx, double fy) {
   fx = std::clamp(fx, 0.0, view.width - 1.0);
   fy = std::clamp(fy, 0.0, view.height - 1.0);
   int x0 = std::min(static_cast<int>(fx), view.width - 1),
       y0 = std::min(static_cast<int>(fy), view.height - 1);
   int x1 = std::min(x0 + 1, view.width - 1), y1 = std::min(y0 + 1, view.height - 1);
   auto tx = static_cast<float>(fx - x0), ty = static_cast<float>(fy - y0);
-  auto at = [&](int x, int y) {
-    return view
-        .image[static_cast<size_t>(y) * static_cast<size_t>(view.width) + static_cast<size_t>(x)];
-  };
-  return glm::mix(glm::mix(at(x0, y0), at(x1, y0), tx), glm::mix(at(x0, y1), at(x1, y1), tx), ty);
+  return {{{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}},
+          {(1.0f - tx) * (1.0f - ty), tx * (1.0f - ty), (1.0f - tx) * ty, tx * ty}};
+}
+
+/// Bilinear lookup in a base-plane image at continuous pixel coordinates.
+glm::vec4 sampleBase(const VolumeView& view, double fx, double fy) {
+  BaseFootprint fp = baseFootprint(view, fx, fy);
+  glm::vec4 sum(0.0f);
+  for (int c = 0; c < 4; ++c)
+    sum += fp.w[c] * view.image[static_cast<size_t>(fp.at[c].y) * static_cast<size_t>(view.width) +
+                                static_cast<size_t>(fp.at[c].x)];
+  return sum;
 }
 
 /// The eye depth at which the pixel ray's volume line enters the view's box (sort key).
@@ -643,36 +670,107 @@ double entryDepth(const Frame& frame, const VolumeView& view, const glm::dvec3& 
   return glm::dot(o - frame.eye, frame.forward) + t0;
 }
 
+/// A surface fragment on a final pixel's ray. One inside a volume's box (`view` ≥ 0, where
+/// its ray meets the base plane at pixel coordinates `at`) is composited in the final image
+/// between that volume's partial integrals in front of and behind it, which the four
+/// base-plane pixels around its ray record at its slice position m, from `slot` on.
+struct RayFragment {
+  double depth = 0.0;  ///< eye depth
+  glm::vec3 color{0.0f};
+  float alpha = 0.0f;
+  int view = -1;
+  glm::dvec2 at{0.0};
+  double m = 0.0;
+  uint32_t slot = 0;
+};
+
+/// A final pixel's ray and the surface fragments on it, in depth order.
+struct PixelTrace {
+  glm::dvec3 ray{0.0, 0.0, -1.0};
+  double cosTheta = 1.0;
+  std::vector<RayFragment> fragments;
+};
+
 struct PixelScratch {
   std::vector<BvhHit> hits;
   std::vector<SurfaceFragment> traced;
   std::vector<std::pair<double, glm::vec4>> layers;  ///< depth, (colour, transmittance)
 };
 
-/// The final pixel: surfaces outside every box and the warped base planes, in depth order.
-glm::vec3 warpPixel(const Frame& frame, int x, int y, PixelScratch& s, float* depth) {
+/// Where the view's base plane shows the pixel ray: continuous base-plane pixel coordinates,
+/// or none.
+std::optional<glm::dvec2> baseAt(const Frame& frame, const VolumeView& view, const PixelTrace& p) {
+  glm::dvec2 uv;
+  if (!view.project(frame.eye, p.ray, p.cosTheta, uv)) return std::nullopt;
+  glm::dvec2 f((uv.x - view.u0) / view.delta, (uv.y - view.v0) / view.delta);
+  if (!(f.x > -1.0 && f.x < view.width && f.y > -1.0 && f.y < view.height)) return std::nullopt;
+  return f;
+}
+
+/// Pixel (x, y)'s ray and its surface fragments, each inside a view's box placed along that
+/// view's slices; writes the depth of the opaque one ending it.
+void tracePixel(const Frame& frame, int x, int y, PixelTrace& out, PixelScratch& s, float* depth) {
   double ndcX = 2.0 * (x + 0.5) / frame.width - 1.0;
   double ndcY = 1.0 - 2.0 * (y + 0.5) / frame.height;
   glm::dvec4 p = frame.clipToWorld * glm::dvec4(ndcX, ndcY, 1.0, 1.0);
-  glm::dvec3 ray = glm::normalize(glm::dvec3(p) / p.w - frame.eye);
-  double cosTheta = glm::dot(ray, frame.forward);
-  s.layers.clear();
-  bool opaque = false;
-  if (!frame.tracer->empty()) {
-    opaque = frame.tracer->trace({frame.eye, ray}, frame.nearDistance / cosTheta,
-                                 frame.farDistance / cosTheta, s.hits, s.traced);
-    for (const SurfaceFragment& f : s.traced)
-      if (owner(frame, frame.eye + f.t * ray) < 0)
-        s.layers.push_back(
-            {f.t * cosTheta, glm::vec4(glm::vec3(f.color * f.alpha), 1.0 - f.alpha)});
-    if (depth && opaque) *depth = static_cast<float>(s.traced.back().t * cosTheta);
+  out.ray = glm::normalize(glm::dvec3(p) / p.w - frame.eye);
+  out.cosTheta = glm::dot(out.ray, frame.forward);
+  out.fragments.clear();
+  if (frame.tracer->empty()) return;
+  bool opaque = frame.tracer->trace({frame.eye, out.ray}, frame.nearDistance / out.cosTheta,
+                                    frame.farDistance / out.cosTheta, s.hits, s.traced);
+  if (depth && opaque) *depth = static_cast<float>(s.traced.back().t * out.cosTheta);
+  for (const SurfaceFragment& f : s.traced) {
+    RayFragment r{f.t * out.cosTheta, glm::vec3(f.color), static_cast<float>(f.alpha)};
+    glm::dvec3 world = frame.eye + f.t * out.ray;
+    int v = owner(frame, world);
+    std::optional<glm::dvec2> at;
+    if (v >= 0) at = baseAt(frame, frame.views[static_cast<size_t>(v)], out);
+    if (at) {
+      const VolumeView& view = frame.views[static_cast<size_t>(v)];
+      r.view = v;
+      r.at = *at;
+      // The fragment's slice position on the line through its base-plane point, as the base
+      // plane's pixels count theirs.
+      auto [origin, step] = view.line(view.u0 + at->x * view.delta, view.v0 + at->y * view.delta);
+      glm::dvec3 base =
+          glm::dvec3(view.indexToWorld * glm::dvec4(unpermute(origin, view.axis), 1.0));
+      glm::dvec3 perK = view.linear * unpermute(step, view.axis);
+      double z0 = glm::dot(base - frame.eye, frame.forward), dz = glm::dot(perK, frame.forward);
+      r.m = (r.depth - z0) / dz * view.dir;
+    }
+    out.fragments.push_back(r);
   }
-  for (const VolumeView& view : frame.views) {
-    glm::dvec2 uv;
-    if (!view.project(frame.eye, ray, cosTheta, uv)) continue;
-    double fx = (uv.x - view.u0) / view.delta, fy = (uv.y - view.v0) / view.delta;
-    if (!(fx > -1.0 && fx < view.width && fy > -1.0 && fy < view.height)) continue;
-    s.layers.push_back({entryDepth(frame, view, ray, cosTheta), sampleBase(view, fx, fy)});
+}
+
+/// The final pixel: surfaces outside every box and the warped base planes, in depth order;
+/// a base plane's surfaces composited between its partial integrals, at the pixel's own
+/// fragments' depths.
+glm::vec3 warpPixel(const Frame& frame, const PixelTrace& p, PixelScratch& s) {
+  s.layers.clear();
+  for (const RayFragment& f : p.fragments)
+    if (f.view < 0) s.layers.push_back({f.depth, glm::vec4(f.color * f.alpha, 1.0f - f.alpha)});
+  for (size_t v = 0; v < frame.views.size(); ++v) {
+    const VolumeView& view = frame.views[v];
+    std::optional<glm::dvec2> at = baseAt(frame, view, p);
+    if (!at) continue;
+    glm::vec4 whole = sampleBase(view, at->x, at->y);
+    // The volume in pieces between its fragments: piece i adds (C(m_i+1) − C(m_i)) behind
+    // the fragments in front of it, C the partial colour the base plane composited up to m.
+    glm::vec3 color(0.0f), before(0.0f);
+    float through = 1.0f;  // the fragments' own transmittance so far
+    for (const RayFragment& f : p.fragments) {
+      if (f.view != static_cast<int>(v)) continue;
+      BaseFootprint fp = baseFootprint(view, f.at.x, f.at.y);
+      glm::vec4 partial(0.0f);
+      for (int c = 0; c < 4; ++c) partial += fp.w[c] * view.partials[f.slot + c];
+      color += through * (glm::vec3(partial) - before) + through * partial.a * f.alpha * f.color;
+      through *= 1.0f - f.alpha;
+      before = glm::vec3(partial);
+    }
+    color += through * (glm::vec3(whole) - before);
+    s.layers.push_back(
+        {entryDepth(frame, view, p.ray, p.cosTheta), glm::vec4(color, through * whole.a)});
   }
   std::stable_sort(s.layers.begin(), s.layers.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -682,7 +780,7 @@ glm::vec3 warpPixel(const Frame& frame, int x, int y, PixelScratch& s, float* de
     color += transmittance * glm::vec3(layer);
     transmittance *= layer.a;
   }
-  return color + transmittance * glm::vec3(backgroundColor(frame.list->background, ray));
+  return color + transmittance * glm::vec3(backgroundColor(frame.list->background, p.ray));
 }
 
 /// Checks a volume as the reference does: voxels all present, placement invertible.
@@ -766,10 +864,7 @@ RgbaImage renderShearWarp(const RenderList& list, int width, int height,
     view.lights = lightsFor(list, instance.scopedLights);
     view.delta = 1.0 / oversample;
     if (!factorise(frame, view)) continue;
-    double extinctionScale =
-        instance.material
-            ? std::clamp(1.0 - static_cast<double>(instance.material->transparency), 0.0, 1.0)
-            : 1.0;
+    double extinctionScale = instance.extinctionScale();
     ShearWarpCache::Impl::Key key{instance.id, instance.data.get(),
                                   classificationHash(instance, extinctionScale), view.axis};
     auto found = store.entries.find(key);
@@ -791,14 +886,44 @@ RgbaImage renderShearWarp(const RenderList& list, int width, int height,
     it = keep ? std::next(it) : store.entries.erase(it);
   }
 
+  RgbaImage image(width, height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+  if (options.depth) {
+    options.depth->width = width;
+    options.depth->height = height;
+    options.depth->depth.assign(image.pixels.size(), std::numeric_limits<float>::infinity());
+  }
+  // Each pixel's surfaces first: those inside a box ask its base plane for the partial
+  // integrals around them.
+  std::vector<PixelTrace> traces(image.pixels.size());
+  parallelRows<PixelScratch>(height, frame.threads, [&](int y, PixelScratch& s) {
+    for (int x = 0; x < width; ++x)
+      tracePixel(
+          frame, x, y,
+          traces[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)], s,
+          options.depth ? &options.depth->at(x, y) : nullptr);
+  });
+  for (VolumeView& view : frame.views) view.queries.resize(static_cast<size_t>(view.height));
+  for (PixelTrace& trace : traces)
+    for (RayFragment& f : trace.fragments) {
+      if (f.view < 0) continue;
+      VolumeView& view = frame.views[static_cast<size_t>(f.view)];
+      f.slot = static_cast<uint32_t>(view.partials.size());
+      view.partials.resize(view.partials.size() + 4, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+      BaseFootprint fp = baseFootprint(view, f.at.x, f.at.y);
+      for (uint32_t c = 0; c < 4; ++c)
+        view.queries[static_cast<size_t>(fp.at[c].y)].push_back({fp.at[c].x, f.m, f.slot + c});
+    }
   for (size_t v = 0; v < frame.views.size(); ++v) {
     VolumeView& view = frame.views[v];
+    for (auto& row : view.queries)
+      std::sort(row.begin(), row.end(), [](const PartialQuery& a, const PartialQuery& b) {
+        return std::pair(a.x, a.m) < std::pair(b.x, b.m);
+      });
     view.image.assign(static_cast<size_t>(view.width) * static_cast<size_t>(view.height),
                       glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
     // Rows are independent: each composites all slices for its own pixels.
-    parallelRows<RowScratch>(view.height, frame.threads, [&](int y, RowScratch& s) {
-      compositeRow(frame, view, static_cast<int>(v), y, s);
-    });
+    parallelRows<RowScratch>(view.height, frame.threads,
+                             [&](int y, RowScratch& s) { compositeRow(frame, view, y, s); });
   }
   if (options.intermediate) {
     *options.intermediate = {};
@@ -811,12 +936,6 @@ RgbaImage renderShearWarp(const RenderList& list, int width, int height,
     }
   }
 
-  RgbaImage image(width, height, glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
-  if (options.depth) {
-    options.depth->width = width;
-    options.depth->height = height;
-    options.depth->depth.assign(image.pixels.size(), std::numeric_limits<float>::infinity());
-  }
   auto shown = std::find_if(frame.views.begin(), frame.views.end(),
                             [](const VolumeView& view) { return view.instance->intermediate; });
   if (shown != frame.views.end()) {
@@ -831,10 +950,13 @@ RgbaImage renderShearWarp(const RenderList& list, int width, int height,
     return image;
   }
   parallelRows<PixelScratch>(height, frame.threads, [&](int y, PixelScratch& s) {
-    for (int x = 0; x < width; ++x) {
-      float* depth = options.depth ? &options.depth->at(x, y) : nullptr;
-      image.at(x, y) = glm::vec4(warpPixel(frame, x, y, s, depth), 1.0f);
-    }
+    for (int x = 0; x < width; ++x)
+      image.at(x, y) = glm::vec4(
+          warpPixel(
+              frame,
+              traces[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)],
+              s),
+          1.0f);
   });
   return image;
 }
