@@ -2,14 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <glm/gtc/matrix_transform.hpp>
 
 namespace volscene {
 
 glm::mat4 Camera::viewMatrix() const {
-  return glm::mat4_cast(glm::conjugate(orientation)) *
-         glm::translate(glm::mat4(1.0f), -position);
+  return glm::mat4_cast(glm::conjugate(orientation)) * glm::translate(glm::mat4(1.0f), -position);
 }
 
 glm::mat4 Camera::projectionMatrix(int width, int height) const {
@@ -20,6 +18,12 @@ glm::mat4 Camera::projectionMatrix(int width, int height) const {
   float halfY = aspect >= 1.0f ? halfSmall : halfSmall / aspect;
   return glm::frustum(-halfX * nearDistance, halfX * nearDistance, -halfY * nearDistance,
                       halfY * nearDistance, nearDistance, farDistance);
+}
+
+double VolumeInstance::extinctionScale() const {
+  if (!material) return 1.0;
+  double keep = 1.0 - static_cast<double>(material->transparency);
+  return keep > 0.0 ? std::min(keep, 1.0) : 0.0;
 }
 
 bool SurfaceBatch::translucent() const {
@@ -38,7 +42,8 @@ glm::vec4 TransferFunction::evaluate(float v) const {
   if (n == 0) return glm::vec4(v, v, v, v);
   if (v <= key[0] || n == 1) return glm::vec4(color[0], opacity[0]);
   if (v >= key[n - 1]) return glm::vec4(color[n - 1], opacity[n - 1]);
-  size_t hi = static_cast<size_t>(std::upper_bound(key.begin(), key.begin() + static_cast<long>(n), v) - key.begin());
+  size_t hi = static_cast<size_t>(
+      std::upper_bound(key.begin(), key.begin() + static_cast<long>(n), v) - key.begin());
   size_t lo = hi - 1;
   float span = key[hi] - key[lo];
   float f = span > 0.0f ? (v - key[lo]) / span : 1.0f;

@@ -220,6 +220,10 @@ struct VolumeInstance {
   int32_t sortedGroup = -1;
   /// X3D render styles, segments and iso-surfaces (SegmentedVolumeData, IsoSurfaceVolumeData).
   std::optional<VolumeStyling> styling;
+
+  /// What Material.transparency t leaves of each sample's extinction, in every method:
+  /// 1 − t clamped to [0, 1] (1 without a Material; a t out of range or NaN is clamped).
+  double extinctionScale() const;
 };
 
 /// Background colours (VRML97 Background without textures).

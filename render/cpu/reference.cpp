@@ -157,10 +157,7 @@ bool prepareVolume(const RenderList& list, const VolumeInstance& instance, Prepa
   out.unitDistance = instance.unitDistanceWorld > 0.0f && std::isfinite(instance.unitDistanceWorld)
                          ? static_cast<double>(instance.unitDistanceWorld)
                          : spacing;
-  out.extinctionScale =
-      instance.material
-          ? std::clamp(1.0 - static_cast<double>(instance.material->transparency), 0.0, 1.0)
-          : 1.0;
+  out.extinctionScale = instance.extinctionScale();
   double lo = instance.valueRange.x, hi = instance.valueRange.y;
   out.valueLo = lo;
   // A degenerate range maps every value to 0.
