@@ -93,6 +93,8 @@ const char* benchCurveColour(RenderMethod method) {
       return "#9467bd";
     case RenderMethod::cpuraycast:
       return "#ff7f0e";
+    case RenderMethod::automatic:
+      break;  // benches name the method they measure
   }
   return "#7f7f7f";
 }

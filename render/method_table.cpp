@@ -35,7 +35,7 @@ constexpr MethodPurpose purposes[] = {
     {RenderMethod::reference,
      "the oracle (CPU): exact surface hits, samples every 1/8 voxel; tests and the bench", ""},
     {RenderMethod::raycast,
-     "the default (GL): interactive viewing with exact depth order of surfaces and samples",
+     "`auto` on a GPU (GL): interactive viewing with exact depth order of surfaces and samples",
      "at step 1 it undersamples a transfer function with more than one edge per voxel"},
     {RenderMethod::slices3d,
      "GL without ray casting: view-aligned 3D-texture slices, translucent polygons in the slabs",

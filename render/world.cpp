@@ -1,9 +1,12 @@
 #include "render/world.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <limits>
+#include <string>
 
 #include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
@@ -16,6 +19,7 @@ constexpr std::pair<std::string_view, RenderMethod> methodNames[] = {
     {"reference", RenderMethod::reference}, {"raycast", RenderMethod::raycast},
     {"slices3d", RenderMethod::slices3d},   {"slices2d", RenderMethod::slices2d},
     {"shearwarp", RenderMethod::shearwarp}, {"cpuraycast", RenderMethod::cpuraycast},
+    {"auto", RenderMethod::automatic},
 };
 
 // Image files become textures with rows from the bottom, as texture coordinates count them.
@@ -68,6 +72,22 @@ std::optional<RenderMethod> renderMethodFromName(std::string_view name) {
   for (const auto& [n, method] : methodNames)
     if (n == name) return method;
   return std::nullopt;
+}
+
+MethodChoice chooseMethod(std::string_view glRenderer, std::string_view noGl) {
+  if (glRenderer.empty())
+    return {
+        RenderMethod::cpuraycast,
+        "no OpenGL 4.5 context" + (noGl.empty() ? std::string() : " (" + std::string(noGl) + ")")};
+  std::string lower(glRenderer);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  // Mesa's rasterisers on the CPU: there cpuraycast, with its brick walk and lanes, is faster.
+  for (std::string_view software : {"llvmpipe", "softpipe", "swrast"})
+    if (lower.find(software) != std::string::npos)
+      return {RenderMethod::cpuraycast,
+              "GL_RENDERER is " + std::string(glRenderer) + ", a software rasteriser"};
+  return {RenderMethod::raycast, "GL_RENDERER is " + std::string(glRenderer) + ", a GPU"};
 }
 
 std::unique_ptr<World> World::load(const std::string& path, const ParseOptions& options) {
@@ -243,12 +263,35 @@ void warnUnstyled(const RenderList& list, RenderMethod method, bool preIntegrate
 
 }  // namespace
 
-RenderResult World::render(const RenderSettings& settings) {
+const MethodChoice& World::automaticMethod(const RenderSettings& settings) {
+  if (!automatic_ || automatic_->first != settings.platform) {
+    // A GL that cannot be made is a reason for the choice, not an error of the world.
+    Diagnostics quiet;
+    std::string noGl = ensureGl(settings, quiet);
+    automatic_.emplace(settings.platform,
+                       chooseMethod(noGl.empty() ? gl_->glRenderer() : "",
+                                    quiet.all().empty() ? noGl : quiet.all().front().message));
+  }
+  return automatic_->second;
+}
+
+RenderResult World::render(const RenderSettings& requested) {
   RenderResult result;
-  if (settings.width <= 0 || settings.height <= 0) {
+  if (requested.width <= 0 || requested.height <= 0) {
     result.error = "image size must be positive";
     return result;
   }
+  RenderSettings settings = requested;
+  if (settings.method == RenderMethod::automatic) {
+    const MethodChoice& choice = automaticMethod(settings);
+    settings.method = choice.method;
+    result.methodReason = choice.reason;
+    if (settings.depth && settings.method == RenderMethod::raycast) {
+      settings.method = RenderMethod::cpuraycast;
+      result.methodReason = "a depth image is wanted, which GL ray casting does not write";
+    }
+  }
+  result.method = settings.method;
   RenderList list = renderList(settings.traversal, settings.width, settings.height);
   if (settings.orbitDegrees != 0.0f) {
     Bounds box = list.bounds();
@@ -274,7 +317,7 @@ RenderResult World::render(const RenderSettings& settings) {
     case RenderMethod::raycast:
     case RenderMethod::slices3d:
     case RenderMethod::slices2d:
-      return renderGl(list, settings);
+      return renderGl(list, settings, std::move(result));
     case RenderMethod::shearwarp: {
       ShearWarpOptions options;
       options.threads = settings.threads;
@@ -290,27 +333,31 @@ RenderResult World::render(const RenderSettings& settings) {
       result.image = renderCpuRaycast(list, settings.width, settings.height, options, &cpuRaycast_);
       return result;
     }
+    case RenderMethod::automatic:
+      break;  // resolved above
   }
   result.error = "unknown method";
   return result;
 }
 
-RenderResult World::renderGl(const RenderList& list, const RenderSettings& settings) {
-  RenderResult result;
+std::string World::ensureGl(const RenderSettings& settings, Diagnostics& diagnostics) {
+  if (gl_ && glPlatform_ != settings.platform) gl_.reset();
+  if (!gl_) {
+    gl_ =
+        GlRenderer::createHeadless(settings.width, settings.height, diagnostics, settings.platform);
+    glPlatform_ = settings.platform;
+  }
+  return gl_ ? "" : "no OpenGL 4.5 context could be made";
+}
+
+RenderResult World::renderGl(const RenderList& list, const RenderSettings& settings,
+                             RenderResult result) {
   if (settings.depth) {
     result.error = "--depth is written by the reference method only";
     return result;
   }
-  if (gl_ && glPlatform_ != settings.platform) gl_.reset();
-  if (!gl_) {
-    gl_ = GlRenderer::createHeadless(settings.width, settings.height, diagnostics_,
-                                     settings.platform);
-    glPlatform_ = settings.platform;
-  }
-  if (!gl_) {
-    result.error = "no OpenGL 4.5 context could be made";
-    return result;
-  }
+  result.error = ensureGl(settings, diagnostics_);
+  if (!gl_) return result;
   if ((gl_->width() != settings.width || gl_->height() != settings.height) &&
       !gl_->resize(settings.width, settings.height)) {
     result.error = "the GL framebuffer could not be resized";

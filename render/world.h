@@ -19,17 +19,36 @@
 
 namespace volscene {
 
-/// The rendering methods of SPEC §6.
-enum class RenderMethod { reference, raycast, slices3d, slices2d, shearwarp, cpuraycast };
+/// The rendering methods of SPEC §6; `automatic` ("auto") stands for the one chooseMethod
+/// picks for the GL at hand.
+enum class RenderMethod {
+  reference,
+  raycast,
+  slices3d,
+  slices2d,
+  shearwarp,
+  cpuraycast,
+  automatic
+};
 
 std::string_view renderMethodName(RenderMethod method);
 std::optional<RenderMethod> renderMethodFromName(std::string_view name);
+
+/// The method `auto` stands for, and why.
+struct MethodChoice {
+  RenderMethod method = RenderMethod::cpuraycast;
+  std::string reason;
+};
+/// `auto`'s choice (SPEC §6) for the GL context whose GL_RENDERER is `glRenderer`: GL ray
+/// casting on a hardware GPU, cpuraycast on a software rasteriser (llvmpipe, softpipe,
+/// swrast) or, `glRenderer` empty, without GL (`noGl` says why).
+MethodChoice chooseMethod(std::string_view glRenderer, std::string_view noGl = {});
 
 /// How one frame is rendered.
 struct RenderSettings {
   int width = 512;
   int height = 512;
-  RenderMethod method = RenderMethod::raycast;
+  RenderMethod method = RenderMethod::automatic;
   /// Sample step in units of the smallest voxel spacing (SPEC §6).
   float step = 1.0f;
   /// Pre-integrated classification, for the methods that have it.
@@ -52,6 +71,9 @@ struct RenderSettings {
 struct RenderResult {
   RgbaImage image;
   std::string error;
+  /// The method that drew it, and for `auto` why it was chosen.
+  RenderMethod method = RenderMethod::automatic;
+  std::string methodReason;
 };
 
 /// What a pick at a pixel found: the hit, and the nodes that drew what it hit.
@@ -132,7 +154,13 @@ class World {
 
  private:
   World() = default;
-  RenderResult renderGl(const RenderList& list, const RenderSettings& settings);
+  RenderResult renderGl(const RenderList& list, const RenderSettings& settings,
+                        RenderResult result);
+  /// Makes the GL renderer for `settings` where there is none; empty, or why it could not
+  /// (also reported in `diagnostics`).
+  std::string ensureGl(const RenderSettings& settings, Diagnostics& diagnostics);
+  /// What `auto` stands for with settings.platform: chosen once per platform.
+  const MethodChoice& automaticMethod(const RenderSettings& settings);
   /// The last frame, built when there is none yet, with its picker.
   const RayPicker& picker();
   std::optional<PickResult> describe(const std::optional<PickHit>& hit) const;
@@ -146,6 +174,8 @@ class World {
   /// The GL renderer, made on the first frame a GL method draws.
   std::unique_ptr<GlRenderer> gl_;
   gl::HeadlessPlatform glPlatform_ = gl::HeadlessPlatform::osmesa;
+  /// `auto`'s choice and the platform it was made for.
+  std::optional<std::pair<gl::HeadlessPlatform, MethodChoice>> automatic_;
   std::unique_ptr<EventRuntime> events_;
   /// The last frame, which pointer input picks against.
   RenderList lastList_;

@@ -50,11 +50,18 @@ set_tests_properties(Check.ReportsTheVolumesAWorldNames PROPERTIES
 if(VOLSCENE_EGL AND EGL_FOUND)
   add_test(NAME Render.SaysWhyEglGivesNoContext
     COMMAND volscene_cli render ${PROJECT_BINARY_DIR}/worlds/example.wrl
-            -o ${CMAKE_CURRENT_BINARY_DIR}/no-egl.png --platform egl)
+            -o ${CMAKE_CURRENT_BINARY_DIR}/no-egl.png --platform egl --method raycast)
   set_tests_properties(Render.SaysWhyEglGivesNoContext PROPERTIES
     PASS_REGULAR_EXPRESSION "error: EGL: no OpenGL 4.5 core context could be created"
     ENVIRONMENT "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
+
+# `--method auto`, the default, says what it chose and why: on OSMesa's llvmpipe, cpuraycast.
+add_test(NAME Render.AutoSaysItChoseCpuraycastOnLlvmpipe
+  COMMAND volscene_cli render ${PROJECT_BINARY_DIR}/worlds/example.wrl
+          -o ${CMAKE_CURRENT_BINARY_DIR}/auto.png --size 32x32)
+set_tests_properties(Render.AutoSaysItChoseCpuraycastOnLlvmpipe PROPERTIES
+  PASS_REGULAR_EXPRESSION "method auto: cpuraycast \\(GL_RENDERER is llvmpipe[^\n]*a software rasteriser\\)")
 
 # `volscene view` says what it needs when it was built without GLFW or imgui.
 if(TARGET volscene_viewer)

@@ -55,6 +55,7 @@ double floorFor(RenderMethod method, const SweepRow& row) {
       // Pre-classified voxels and one sample per slice: about 22 dB on the head phantom.
       return 16.0;
     case RenderMethod::reference:
+    case RenderMethod::automatic:  // sweeps name the method they measure
       break;
   }
   return INFINITY;

@@ -151,6 +151,46 @@ Shape {
   }
 }
 
+TEST(WorldMethod, AutoChoosesByGlRenderer) {
+  for (const char* software : {"llvmpipe (LLVM 15.0.6, 256 bits)", "softpipe", "Mesa X11 swrast"})
+    EXPECT_EQ(chooseMethod(software).method, RenderMethod::cpuraycast) << software;
+  MethodChoice gpu = chooseMethod("NVIDIA H100 PCIe/PCIe/SSE2");
+  EXPECT_EQ(gpu.method, RenderMethod::raycast);
+  EXPECT_EQ(gpu.reason, "GL_RENDERER is NVIDIA H100 PCIe/PCIe/SSE2, a GPU");
+  MethodChoice none = chooseMethod("", "EGL: no display");
+  EXPECT_EQ(none.method, RenderMethod::cpuraycast);
+  EXPECT_EQ(none.reason, "no OpenGL 4.5 context (EGL: no display)");
+  EXPECT_EQ(renderMethodFromName("auto"), RenderMethod::automatic);
+  EXPECT_EQ(RenderSettings{}.method, RenderMethod::automatic);
+}
+
+// OSMesa is llvmpipe: `auto` draws with cpuraycast, and says so.
+TEST_F(WorldTest, AutoDrawsWithCpuraycastOnOsMesa) {
+  writeConstantVolume("constant.nrrd", 200);
+  auto world = World::load(writeWorld(R"(#VRML V2.0 utf8
+Viewpoint { position 0 0 6 fieldOfView 0.3 }
+Shape {
+  appearance Appearance {
+    texture TransferFunction { key [0 1] color [0.2 0.6 1, 0.2 0.6 1] opacity [0.3 0.3] unitDistance 0.5 }
+  }
+  geometry Volume { url "constant.nrrd" valueRange 0 255 }
+})"));
+  ASSERT_TRUE(world->ok()) << world->diagnostics().str();
+  RenderSettings settings;
+  settings.width = settings.height = 9;
+  settings.threads = 2;
+  RenderResult automatic = world->render(settings);
+  ASSERT_EQ(automatic.error, "");
+  EXPECT_EQ(automatic.method, RenderMethod::cpuraycast);
+  EXPECT_NE(automatic.methodReason.find("llvmpipe"), std::string::npos) << automatic.methodReason;
+  settings.method = RenderMethod::cpuraycast;
+  RenderResult explicitly = world->render(settings);
+  EXPECT_EQ(explicitly.method, RenderMethod::cpuraycast);
+  EXPECT_EQ(explicitly.methodReason, "");
+  EXPECT_EQ(automatic.image.pixels, explicitly.image.pixels);
+  EXPECT_TRUE(world->ok()) << world->diagnostics().str();
+}
+
 TEST_F(WorldTest, AMissingVolumeIsALocatedError) {
   auto world = World::load(
       writeWorld("#VRML V2.0 utf8\nShape { geometry Volume { url \"nothere.nrrd\" } }\n"));

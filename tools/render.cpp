@@ -66,7 +66,9 @@ int runRender(int argc, char** argv) {
       settings.traversal.viewpoint = value;
     } else if (arg == "--method") {
       auto method = renderMethodFromName(value);
-      if (!method) return usage("unknown --method (reference raycast slices3d slices2d shearwarp cpuraycast)");
+      if (!method)
+        return usage(
+            "unknown --method (auto reference raycast slices3d slices2d shearwarp cpuraycast)");
       settings.method = *method;
     } else if (arg == "--step") {
       if (!parseNumber(value, settings.step) || !(settings.step > 0.0f))
@@ -130,8 +132,15 @@ int runRender(int argc, char** argv) {
       std::fprintf(stderr, "volscene render: %s\n", result.error.c_str());
       return 1;
     }
+    if (frame == 0 && settings.method == RenderMethod::automatic)
+      std::fprintf(stderr, "volscene render: method auto: %s (%s)\n",
+                   std::string(renderMethodName(result.method)).c_str(),
+                   result.methodReason.c_str());
     // Which GL it ran on, so that a user on a GPU machine sees whether they got the GPU.
-    if (frame == 0 && !world->glDescription().empty())
+    bool drewWithGl = result.method == RenderMethod::raycast ||
+                      result.method == RenderMethod::slices3d ||
+                      result.method == RenderMethod::slices2d;
+    if (frame == 0 && drewWithGl && !world->glDescription().empty())
       std::fprintf(stderr, "volscene render: GL %s\n", world->glDescription().c_str());
     frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count());
     bool every = out.find("%d") != std::string::npos;
