@@ -6,3 +6,5 @@ foreach(source ${VOLSCENE_BENCH_SOURCES})
   target_link_libraries(bench_${name} PRIVATE volscene volscene_warnings benchmark::benchmark)
   target_compile_definitions(bench_${name} PRIVATE VOLSCENE_CORPUS_DIR="${VOLSCENE_CORPUS_DIR}")
 endforeach()
+# The DICOM read benchmark writes its series, and reads them again, through GDCM itself.
+target_link_libraries(bench_volume_read PRIVATE gdcmMSFF)

@@ -1,8 +1,11 @@
 // Read throughput (bytes of voxels delivered per second) and peak resident memory of
 // readVolume for raw (memory-mapped), NIfTI .nii.gz and NRRD gzip files of 256³ and 512³
-// int16 voxels, generated in a temp folder. Files are read from a warm page cache.
+// int16 voxels, generated in a temp folder; and of a 512x512x400 CT series written through
+// GDCM (uncompressed and JPEG lossless) against GDCM's own ImageReader loop over the same
+// files and an uncompressed NIfTI of the same voxels. Files are read from a warm page cache.
 
 #include <benchmark/benchmark.h>
+#include <gdcmImageReader.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "runtime/volume_io.h"
+#include "tests/dicom_writer.h"
 
 namespace {
 
@@ -148,6 +152,120 @@ void BM_ReadNrrdGzip(benchmark::State& state) {
   readBench(state, &Files::nrrd);
 }
 
+// The CT series: 400 slices of 512x512 int16 with RescaleIntercept -1024, as a folder of
+// uncompressed files, one of JPEG lossless (process 14, selection value 1) files, and an
+// uncompressed NIfTI of the same stored voxels; made on first use.
+class CtSeries {
+ public:
+  static constexpr int side = 512, slices = 400;
+  ~CtSeries() {
+    std::error_code ec;
+    if (!dir_.empty()) fs::remove_all(dir_, ec);
+  }
+  const std::string& folder(bool jpeg) {
+    make();
+    return jpeg ? jpeg_ : plain_;
+  }
+  const std::string& nifti() {
+    make();
+    return nifti_;
+  }
+  const std::vector<std::string>& files(bool jpeg) {
+    make();
+    return jpeg ? jpegFiles_ : plainFiles_;
+  }
+
+ private:
+  void make() {
+    if (!dir_.empty()) return;
+    dir_ = fs::temp_directory_path() / ("volscene_bench_dicom_" + std::to_string(getpid()));
+    plain_ = (dir_ / "plain").string();
+    jpeg_ = (dir_ / "jpeg").string();
+    fs::create_directories(plain_);
+    fs::create_directories(jpeg_);
+    std::string all;
+    volscene::testing::DicomSlice slice;
+    slice.columns = slice.rows = side;
+    slice.intercept = -1024.0;
+    slice.pixelSpacing = {0.7, 0.7};
+    for (int z = 0; z < slices; ++z) {
+      slice.stored.resize(size_t(side) * side);
+      size_t i = 0;
+      for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x)
+          slice.stored[i++] = static_cast<int16_t>((x * 3 + y * 5 + z * 7) % 1024 + ((x * y) & 15));
+      all.append(reinterpret_cast<const char*>(slice.stored.data()), slice.stored.size() * 2);
+      slice.position = {0.0, 0.0, 0.8 * z};
+      slice.instanceNumber = z + 1;
+      const std::string name = "ct" + std::to_string(z) + ".dcm";
+      slice.transferSyntax = gdcm::TransferSyntax::ExplicitVRLittleEndian;
+      plainFiles_.push_back(plain_ + "/" + name);
+      volscene::testing::writeDicomSlice(plainFiles_.back(), slice);
+      slice.transferSyntax = gdcm::TransferSyntax::JPEGLosslessProcess14_1;
+      jpegFiles_.push_back(jpeg_ + "/" + name);
+      volscene::testing::writeDicomSlice(jpegFiles_.back(), slice);
+    }
+    std::string header = niftiHeader(side);
+    int16_t dims[4] = {3, side, side, slices};
+    std::memcpy(header.data() + 40, dims, sizeof dims);
+    nifti_ = (dir_ / "ct.nii").string();
+    write(nifti_, header + all);
+  }
+  fs::path dir_;
+  std::string plain_, jpeg_, nifti_;
+  std::vector<std::string> plainFiles_, jpegFiles_;
+};
+
+CtSeries ctSeries;
+
+void readCtBench(benchmark::State& state, const std::string& path) {
+  resetPeak();
+  int64_t bytes = 0;
+  for (auto _ : state) {
+    volscene::VolumeReadResult r = volscene::readVolume(path);
+    if (!r) {
+      state.SkipWithError(r.error->str().c_str());
+      return;
+    }
+    benchmark::DoNotOptimize(r.volume->valueRange);
+    bytes += static_cast<int64_t>(r.volume->voxels->size());
+  }
+  state.SetBytesProcessed(bytes);
+  state.counters["peak_MiB"] = peakMiB();
+}
+
+void BM_ReadDicomSeries(benchmark::State& state) {
+  readCtBench(state, ctSeries.folder(state.range(0) != 0));
+}
+void BM_ReadNiftiOfTheSeries(benchmark::State& state) {
+  readCtBench(state, ctSeries.nifti());
+}
+
+// GDCM's own loop: each file decoded into its place in one buffer, in file order (no
+// sorting, no checks, no rescale): the floor for a GDCM-based reader.
+void BM_GdcmImageReaderLoop(benchmark::State& state) {
+  const std::vector<std::string>& files = ctSeries.files(state.range(0) != 0);
+  const size_t sliceBytes = size_t(CtSeries::side) * CtSeries::side * 2;
+  std::vector<char> buffer(sliceBytes * files.size());
+  int64_t bytes = 0;
+  for (auto _ : state) {
+    for (size_t i = 0; i < files.size(); ++i) {
+      gdcm::ImageReader reader;
+      reader.SetFileName(files[i].c_str());
+      if (!reader.Read() || !reader.GetImage().GetBuffer(buffer.data() + i * sliceBytes)) {
+        state.SkipWithError("GDCM cannot read the series");
+        return;
+      }
+    }
+    benchmark::DoNotOptimize(buffer.data());
+    bytes += static_cast<int64_t>(buffer.size());
+  }
+  state.SetBytesProcessed(bytes);
+}
+
+BENCHMARK(BM_ReadDicomSeries)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GdcmImageReaderLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ReadNiftiOfTheSeries)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ReadRawMapped)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ReadNiftiGz)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ReadNrrdGzip)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -1,6 +1,6 @@
-// libFuzzer target over the volume header parsers and the attached-data decoders, entirely
-// in memory. The first byte picks the file name the reader is given (its extension), the
-// rest is the file.
+// libFuzzer target over the volume header parsers and the attached-data decoders (VTK
+// image data and single DICOM objects through GDCM included), entirely in memory. The first byte
+// picks the file name the reader is given (its extension), the rest is the file.
 
 #include <cstddef>
 #include <cstdint>
@@ -10,7 +10,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const char* const names[] = {"f.nrrd", "f.nhdr", "f.mha",    "f.mhd",
-                                      "f.nii",  "f.hdr",  "f.nii.gz", "f_2x3x4_int16.raw"};
+                                      "f.nii",  "f.hdr",  "f.nii.gz", "f_2x3x4_int16.raw",
+                                      "f.vti",  "f.vtk",  "f.dcm"};
   if (size == 0) return 0;
   const char* name = names[data[0] % (sizeof names / sizeof names[0])];
   volscene::VolumeReadOptions options;

@@ -8,6 +8,8 @@
 #include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
 #include "render/gl/gl_styles.h"
+#include "runtime/navigation.h"
+#include "runtime/volume_world.h"
 
 namespace volscene {
 namespace {
@@ -71,7 +73,13 @@ std::optional<RenderMethod> renderMethodFromName(std::string_view name) {
 }
 
 std::unique_ptr<World> World::load(const std::string& path, const ParseOptions& options) {
-  return assemble(loadWorld(path, options));
+  if (!isVolumePath(path)) return assemble(loadWorld(path, options));
+  // A volume file opened directly: its world is built around it, the volume read once
+  // into a cache that the world then takes over.
+  VolumeCache volumes;
+  std::unique_ptr<World> world = assemble(openVolumeAsWorld(path, volumes, {}, options));
+  world->volumes_.adopt(std::move(volumes));
+  return world;
 }
 
 std::unique_ptr<World> World::parse(std::string_view text, std::string fileName,
@@ -85,8 +93,13 @@ std::unique_ptr<World> World::assemble(ParseResult parsed) {
   world->diagnostics_ = std::move(parsed.diagnostics);
   World* self = world.get();
   world->resources_.loadVolume = [self](const std::string& file, Diagnostics& diagnostics) {
-    VolumeReadResult read = self->volumes_.get(file);
+    VolumeReadOptions options;
+    if (self->readProgress_)
+      options.progress = [self, &file](double share) { self->readProgress_(file, share); };
+    VolumeReadResult read = self->volumes_.get(file, options);
     if (read.error) diagnostics.error(read.error->location, read.error->message);
+    for (const Diagnostic& warning : read.warnings)
+      diagnostics.warning(warning.location, warning.message);
     return read.volume;
   };
   // Textures are read once per path, like volumes.
@@ -250,10 +263,12 @@ RenderResult World::render(const RenderSettings& settings) {
     return result;
   }
   RenderList list = renderList(settings.traversal, settings.width, settings.height);
-  if (settings.orbitDegrees != 0.0f) {
+  if (settings.viewAll || settings.orbitDegrees != 0.0f) {
     Bounds box = list.bounds();
-    list.camera = orbitCamera(list.camera, box.empty() ? glm::vec3(0.0f) : box.centre(),
-                              settings.orbitDegrees);
+    if (settings.viewAll && !box.empty()) list.camera = frameBounds(box, list.camera.fieldOfView);
+    if (settings.orbitDegrees != 0.0f)
+      list.camera = orbitCamera(list.camera, box.empty() ? glm::vec3(0.0f) : box.centre(),
+                                settings.orbitDegrees);
     for (Light& light : list.lights)
       if (light.headlight) light.direction = list.camera.orientation * glm::vec3(0, 0, -1);
     // Picks at a pixel see the frame as drawn.

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,6 +44,9 @@ struct RenderSettings {
   /// The camera turned this many degrees about the vertical axis through the world's
   /// bounding-box centre (`--orbit`).
   float orbitDegrees = 0.0f;
+  /// The camera moved to frame the scene's bounds along the default view direction (-z),
+  /// in place of the bound Viewpoint (`--view-all`); before any orbit.
+  bool viewAll = false;
   TraversalOptions traversal;
   /// When set, receives the eye-space depth of the first opaque hit per pixel.
   DepthImage* depth = nullptr;
@@ -124,6 +128,11 @@ class World {
   void setVolumeBudget(size_t bytes) { volumes_.setBudget(bytes); }
   /// Voxel bytes of the volumes held now.
   size_t volumeBytesHeld() const { return volumes_.bytesHeld(); }
+  /// Hears each volume file's read progress (the file, the share read: 0..1) from the
+  /// thread that builds a frame's render list.
+  void setReadProgress(std::function<void(const std::string&, double)> progress) {
+    readProgress_ = std::move(progress);
+  }
   /// The GL methods' context as "PLATFORM: GL_RENDERER, GL_VERSION" (which GPU, or
   /// llvmpipe), or empty before the first GL frame.
   std::string glDescription() const;
@@ -142,6 +151,7 @@ class World {
   std::unique_ptr<Scene> scene_;
   Diagnostics diagnostics_;
   VolumeCache volumes_;
+  std::function<void(const std::string&, double)> readProgress_;
   TraversalResources resources_;
   /// The GL renderer, made on the first frame a GL method draws.
   std::unique_ptr<GlRenderer> gl_;

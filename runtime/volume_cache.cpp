@@ -1,6 +1,7 @@
 #include "runtime/volume_cache.h"
 
 #include <filesystem>
+#include <utility>
 
 namespace volscene {
 namespace {
@@ -92,6 +93,21 @@ size_t VolumeCache::readCount() const {
 size_t VolumeCache::bytesHeld() const {
   std::lock_guard lock(mutex_);
   return held_;
+}
+
+void VolumeCache::adopt(VolumeCache&& other) {
+  std::scoped_lock lock(mutex_, other.mutex_);
+  for (Entry& entry : other.lru_) {
+    if (index_.count(entry.key)) continue;
+    lru_.push_back(std::move(entry));
+    index_[lru_.back().key] = std::prev(lru_.end());
+    held_ += lru_.back().bytes;
+  }
+  other.lru_.clear();
+  other.index_.clear();
+  other.held_ = 0;
+  reads_ += std::exchange(other.reads_, 0);
+  evictLocked();
 }
 
 size_t VolumeCache::size() const {

@@ -39,6 +39,8 @@ class VolumeCache {
   size_t bytesHeld() const;
   /// Volumes the cache holds.
   size_t size() const;
+  /// Takes over the volumes `other` holds (those this cache lacks), leaving it empty.
+  void adopt(VolumeCache&& other);
 
  private:
   struct Entry {

@@ -116,11 +116,12 @@ std::string describeClaim(const VolumeLayout& layout) {
   return "dims " + s + " of " + std::string(voxelTypeName(layout.type));
 }
 
-// Decompresses `in` (gzip/zlib or bzip2), discarding the first `skip` output bytes and
-// keeping at most `want`; stops at the stream's end. Allocates only as output arrives.
-std::optional<std::string> decompress(Encoding encoding, const std::byte* in, size_t inSize,
-                                      uint64_t skip, uint64_t want, std::vector<std::byte>& out,
-                                      uint64_t& produced) {
+}  // namespace
+
+std::optional<std::string> volume_detail::decompress(Encoding encoding, const std::byte* in,
+                                                     size_t inSize, uint64_t skip, uint64_t want,
+                                                     std::vector<std::byte>& out,
+                                                     uint64_t& produced, ProgressMeter* meter) {
   constexpr size_t chunk = size_t{1} << 16;
   std::vector<std::byte> scratch(chunk);
   out.clear();
@@ -147,6 +148,7 @@ std::optional<std::string> decompress(Encoding encoding, const std::byte* in, si
   };
   auto account = [&](size_t written) {
     produced += written;
+    if (meter) meter->at(produced);
     if (skip > 0)
       skip -= written;
     else
@@ -256,9 +258,9 @@ bool storeValue(VoxelType type, double v, std::byte* at) {
   return false;
 }
 
-// Parses `want` bytes' worth of whitespace-separated values.
-std::optional<std::string> parseAscii(std::string_view text, VoxelType type, uint64_t want,
-                                      std::vector<std::byte>& out) {
+std::optional<std::string> volume_detail::parseAscii(std::string_view text, VoxelType type,
+                                                     uint64_t want, std::vector<std::byte>& out,
+                                                     ProgressMeter* meter) {
   const size_t vs = voxelSize(type);
   const uint64_t count = want / vs;
   // Each value takes at least two characters, so the text bounds what is allocated.
@@ -268,6 +270,7 @@ std::optional<std::string> parseAscii(std::string_view text, VoxelType type, uin
   out.resize(static_cast<size_t>(want));
   size_t i = 0;
   for (uint64_t k = 0; k < count; ++k) {
+    if (meter && k % 4096 == 0) meter->at(k * vs);
     while (i < text.size() && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ','))
       ++i;
     if (i >= text.size())
@@ -282,6 +285,8 @@ std::optional<std::string> parseAscii(std::string_view text, VoxelType type, uin
   }
   return std::nullopt;
 }
+
+namespace {
 
 // Decodes one data piece of `pieceBytes` stored bytes from `src` starting at `start`,
 // keeping its first `want` bytes. Errors name the header, and the data file when it is
@@ -338,7 +343,9 @@ std::optional<Diagnostic> decodePiece(const Source& src, size_t start, const Vol
     return std::nullopt;
   }
   if (layout.encoding == Encoding::ascii) {
-    if (auto err = parseAscii(src.text().substr(pos, available), layout.type, want, piece.owned))
+    ProgressMeter meter(options, want);
+    if (auto err =
+            parseAscii(src.text().substr(pos, available), layout.type, want, piece.owned, &meter))
       return located("ascii data " + *err + " for " + claim);
     piece.data = piece.owned.data();
     piece.size = piece.owned.size();
@@ -354,8 +361,9 @@ std::optional<Diagnostic> decodePiece(const Source& src, size_t start, const Vol
   const bool exact = !tail && want == pieceBytes;
   uint64_t limit = tail ? options.maxBytes : want + (exact ? 1 : 0);
   uint64_t produced = 0;
-  std::optional<std::string> err =
-      decompress(layout.encoding, src.data + pos, available, skip, limit, piece.owned, produced);
+  ProgressMeter meter(options, skip + want);
+  std::optional<std::string> err = decompress(layout.encoding, src.data + pos, available, skip,
+                                              limit, piece.owned, produced, &meter);
   const char* kind = layout.encoding == Encoding::gzip ? "gzip" : "bzip2";
   if (err) return located(std::string(kind) + ": " + *err);
   if (tail) {
@@ -386,6 +394,7 @@ std::optional<Diagnostic> decodePiece(const Source& src, size_t start, const Vol
   return std::nullopt;
 }
 
+// Minimum and maximum stored value of `count` voxels; +inf, -inf when none is finite.
 template <class T>
 void rangeOf(const std::byte* data, size_t count, double& lo, double& hi) {
   T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
@@ -400,40 +409,27 @@ void rangeOf(const std::byte* data, size_t count, double& lo, double& hi) {
     mn = std::min(mn, v);
     mx = std::max(mx, v);
   }
-  lo = any ? static_cast<double>(mn) : 0.0;
-  hi = any ? static_cast<double>(mx) : 0.0;
+  lo = any ? static_cast<double>(mn) : std::numeric_limits<double>::infinity();
+  hi = any ? static_cast<double>(mx) : -std::numeric_limits<double>::infinity();
 }
 
-glm::dvec2 valueRangeOf(const VolumeData& v) {
-  const std::byte* d = v.voxels->data();
-  size_t n = v.voxelCount();
-  double lo = 0.0, hi = 0.0;
-  switch (v.type) {
-    case VoxelType::uint8:
-      rangeOf<uint8_t>(d, n, lo, hi);
-      break;
-    case VoxelType::int8:
-      rangeOf<int8_t>(d, n, lo, hi);
-      break;
-    case VoxelType::uint16:
-      rangeOf<uint16_t>(d, n, lo, hi);
-      break;
-    case VoxelType::int16:
-      rangeOf<int16_t>(d, n, lo, hi);
-      break;
-    case VoxelType::uint32:
-      rangeOf<uint32_t>(d, n, lo, hi);
-      break;
-    case VoxelType::int32:
-      rangeOf<int32_t>(d, n, lo, hi);
-      break;
-    case VoxelType::float32:
-      rangeOf<float>(d, n, lo, hi);
-      break;
-    case VoxelType::float64:
-      rangeOf<double>(d, n, lo, hi);
-      break;
+// The scaled value range, scanned in chunks; `meter` hears the bytes scanned (the first
+// touch of mapped data, which is when it is read from disk).
+glm::dvec2 valueRangeOf(const VolumeData& v, ProgressMeter* meter) {
+  constexpr size_t chunkVoxels = size_t{1} << 22;
+  const size_t vs = voxelSize(v.type);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (size_t first = 0; first < v.voxelCount(); first += chunkVoxels) {
+    const size_t n = std::min(chunkVoxels, v.voxelCount() - first);
+    double partLo = 0.0, partHi = 0.0;
+    visitVoxelType(v.type, [&](auto t) {
+      rangeOf<decltype(t)>(v.voxels->data() + first * vs, n, partLo, partHi);
+    });
+    lo = std::min(lo, partLo);
+    hi = std::max(hi, partHi);
+    if (meter) meter->at((first + n) * vs);
   }
+  if (lo > hi) return glm::dvec2(0.0);
   double a = lo * v.valueScale + v.valueOffset, b = hi * v.valueScale + v.valueOffset;
   return {std::min(a, b), std::max(a, b)};
 }
@@ -479,6 +475,10 @@ std::optional<Diagnostic> resolveDataFile(const std::string& headerPath, const s
   return std::nullopt;
 }
 
+VolumeReadResult buildVolume(const VolumeLayout& layout, const std::string& path,
+                             std::vector<Piece>& pieces, uint64_t firstBytes,
+                             const VolumeReadOptions& options);
+
 // Reads the voxels a parsed header describes and builds the volume.
 VolumeReadResult loadVolume(const VolumeLayout& layout, const Source& header, bool fromMemory,
                             const VolumeReadOptions& options) {
@@ -488,7 +488,6 @@ VolumeReadResult loadVolume(const VolumeLayout& layout, const Source& header, bo
     result.error = err;
     return result;
   }
-  const size_t vs = voxelSize(layout.type);
   std::vector<Piece> pieces;
   if (layout.dataFiles.empty()) {
     Piece p;
@@ -546,6 +545,31 @@ VolumeReadResult loadVolume(const VolumeLayout& layout, const Source& header, bo
     }
   }
 
+  return buildVolume(layout, header.path, pieces, firstBytes, options);
+}
+
+}  // namespace
+
+VolumeReadResult volume_detail::volumeFromDecoded(const VolumeLayout& layout,
+                                                  const std::string& path,
+                                                  std::vector<std::byte> bytes, bool hostOrder,
+                                                  const VolumeReadOptions& options) {
+  std::vector<Piece> pieces(1);
+  pieces.front().owned = std::move(bytes);
+  pieces.front().data = pieces.front().owned.data();
+  pieces.front().size = pieces.front().owned.size();
+  pieces.front().hostOrder = hostOrder;
+  return buildVolume(layout, path, pieces, pieces.front().size, options);
+}
+
+namespace {
+
+// Builds the volume from its decoded pieces: byte order, the first component, value range.
+VolumeReadResult buildVolume(const VolumeLayout& layout, const std::string& path,
+                             std::vector<Piece>& pieces, uint64_t firstBytes,
+                             const VolumeReadOptions& options) {
+  VolumeReadResult result;
+  const size_t vs = voxelSize(layout.type);
   auto volume = std::make_shared<VolumeData>();
   volume->dims = layout.dims;
   volume->type = layout.type;
@@ -555,7 +579,7 @@ VolumeReadResult loadVolume(const VolumeLayout& layout, const Source& header, bo
   volume->valueScale = layout.valueScale;
   volume->valueOffset = layout.valueOffset;
   volume->format = layout.format;
-  volume->path = header.path;
+  volume->path = path;
 
   const bool swap = vs > 1 && !pieces.front().hostOrder &&
                     layout.bigEndian != (std::endian::native == std::endian::big);
@@ -579,7 +603,11 @@ VolumeReadResult loadVolume(const VolumeLayout& layout, const Source& header, bo
       volume->voxels =
           makeOwnedVoxels(hostVoxels(joined.data(), voxels, vs, layout.components, swap));
   }
-  volume->valueRange = valueRangeOf(*volume);
+  // Mapped voxels are read as they are first touched, by the range scan.
+  const bool mapped = pieces.size() == 1 && pieces.front().file && !swap && layout.components == 1;
+  ProgressMeter meter(options, mapped ? firstBytes : 0);
+  volume->valueRange = valueRangeOf(*volume, &meter);
+  if (options.progress) options.progress(1.0);
   result.volume = std::move(volume);
   return result;
 }
@@ -622,11 +650,13 @@ VolumeReadResult readSource(const Source& src, bool fromMemory, const VolumeRead
     layout.dims = rawDims;
     layout.type = rawType;
     uint64_t firstBytes = 0, totalBytes = 0;
-    if (auto err = checkLayoutSize(layout, path, options, firstBytes, totalBytes)) return fail(*err);
+    if (auto err = checkLayoutSize(layout, path, options, firstBytes, totalBytes))
+      return fail(*err);
     if (src.size != firstBytes)
-      return fail(volumeError(path, 0, "file holds " + std::to_string(src.size) + " bytes, but " +
-                                           describeClaim(layout) + " in its name need " +
-                                           std::to_string(firstBytes)));
+      return fail(volumeError(path, 0,
+                              "file holds " + std::to_string(src.size) + " bytes, but " +
+                                  describeClaim(layout) + " in its name need " +
+                                  std::to_string(firstBytes)));
     return loadVolume(layout, src, fromMemory, options);
   }
   if (text.substr(0, 4) == "NRRD") {
@@ -654,6 +684,15 @@ VolumeReadResult readSource(const Source& src, bool fromMemory, const VolumeRead
     if (auto err = parseNiftiHeader(text, path, layout)) return fail(*err);
     return loadVolume(layout, src, fromMemory, options);
   }
+  if (looksLikeDicom(text) || extensionOf(path) == ".dcm")
+    return fromMemory ? readDicomFromMemory(text, path, options) : readDicom(path, options);
+  if (looksLikeVtkLegacy(text)) {
+    if (auto err = parseVtkLegacyHeader(text.substr(0, std::min(text.size(), maxTextHeader)), path,
+                                        layout))
+      return fail(*err);
+    return loadVolume(layout, src, fromMemory, options);
+  }
+  if (looksLikeVtkXml(text)) return readVtkXml(text, path, options);
   if (looksLikeMetaImage(text)) {
     if (auto err = parseMetaImageHeader(text.substr(0, std::min(text.size(), maxTextHeader)), path,
                                         layout))
@@ -666,8 +705,8 @@ VolumeReadResult readSource(const Source& src, bool fromMemory, const VolumeRead
         volumeError(path, 0, "raw file name does not carry its shape as name_XxYxZ_type.raw"));
   if (ext == ".img" && !fromMemory) return readPairedImage(path, ext, options);
   return fail(volumeError(path, 0,
-                          "unrecognised volume format (not NRRD, MetaImage, NIfTI, "
-                          "Analyze or shape-named raw)"));
+                          "unrecognised volume format (not NRRD, MetaImage, NIfTI, Analyze, "
+                          "VTK image data, DICOM or shape-named raw)"));
 }
 
 }  // namespace
@@ -706,6 +745,7 @@ bool parseRawVolumeName(const std::string& path, glm::ivec3& dims, VoxelType& ty
 }
 
 VolumeReadResult readVolume(const std::string& path, const VolumeReadOptions& options) {
+  if (isDicomPath(path)) return readDicom(path, options);
   std::string why;
   Source src;
   src.path = path;

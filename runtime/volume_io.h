@@ -14,10 +14,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "parser/diagnostics.h"
 #include "runtime/volume_data.h"
@@ -29,6 +31,10 @@ struct VolumeReadOptions {
   /// The most voxel bytes (and decompressed bytes) one read may produce; a header that
   /// claims more is rejected before anything is allocated.
   uint64_t maxBytes = uint64_t{8} << 30;
+  /// Called from the reading thread with the share of the read done (0..1): bytes read,
+  /// decompressed or parsed over the bytes the volume needs; 1 when the volume is complete.
+  /// Rising, and called at most about 500 times per read.
+  std::function<void(double)> progress;
 };
 
 /// The volume read, or the error (naming the file, the field and the numbers) that
@@ -36,6 +42,8 @@ struct VolumeReadOptions {
 struct VolumeReadResult {
   std::shared_ptr<const VolumeData> volume;
   std::optional<Diagnostic> error;
+  /// Problems that did not stop the read (a DICOM series with a missing slice, say).
+  std::vector<Diagnostic> warnings;
 
   explicit operator bool() const { return volume != nullptr; }
 };

@@ -3,7 +3,9 @@
 // Shared by the volume format readers: what a header says about where its voxels are and
 // how they are stored, and the helpers every text header needs. Not a public interface.
 
+#include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -90,6 +92,69 @@ std::optional<Diagnostic> parseMetaImageHeader(std::string_view bytes, const std
 /// header; a .hdr names its .img sibling as the data file.
 std::optional<Diagnostic> parseNiftiHeader(std::string_view bytes, const std::string& path,
                                            VolumeLayout& layout);
+
+/// Reports a read's progress through VolumeReadOptions::progress: `done` of `total` bytes,
+/// passed on only when the share has grown by 1/500 since the last report.
+class ProgressMeter {
+ public:
+  ProgressMeter(const VolumeReadOptions& options, uint64_t total)
+      : report_(options.progress ? &options.progress : nullptr), total_(total) {}
+  void at(uint64_t done) {
+    if (!report_ || total_ == 0) return;
+    double share = std::min(1.0, static_cast<double>(done) / static_cast<double>(total_));
+    if (share < last_ + 0.002 && share < 1.0) return;
+    if (share <= last_) return;
+    last_ = share;
+    (*report_)(share);
+  }
+
+ private:
+  const std::function<void(double)>* report_;
+  uint64_t total_;
+  double last_ = -1.0;
+};
+
+/// Decompresses `in` (gzip/zlib or bzip2), discarding the first `skip` output bytes and
+/// keeping at most `want`; stops at the stream's end. Allocates only as output arrives.
+/// `meter`, when given, hears the bytes produced.
+std::optional<std::string> decompress(Encoding encoding, const std::byte* in, size_t inSize,
+                                      uint64_t skip, uint64_t want, std::vector<std::byte>& out,
+                                      uint64_t& produced, ProgressMeter* meter = nullptr);
+
+/// Parses `want` bytes' worth of whitespace- or comma-separated values of `type` into host
+/// order; an error says how many values were found or which one is not a `type`.
+std::optional<std::string> parseAscii(std::string_view text, VoxelType type, uint64_t want,
+                                      std::vector<std::byte>& out, ProgressMeter* meter = nullptr);
+
+/// Builds the volume from the first volume's stored bytes (all components interleaved, in
+/// the layout's byte order unless `hostOrder`) decoded by a format's own reader.
+VolumeReadResult volumeFromDecoded(const VolumeLayout& layout, const std::string& path,
+                                   std::vector<std::byte> bytes, bool hostOrder,
+                                   const VolumeReadOptions& options);
+
+/// VTK legacy STRUCTURED_POINTS (`# vtk DataFile`): fills the layout; the data (ASCII, or
+/// big-endian BINARY) follows the header in the same file.
+std::optional<Diagnostic> parseVtkLegacyHeader(std::string_view bytes, const std::string& path,
+                                               VolumeLayout& layout);
+/// True when the bytes start like a VTK legacy file.
+bool looksLikeVtkLegacy(std::string_view bytes);
+/// True when the bytes start like a VTK XML file (`<VTKFile`, after an optional XML
+/// declaration).
+bool looksLikeVtkXml(std::string_view bytes);
+/// Reads a VTK XML ImageData file (.vti) held whole in `bytes`.
+VolumeReadResult readVtkXml(std::string_view bytes, const std::string& path,
+                            const VolumeReadOptions& options);
+
+/// True when the bytes hold DICOM's preamble and `DICM` magic.
+bool looksLikeDicom(std::string_view bytes);
+/// True when `path` names a DICOM folder, a DICOMDIR or `FOLDER/#SeriesInstanceUID`.
+bool isDicomPath(const std::string& path);
+/// Reads a DICOM file, or the one series of a folder or DICOMDIR (or the series named
+/// after `/#`), through GDCM.
+VolumeReadResult readDicom(const std::string& path, const VolumeReadOptions& options);
+/// Reads one DICOM object held in memory.
+VolumeReadResult readDicomFromMemory(std::string_view bytes, const std::string& path,
+                                     const VolumeReadOptions& options);
 
 /// True when the bytes start like a NIfTI-1/2 or Analyze header (size field 348 or 540 in
 /// either byte order).

@@ -31,7 +31,7 @@ seed() {
 }
 seed parse_world -name '*.wrl' -o -name '*.x3dv' -o -name '*.wrz'
 seed volume_headers -name '*.nrrd' -o -name '*.nhdr' -o -name '*.mh[ad]' -o -name '*.hdr' \
-  -o -name '*.nii' -o -name '*.nii.gz'
+  -o -name '*.nii' -o -name '*.nii.gz' -o -name '*.vti' -o -name '*.vtk' -o -name '*.dcm'
 
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for target in parse_world volume_headers; do

@@ -4,6 +4,8 @@ include(GoogleTest)
 file(GLOB VOLSCENE_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
 add_executable(volscene_tests ${VOLSCENE_TEST_SOURCES})
 target_link_libraries(volscene_tests PRIVATE volscene volscene_warnings GTest::gtest_main)
+# The DICOM tests write their own series through GDCM.
+target_link_libraries(volscene_tests PRIVATE gdcmMSFF)
 if(TARGET volscene_viewer)
   target_link_libraries(volscene_tests PRIVATE volscene_viewer)
 endif()

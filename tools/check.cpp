@@ -1,5 +1,6 @@
 // `volscene check [--print] WORLD…`: parse and validate worlds, print their diagnostics and
-// sizes; with --print, the normalised world instead of the sizes.
+// sizes; with --print, the normalised world instead of the sizes. A volume file (or DICOM
+// folder) is checked as the world built around it.
 #include <cstdio>
 #include <cstring>
 
@@ -7,6 +8,7 @@
 #include "parser/writer.h"
 #include "runtime/scene_walk.h"
 #include "runtime/volume_cache.h"
+#include "runtime/volume_world.h"
 #include "tools/commands.h"
 
 namespace volscene {
@@ -48,7 +50,8 @@ int runCheck(int argc, char** argv) {
   int status = 0;
   VolumeCache volumes;
   for (int i = 0; i < argc; ++i) {
-    ParseResult result = loadWorld(argv[i]);
+    ParseResult result =
+        isVolumePath(argv[i]) ? openVolumeAsWorld(argv[i], volumes) : loadWorld(argv[i]);
     // Diagnostics go to stderr with --print, so that stdout holds only the world.
     std::fputs(result.diagnostics.str().c_str(), print ? stderr : stdout);
     if (print)

@@ -8,5 +8,6 @@ int runCheck(int argc, char** argv);
 int runGenerate(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runView(int argc, char** argv);
+int runWorld(int argc, char** argv);
 
 }  // namespace volscene

@@ -16,13 +16,15 @@ constexpr Command commands[] = {
     {"check", volscene::runCheck, "[--print] WORLD... parse and validate; exit 1 on errors"},
     {"render", volscene::runRender,
      "WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S] [--preintegrated] "
-     "[--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]"},
+     "[--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N] [--view-all]"},
     {"view", volscene::runView,
      "WORLD [--method M] [--step S] [--size WxH] [--viewpoint NAME|N] [--screenshot FILE "
-     "[--after N]] [--replay FILE] [--record FILE]   interactive window"},
+     "[--after N]] [--replay FILE] [--record FILE] [--view-all]   interactive window"},
     {"bench", volscene::runBenchCommand,
      "[WORLD...] --out DIR [--quick] [--size WxH] [--frames N] [--no-scaling] [--sweeps] "
      "[--readme README.md]"},
+    {"world", volscene::runWorld,
+     "VOLUME -o OUT.wrl   write the world a volume file (or DICOM folder) opens as"},
     {"generate", volscene::runGenerate,
      "KIND OUT.nrrd [--dims N|XxYxZ] [--gzip]   write a procedural volume"},
 };

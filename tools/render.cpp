@@ -1,6 +1,7 @@
 // `volscene render WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S]
 //  [--preintegrated] [--time T] [--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]
-//  [--platform osmesa|egl] [--texture-budget BYTES] [--stats]` (SPEC §7).
+//  [--platform osmesa|egl] [--texture-budget BYTES] [--stats] [--view-all]` (SPEC §7).
+// WORLD may be a volume file or a DICOM folder, opened as the world built around it.
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -28,7 +29,7 @@ int usage(const char* message) {
                "volscene render: %s\nusage: volscene render WORLD -o OUT [--size WxH] "
                "[--viewpoint NAME|N] [--method M] [--step S] [--preintegrated] [--time T] "
                "[--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N] "
-               "[--platform osmesa|egl] [--texture-budget BYTES] [--stats]\n",
+               "[--platform osmesa|egl] [--texture-budget BYTES] [--stats] [--view-all]\n",
                message);
   return 2;
 }
@@ -46,6 +47,10 @@ int runRender(int argc, char** argv) {
     std::string_view arg = argv[i];
     if (arg == "--stats") {
       printStats = true;
+      continue;
+    }
+    if (arg == "--view-all") {
+      settings.viewAll = true;
       continue;
     }
     bool hasValue = i + 1 < argc;
@@ -66,7 +71,8 @@ int runRender(int argc, char** argv) {
       settings.traversal.viewpoint = value;
     } else if (arg == "--method") {
       auto method = renderMethodFromName(value);
-      if (!method) return usage("unknown --method (reference raycast slices3d slices2d shearwarp cpuraycast)");
+      if (!method)
+        return usage("unknown --method (reference raycast slices3d slices2d shearwarp cpuraycast)");
       settings.method = *method;
     } else if (arg == "--step") {
       if (!parseNumber(value, settings.step) || !(settings.step > 0.0f))

@@ -1,5 +1,6 @@
 // `volscene view WORLD [--method M] [--step S] [--size WxH] [--viewpoint NAME|N]
-//  [--screenshot FILE [--after N]] [--replay FILE] [--record FILE]` (SPEC §7).
+//  [--screenshot FILE [--after N]] [--replay FILE] [--record FILE] [--view-all]` (SPEC §7);
+// WORLD may be a volume file or a DICOM folder, opened as the world built around it.
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -20,7 +21,7 @@ int usage(const std::string& message) {
   std::fprintf(stderr,
                "volscene view: %s\nusage: volscene view WORLD [--method raycast|slices3d|slices2d] "
                "[--step S] [--size WxH] [--viewpoint NAME|N] [--screenshot FILE [--after N]] "
-               "[--replay FILE] [--record FILE]\n",
+               "[--replay FILE] [--record FILE] [--view-all]\n",
                message.c_str());
   return 2;
 }
@@ -33,6 +34,10 @@ int runView(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     std::string_view arg = argv[i];
     std::string_view value = i + 1 < argc ? argv[i + 1] : "";
+    if (arg == "--view-all") {  // the one switch without a value
+      options.viewAll = true;
+      continue;
+    }
     if (arg.starts_with("--")) {
       if (i + 1 >= argc) return usage("missing value after " + std::string(arg));
       ++i;

@@ -317,7 +317,12 @@ void Viewer::Impl::resetNavigation() {
   glm::vec3 centre = box.empty() ? glm::vec3(0.0f) : box.centre();
   boundViewpoint = world.events().bound("Viewpoint");
   if (boundViewpoint) centre = centreOfRotation(*boundViewpoint, list.camera, centre);
-  navigator.reset(list.camera, centre, navigationInfoOf(world.events().bound("NavigationInfo")));
+  // Without a bound Viewpoint the default camera may sit inside the scene (a volume in
+  // millimetres): Home frames the scene's bounds along the default view direction.
+  Camera start = list.camera;
+  if ((options.viewAll || !boundViewpoint) && !box.empty())
+    start = frameBounds(box, list.camera.fieldOfView);
+  navigator.reset(start, centre, navigationInfoOf(world.events().bound("NavigationInfo")));
   sceneDirty = true;
 }
 
@@ -473,6 +478,7 @@ std::unique_ptr<Viewer> Viewer::open(World& world, const ViewerOptions& options,
     m.bindViewpoint(found);
   }
   glm::ivec2 size(m.scene.width, m.scene.height);
+  m.world.setReadProgress([&m](const std::string&, double share) { m.loadShare = share; });
   m.loader = std::thread([&m, size] {
     m.world.renderList({}, size.x, size.y);
     m.loadDone = true;
@@ -543,6 +549,7 @@ bool Viewer::Impl::showLoading() {
   pending.clear();
   if (loadDone) {
     loader.join();
+    world.setReadProgress(nullptr);
     loading = false;
     resetNavigation();
     lastRealTime = realSeconds();
@@ -561,11 +568,17 @@ bool Viewer::Impl::showLoading() {
   ImGui::Begin("loading", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
   double seconds = realSeconds() - loadStart;
   ImGui::Text("Reading the volumes of %s", world.scene().url.c_str());
-  // Reading reports no fraction done, so the bar sweeps to show the window is alive.
-  float sweep = static_cast<float>(std::fmod(seconds, 2.0) / 2.0);
-  char label[32];
-  std::snprintf(label, sizeof label, "%.1f s", seconds);
-  ImGui::ProgressBar(sweep, ImVec2(320.0f, 0.0f), label);
+  // The readers report the share of the current file read; before the first report the
+  // bar sweeps to show the window is alive.
+  const double share = loadShare.load();
+  float filled =
+      share >= 0.0 ? static_cast<float>(share) : static_cast<float>(std::fmod(seconds, 2.0) / 2.0);
+  char label[48];
+  if (share >= 0.0)
+    std::snprintf(label, sizeof label, "%.0f %%  %.1f s", share * 100.0, seconds);
+  else
+    std::snprintf(label, sizeof label, "%.1f s", seconds);
+  ImGui::ProgressBar(filled, ImVec2(320.0f, 0.0f), label);
   ImGui::End();
   ImGui::Render();
   gl.Viewport(0, 0, windowSize.x, windowSize.y);

@@ -24,6 +24,9 @@ struct ViewerOptions {
   float interactionCoarsening = 2.0f;
   /// The Viewpoint to bind first: its DEF name, description or file-order index.
   std::string viewpoint;
+  /// Start (and Home) framing the scene's bounds along the default view direction even
+  /// where a Viewpoint is bound (`--view-all`).
+  bool viewAll = false;
   /// Write the window to this file after `screenshotAfter` frames, then close.
   std::string screenshot;
   int screenshotAfter = 1;

@@ -30,6 +30,8 @@ struct Viewer::Impl {
   // nothing else touches the world until it is done.
   std::thread loader;
   std::atomic<bool> loadDone{false};
+  /// The share of the volume file being read, from the reader's progress (-1: none yet).
+  std::atomic<double> loadShare{-1.0};
   bool loading = true;
   double loadStart = 0.0;
 
