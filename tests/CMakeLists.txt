@@ -92,7 +92,7 @@ set(cli_small --method reference --size 8x6)
 add_cli_test(Cli.HelpAtTheTop EXIT 0 ARGS --help
   OUTPUT "Usage: volscene .*Subcommands:.*check.*render.*view.*bench.*generate")
 add_cli_test(Cli.ShortHelpAtTheTop EXIT 0 ARGS -h OUTPUT "Subcommands:")
-foreach(command check render view bench generate)
+foreach(command check render view bench generate world)
   add_cli_test(Cli.HelpOn.${command} EXIT 0 ARGS ${command} --help
     OUTPUT "Usage: volscene ${command} .*--help")
   add_cli_test(Cli.ShortHelpOn.${command} EXIT 0 ARGS ${command} -h
@@ -101,8 +101,17 @@ endforeach()
 add_cli_test(Cli.PrintsTheVersion EXIT 0 ARGS --version OUTPUT "^volscene ${PROJECT_VERSION}\n$")
 add_cli_test(Cli.WantsASubcommand EXIT 2 OUTPUT "subcommand is required")
 add_cli_test(Cli.RefusesAnUnknownSubcommand EXIT 2 ARGS frobnicate
-  OUTPUT "\"frobnicate\" is not a subcommand \\(check, render, view, bench, generate\\)")
+  OUTPUT "\"frobnicate\" is not a subcommand \\(check, render, view, bench, generate, world\\)")
 add_cli_test(Cli.CheckWantsAWorld EXIT 2 ARGS check OUTPUT "WORLD is required")
+# A volume file opened directly: written out as its world ("#VRML"), and rendered framed.
+set(cli_volume ${PROJECT_BINARY_DIR}/worlds/data/engine-block.nrrd)
+add_cli_test(Cli.WorldWritesTheWorldOfAVolume EXIT 0 WRITES ${cli_out}/engine.wrl MAGIC 2356524d4c
+  ARGS world ${cli_volume} -o ${cli_out}/engine.wrl)
+add_cli_test(Cli.WorldWantsAnOutput EXIT 2 ARGS world ${cli_volume} OUTPUT "--output is required")
+add_cli_test(Cli.RendersAVolumeFileDirectly EXIT 0 WRITES ${cli_out}/volume.png MAGIC 89504e47
+  ARGS render ${cli_volume} -o ${cli_out}/volume.png ${cli_small} --view-all)
+add_cli_test(Cli.ChecksAVolumeFileAsItsWorld EXIT 0 ARGS check ${cli_volume}
+  OUTPUT "volume engine-block.nrrd: NRRD 128x128x128 uint8")
 add_cli_test(Cli.ViewWantsAWorld EXIT 2 ARGS view OUTPUT "WORLD is required")
 add_cli_test(Cli.RenderWantsAnOutput EXIT 2 ARGS render ${cli_world} OUTPUT "--output is required")
 
