@@ -139,7 +139,9 @@ Subcommand addRenderCommand(CLI::App& top) {
   auto o = std::make_shared<RenderCommandOptions>();
   RenderSettings& s = o->settings;
   CLI::App* app = top.add_subcommand("render", "render frames of a world to image files");
-  app->add_option("WORLD", o->world, "the world file")->required();
+  app->add_option("WORLD", o->world,
+                  "the world file, or a volume file or DICOM folder opened as a world")
+      ->required();
   app->add_option("-o,--output", o->out,
                   "image file, any format OpenImageIO writes (.png, .jpg, .tif, .exr...); "
                   "%d is replaced by the frame number and writes every frame")
@@ -184,6 +186,9 @@ Subcommand addRenderCommand(CLI::App& top) {
                   "GL methods: voxel texture bytes per volume before it is paged (0: none)")
       ->type_name("BYTES");
   app->add_flag("--stats", o->stats, "print the GL renderer's upload counters");
+  app->add_flag("--view-all", s.viewAll,
+                "frame the scene's bounds along the default view direction instead of the "
+                "bound Viewpoint");
   return {app, [app, o] { return render(*app, *o); }};
 }
 

@@ -20,6 +20,7 @@ struct ViewCommandOptions {
   int width = 1100, height = 640;
   std::string viewpoint, screenshot, replay, record;
   int screenshotAfter = 1;
+  bool viewAll = false;
 };
 
 #ifdef VOLSCENE_HAVE_VIEWER
@@ -37,6 +38,7 @@ int view(const CLI::App& command, const ViewCommandOptions& o) {
   options.screenshot = o.screenshot;
   options.screenshotAfter = o.screenshotAfter;
   options.record = o.record;
+  options.viewAll = o.viewAll;
   if (!o.screenshot.empty())
     if (std::string error = checkImageOutput(o.screenshot, ImageContent::colour); !error.empty())
       return usageError(command, "--screenshot " + error);
@@ -84,11 +86,15 @@ int view(const CLI::App&, const ViewCommandOptions&) {
 Subcommand addViewCommand(CLI::App& top) {
   auto o = std::make_shared<ViewCommandOptions>();
   CLI::App* app = top.add_subcommand("view", "show a world in a window: navigation, inspector");
-  app->add_option("WORLD", o->world, "the world file")->required();
+  app->add_option("WORLD", o->world,
+                  "the world file, or a volume file or DICOM folder opened as a world")
+      ->required();
   addMethodOption(*app, o->method,
                   {RenderMethod::raycast, RenderMethod::slices3d, RenderMethod::slices2d});
   addStepOption(*app, o->step);
   app->add_flag("--preintegrated", o->preIntegrated, "pre-integrated classification");
+  app->add_flag("--view-all", o->viewAll,
+                "start (and Home) framing the scene's bounds along the default view direction");
   addSizeOption(*app, o->width, o->height);
   app->add_option("--viewpoint", o->viewpoint,
                   "the Viewpoint to bind first: DEF name, description or index in file order")
