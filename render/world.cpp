@@ -1,13 +1,18 @@
 #include "render/world.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <limits>
+#include <string>
 
 #include "render/cpu/reference.h"
 #include "render/cpu/shearwarp.h"
 #include "render/gl/gl_styles.h"
+#include "runtime/navigation.h"
+#include "runtime/volume_world.h"
 
 namespace volscene {
 namespace {
@@ -26,6 +31,8 @@ constexpr MethodTraits methodTraits[] = {
     {"slices2d", RenderMethod::slices2d, false, true},
     {"shearwarp", RenderMethod::shearwarp, true, false},
     {"cpuraycast", RenderMethod::cpuraycast, true, false},
+    // What it chooses does (a depth image makes it choose cpuraycast), or ignores.
+    {"auto", RenderMethod::automatic, true, true},
 };
 
 const MethodTraits& traitsOf(RenderMethod method) {
@@ -98,8 +105,30 @@ bool methodHasPreIntegration(RenderMethod method) {
   return traitsOf(method).preIntegration;
 }
 
+MethodChoice chooseMethod(std::string_view glRenderer, std::string_view noGl) {
+  if (glRenderer.empty())
+    return {
+        RenderMethod::cpuraycast,
+        "no OpenGL 4.5 context" + (noGl.empty() ? std::string() : " (" + std::string(noGl) + ")")};
+  std::string lower(glRenderer);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  // Mesa's rasterisers on the CPU: there cpuraycast, with its brick walk and lanes, is faster.
+  for (std::string_view software : {"llvmpipe", "softpipe", "swrast"})
+    if (lower.find(software) != std::string::npos)
+      return {RenderMethod::cpuraycast,
+              "GL_RENDERER is " + std::string(glRenderer) + ", a software rasteriser"};
+  return {RenderMethod::raycast, "GL_RENDERER is " + std::string(glRenderer) + ", a GPU"};
+}
+
 std::unique_ptr<World> World::load(const std::string& path, const ParseOptions& options) {
-  return assemble(loadWorld(path, options));
+  if (!isVolumePath(path)) return assemble(loadWorld(path, options));
+  // A volume file opened directly: its world is built around it, the volume read once
+  // into a cache that the world then takes over.
+  VolumeCache volumes;
+  std::unique_ptr<World> world = assemble(openVolumeAsWorld(path, volumes, {}, options));
+  world->volumes_.adopt(std::move(volumes));
+  return world;
 }
 
 std::unique_ptr<World> World::parse(std::string_view text, std::string fileName,
@@ -113,8 +142,13 @@ std::unique_ptr<World> World::assemble(ParseResult parsed) {
   world->diagnostics_ = std::move(parsed.diagnostics);
   World* self = world.get();
   world->resources_.loadVolume = [self](const std::string& file, Diagnostics& diagnostics) {
-    VolumeReadResult read = self->volumes_.get(file);
+    VolumeReadOptions options;
+    if (self->readProgress_)
+      options.progress = [self, &file](double share) { self->readProgress_(file, share); };
+    VolumeReadResult read = self->volumes_.get(file, options);
     if (read.error) diagnostics.error(read.error->location, read.error->message);
+    for (const Diagnostic& warning : read.warnings)
+      diagnostics.warning(warning.location, warning.message);
     return read.volume;
   };
   // Textures are read once per path, like volumes.
@@ -271,17 +305,42 @@ void warnUnstyled(const RenderList& list, RenderMethod method, bool preIntegrate
 
 }  // namespace
 
-RenderResult World::render(const RenderSettings& settings) {
+const MethodChoice& World::automaticMethod(const RenderSettings& settings) {
+  if (!automatic_ || automatic_->first != settings.platform) {
+    // A GL that cannot be made is a reason for the choice, not an error of the world.
+    Diagnostics quiet;
+    std::string noGl = ensureGl(settings, quiet);
+    automatic_.emplace(settings.platform,
+                       chooseMethod(noGl.empty() ? gl_->glRenderer() : "",
+                                    quiet.all().empty() ? noGl : quiet.all().front().message));
+  }
+  return automatic_->second;
+}
+
+RenderResult World::render(const RenderSettings& requested) {
   RenderResult result;
-  if (settings.width <= 0 || settings.height <= 0) {
+  if (requested.width <= 0 || requested.height <= 0) {
     result.error = "image size must be positive";
     return result;
   }
+  RenderSettings settings = requested;
+  if (settings.method == RenderMethod::automatic) {
+    const MethodChoice& choice = automaticMethod(settings);
+    settings.method = choice.method;
+    result.methodReason = choice.reason;
+    if (settings.depth && settings.method == RenderMethod::raycast) {
+      settings.method = RenderMethod::cpuraycast;
+      result.methodReason = "a depth image is wanted, which GL ray casting does not write";
+    }
+  }
+  result.method = settings.method;
   RenderList list = renderList(settings.traversal, settings.width, settings.height);
-  if (settings.orbitDegrees != 0.0f) {
+  if (settings.viewAll || settings.orbitDegrees != 0.0f) {
     Bounds box = list.bounds();
-    list.camera = orbitCamera(list.camera, box.empty() ? glm::vec3(0.0f) : box.centre(),
-                              settings.orbitDegrees);
+    if (settings.viewAll && !box.empty()) list.camera = frameBounds(box, list.camera.fieldOfView);
+    if (settings.orbitDegrees != 0.0f)
+      list.camera = orbitCamera(list.camera, box.empty() ? glm::vec3(0.0f) : box.centre(),
+                                settings.orbitDegrees);
     for (Light& light : list.lights)
       if (light.headlight) light.direction = list.camera.orientation * glm::vec3(0, 0, -1);
     // Picks at a pixel see the frame as drawn.
@@ -302,7 +361,7 @@ RenderResult World::render(const RenderSettings& settings) {
     case RenderMethod::raycast:
     case RenderMethod::slices3d:
     case RenderMethod::slices2d:
-      return renderGl(list, settings);
+      return renderGl(list, settings, std::move(result));
     case RenderMethod::shearwarp: {
       ShearWarpOptions options;
       options.threads = settings.threads;
@@ -318,27 +377,31 @@ RenderResult World::render(const RenderSettings& settings) {
       result.image = renderCpuRaycast(list, settings.width, settings.height, options, &cpuRaycast_);
       return result;
     }
+    case RenderMethod::automatic:
+      break;  // resolved above
   }
   result.error = "unknown method";
   return result;
 }
 
-RenderResult World::renderGl(const RenderList& list, const RenderSettings& settings) {
-  RenderResult result;
+std::string World::ensureGl(const RenderSettings& settings, Diagnostics& diagnostics) {
+  if (gl_ && glPlatform_ != settings.platform) gl_.reset();
+  if (!gl_) {
+    gl_ =
+        GlRenderer::createHeadless(settings.width, settings.height, diagnostics, settings.platform);
+    glPlatform_ = settings.platform;
+  }
+  return gl_ ? "" : "no OpenGL 4.5 context could be made";
+}
+
+RenderResult World::renderGl(const RenderList& list, const RenderSettings& settings,
+                             RenderResult result) {
   if (settings.depth) {
     result.error = "the GL methods write no depth image";
     return result;
   }
-  if (gl_ && glPlatform_ != settings.platform) gl_.reset();
-  if (!gl_) {
-    gl_ = GlRenderer::createHeadless(settings.width, settings.height, diagnostics_,
-                                     settings.platform);
-    glPlatform_ = settings.platform;
-  }
-  if (!gl_) {
-    result.error = "no OpenGL 4.5 context could be made";
-    return result;
-  }
+  result.error = ensureGl(settings, diagnostics_);
+  if (!gl_) return result;
   if ((gl_->width() != settings.width || gl_->height() != settings.height) &&
       !gl_->resize(settings.width, settings.height)) {
     result.error = "the GL framebuffer could not be resized";

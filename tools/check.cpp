@@ -7,6 +7,7 @@
 #include "parser/writer.h"
 #include "runtime/scene_walk.h"
 #include "runtime/volume_cache.h"
+#include "runtime/volume_world.h"
 #include "tools/cli.h"
 
 namespace volscene {
@@ -42,7 +43,7 @@ int check(const CheckOptions& options) {
   int status = 0;
   VolumeCache volumes;
   for (const std::string& path : options.worlds) {
-    ParseResult result = loadWorld(path);
+    ParseResult result = isVolumePath(path) ? openVolumeAsWorld(path, volumes) : loadWorld(path);
     // Diagnostics go to stderr with --print, so that stdout holds only the world.
     printDiagnostics(result.diagnostics, 0, path, options.print ? stderr : stdout);
     if (options.print)

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   const std::vector<volscene::Subcommand> commands = {
       volscene::addCheckCommand(top),    volscene::addRenderCommand(top),
       volscene::addViewCommand(top),     volscene::addBenchCommand(top),
-      volscene::addGenerateCommand(top),
+      volscene::addGenerateCommand(top), volscene::addWorldCommand(top),
   };
   // CLI11 would only say that a subcommand is required when the first word names none.
   if (argc > 1 && argv[1][0] != '-') {
