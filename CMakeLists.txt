@@ -25,6 +25,8 @@ endif()
 
 find_package(glm REQUIRED)
 find_package(ZLIB REQUIRED)
+# The X3D XML encoding (Debian libexpat1-dev).
+find_package(EXPAT REQUIRED)
 find_package(Threads REQUIRED)
 find_package(BZip2 REQUIRED)
 # Debian 12's OpenImageIO CMake config names /usr/include/opencv4, which only exists with
@@ -78,7 +80,7 @@ target_include_directories(volscene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Vectors start at zero and matrices at the identity, as the field defaults assume.
 target_compile_definitions(volscene PUBLIC GLM_FORCE_CTOR_INIT GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(volscene PUBLIC glm::glm Threads::Threads
-                      PRIVATE ZLIB::ZLIB BZip2::BZip2 PkgConfig::OpenImageIO volscene_warnings)
+                      PRIVATE ZLIB::ZLIB EXPAT::EXPAT BZip2::BZip2 PkgConfig::OpenImageIO volscene_warnings)
 target_link_libraries(volscene PUBLIC volscene_sanitizers)
 target_link_libraries(volscene PRIVATE PkgConfig::OSMesa)
 target_link_libraries(volscene PRIVATE PkgConfig::FreeType PkgConfig::Fontconfig)

@@ -251,7 +251,8 @@ void tables::registerX3dSimulationTypes(NodeRegistry& r) {
       {"displacements", MFVec3f, exposedField},
       {"weight", SFFloat, exposedField, 0.0},
   }, "HAnim", 1});
-  r.add({"HAnimMotion", NodeOrigin::x3d, R::other, {
+  // An X3DChildNode since X3D 4.0 (in a Group), and an HAnimHumanoid's motions.
+  r.add({"HAnimMotion", NodeOrigin::x3d, R::child | R::other, {
       meta, description, enabled,
       {"next", SFBool, eventIn},
       {"previous", SFBool, eventIn},

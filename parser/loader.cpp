@@ -6,6 +6,7 @@
 #include "nodes/proto.h"
 #include "parser/load_context.h"
 #include "parser/tokenizer.h"
+#include "parser/xml_reader.h"
 
 namespace volscene {
 namespace {
@@ -163,9 +164,9 @@ Scene* loadFromUrls(LoadContext& context, Scene& owner, const std::vector<std::s
       }
       auto text = readWorldFile(path.string(), context.options, diagnostics, where);
       if (!text) continue;
-      // A url in another format (X3D XML, glTF, VRML 1.0) is a choice among alternatives,
-      // like a missing file: the next url is tried.
-      if (Header header = readHeader(*text); !header.error.empty()) {
+      // A url in another format (glTF, VRML 1.0) is a choice among alternatives, like a
+      // missing file: the next url is tried.
+      if (Header header = readHeader(*text); !looksLikeXml(*text) && !header.error.empty()) {
         diagnostics.warning(where, what + ": skipping url " + inQuotes(url) + ": " + header.error);
         continue;
       }

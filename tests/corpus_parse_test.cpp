@@ -25,7 +25,8 @@ std::vector<fs::path> filesUnder(const fs::path& dir, bool (*wanted)(const fs::p
 
 bool isWorldFile(const fs::path& p) {
   const std::string ext = p.extension().string();
-  return ext == ".wrl" || ext == ".x3dv" || ext == ".wrz" || ext == ".x3dvz" || ext == ".gz";
+  return ext == ".wrl" || ext == ".x3dv" || ext == ".wrz" || ext == ".x3dvz" || ext == ".gz" ||
+         ext == ".x3d" || ext == ".x3dz";
 }
 
 // The openvrml test worlds: tests/<encoding>/<good|bad>/*.

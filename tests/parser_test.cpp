@@ -546,17 +546,17 @@ TEST_F(ParseFiles, InlinesLoadAndCyclesAreReported) {
 }
 
 TEST_F(ParseFiles, InlineOfAnotherFormatIsSkippedWithAWarning) {
-  write("model.x3d", "<?xml version=\"1.0\"?>\n<X3D/>\n");
+  write("model.iv", "#VRML V1.0 ascii\nSeparator { Cube {} }\n");
   write("model.wrl", "#VRML V2.0 utf8\nBox {}\n");
   std::string top =
-      write("top.wrl", "#VRML V2.0 utf8\nInline { url [\"model.x3d\" \"model.wrl\"] }\n");
+      write("top.wrl", "#VRML V2.0 utf8\nInline { url [\"model.iv\" \"model.wrl\"] }\n");
   auto r = loadWorld(top);
   EXPECT_TRUE(r.ok()) << r.diagnostics.str();
   ASSERT_EQ(r.scene->inlineScenes.size(), 1u);
   EXPECT_EQ(r.scene->inlineScenes.begin()->second->rootNodes.size(), 1u);
   ASSERT_EQ(r.diagnostics.warningCount(), 1u) << r.diagnostics.str();
   EXPECT_EQ(r.diagnostics.all()[0].location.line, 2u);
-  EXPECT_NE(r.diagnostics.all()[0].message.find("skipping url \"model.x3d\": unsupported encoding"),
+  EXPECT_NE(r.diagnostics.all()[0].message.find("skipping url \"model.iv\": unsupported encoding"),
             std::string::npos)
       << r.diagnostics.str();
 }
