@@ -8,6 +8,7 @@
 
 #include "nodes/proto.h"
 #include "nodes/registry.h"
+#include "parser/xml_reader.h"
 
 namespace volscene {
 namespace {
@@ -47,8 +48,10 @@ enum ItemKind { protoItem, nodeItem, importItem, routeItem, exportItem };
 
 class Writer {
  public:
-  explicit Writer(const Scene& scene)
-      : scene_(scene), x3d_(scene.header.encoding == WorldHeader::Encoding::x3d) {}
+  Writer(const Scene& scene, bool xml)
+      : scene_(scene),
+        x3d_(xml || scene.header.encoding == WorldHeader::Encoding::x3d),
+        xml_(xml) {}
   std::string write();
 
  private:
@@ -74,6 +77,7 @@ class Writer {
     out_.append(2 * static_cast<size_t>(depth_), ' ');
   }
   void header();
+  void xmlHeader();
   void statements(std::vector<Item> items, Scope& scope);
   /// Writes the PROTOs and ROUTEs found before `where` that are still to be written: each
   /// goes just before the first node that follows it in the file, where a statement may
@@ -81,15 +85,32 @@ class Writer {
   void statementsBefore(const SourceLocation& where, Scope& scope);
   void statement(const Item& item, Scope& scope);
   void proto(const ProtoDefinition& def, Scope& scope);
+  void xmlProto(const ProtoDefinition& def, Scope& scope);
+  /// A PROTO body's scope: its IS bindings and its nested declarations and ROUTEs.
+  void protoBody(const ProtoDefinition& def, Scope& scope);
   void route(const Route& r, const Scope& scope);
-  void node(const Node* n, Scope& scope);
+  /// `field` is the parent's field that holds the node (XML: its containerField), empty
+  /// where the context says it (a root node, a field element's value).
+  void node(const Node* n, Scope& scope, std::string_view field = {});
   void fields(const Node& n, Scope& scope);
+  void xmlNode(const Node& n, Scope& scope, std::string_view field, const std::string& name,
+               bool use);
+  /// XML: `key='text'` with the text escaped.
+  void attribute(std::string_view key, std::string_view text);
+  /// XML: a non-node value as attribute text (SFString as is, MF without brackets).
+  std::string attributeText(const FieldValue& v, FieldType type, Scope& scope);
+  /// XML: the node children of an SFNode/MFNode value, each in the field `field`.
+  void xmlNodes(const FieldValue& v, Scope& scope, std::string_view field);
   void value(const FieldValue& v, FieldType type, Scope& scope);
   void number(float v);
   void number(double v);
   void number(int32_t v);
   void string(const std::string& s);
   std::string_view accessName(FieldAccess access) const;
+  /// The X3D version an XML document of this scene says.
+  std::string_view xmlVersion() const {
+    return scene_.header.encoding == WorldHeader::Encoding::vrml97 ? "3.3" : scene_.header.version;
+  }
   const std::string* writtenName(const Node* n, const Scope& scope) const;
   /// The name a ROUTE can reach `n` by here, or null.
   const std::string* routeName(const Node* n, const Scope& scope) const;
@@ -99,6 +120,7 @@ class Writer {
 
   const Scene& scene_;
   bool x3d_;
+  bool xml_;
   std::string out_;
   int depth_ = 0;
   std::unordered_map<const Node*, int> references_;
@@ -178,11 +200,16 @@ const std::string* Writer::writtenName(const Node* n, const Scope& scope) const 
 
 const std::string* Writer::routeName(const Node* n, const Scope& scope) const {
   if (const std::string* name = writtenName(n, scope)) return name;
-  // A node of an Inline's world, known here by the local name of its IMPORT.
+  // A node of an Inline's world, known here by the local name of its IMPORT (which a later
+  // DEF of the same name may shadow in namedNodes, so the import is resolved again).
   for (const ImportStatement& i : scene_.imports)
-    if (auto it = scene_.namedNodes.find(i.localName);
-        it != scene_.namedNodes.end() && it->second == n)
-      return &i.localName;
+    for (const auto& [inlineNode, inlined] : scene_.inlineScenes) {
+      if (inlineNode->name() != i.inlineName) continue;
+      for (const ExportStatement& e : inlined->exports)
+        if (auto it = inlined->namedNodes.find(e.localName);
+            e.exportedName == i.exportedName && it != inlined->namedNodes.end() && it->second == n)
+          return &i.localName;
+    }
   return nullptr;
 }
 
@@ -206,6 +233,53 @@ void Writer::header() {
   }
 }
 
+void Writer::xmlHeader() {
+  const WorldHeader& h = scene_.header;
+  out_ += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<X3D";
+  if (!h.profile.empty()) attribute("profile", h.profile);
+  // A VRML97 world becomes the X3D version that reads it alike.
+  attribute("version", xmlVersion());
+  out_ += '>';
+  depth_ = 1;
+  if (!h.components.empty() || !h.units.empty() || !h.meta.empty()) {
+    line();
+    out_ += "<head>";
+    ++depth_;
+    for (const auto& [name, level] : h.components) {
+      line();
+      out_ += "<component";
+      attribute("name", name);
+      attribute("level", std::to_string(level));
+      out_ += "/>";
+    }
+    for (const WorldHeader::Unit& u : h.units) {
+      line();
+      out_ += "<unit";
+      attribute("category", u.category);
+      attribute("name", u.name);
+      std::string factor;
+      std::swap(factor, out_);
+      number(u.conversionFactor);
+      std::swap(factor, out_);
+      attribute("conversionFactor", factor);
+      out_ += "/>";
+    }
+    for (const auto& [key, text] : h.meta) {
+      line();
+      out_ += "<meta";
+      attribute("name", key);
+      attribute("content", text);
+      out_ += "/>";
+    }
+    --depth_;
+    line();
+    out_ += "</head>";
+  }
+  line();
+  out_ += "<Scene>";
+  depth_ = 1;
+}
+
 void Writer::value(const FieldValue& v, FieldType type, Scope& scope) {
   std::visit(
       [&](const auto& x) {
@@ -224,16 +298,17 @@ void Writer::value(const FieldValue& v, FieldType type, Scope& scope) {
           if (!x.empty()) line();
           out_ += ']';
         } else if constexpr (requires { x.begin(); } && !std::is_same_v<T, std::string>) {
-          out_ += '[';
+          // An XML attribute holds the list itself.
+          if (!xml_) out_ += '[';
           bool first = true;
           for (const auto& element : x) {
             if (!first) out_ += ", ";
             first = false;
             value(FieldValue(element), elementType(type), scope);
           }
-          out_ += ']';
+          if (!xml_) out_ += ']';
         } else if constexpr (std::is_same_v<T, bool>) {
-          out_ += x ? "TRUE" : "FALSE";
+          out_ += xml_ ? (x ? "true" : "false") : (x ? "TRUE" : "FALSE");
         } else if constexpr (std::is_same_v<T, std::string>) {
           string(x);
         } else if constexpr (std::is_same_v<T, Rotation>) {
@@ -274,21 +349,21 @@ void Writer::value(const FieldValue& v, FieldType type, Scope& scope) {
       v);
 }
 
-void Writer::node(const Node* n, Scope& scope) {
+void Writer::node(const Node* n, Scope& scope, std::string_view field) {
   if (!n) {
-    out_ += "NULL";
+    if (!xml_) out_ += "NULL";
     return;
   }
   if (const std::string* name = writtenName(n, scope)) {
+    if (xml_) return xmlNode(*n, scope, field, *name, true);
     out_ += "USE " + *name;
     return;
   }
   std::string name = n->name();
   if (name.empty() && references_[n] > 1) name = "volscene_" + std::to_string(++generatedNames_);
-  if (!name.empty()) {
-    out_ += "DEF " + name + " ";
-    scope.written[n] = name;
-  }
+  if (!name.empty()) scope.written[n] = name;
+  if (xml_) return xmlNode(*n, scope, field, name, false);
+  if (!name.empty()) out_ += "DEF " + name + " ";
   out_ += n->type().name + " {";
   const size_t empty = out_.size();
   ++depth_;
@@ -333,6 +408,151 @@ void Writer::fields(const Node& n, Scope& scope) {
   }
 }
 
+void Writer::attribute(std::string_view key, std::string_view text) {
+  out_ += ' ';
+  out_ += key;
+  out_ += "='";
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out_ += "&amp;";
+        break;
+      case '<':
+        out_ += "&lt;";
+        break;
+      case '>':
+        out_ += "&gt;";
+        break;
+      case '\'':
+        out_ += "&apos;";
+        break;
+      // Written as references, so that attribute normalization keeps them.
+      case '\n':
+        out_ += "&#10;";
+        break;
+      case '\r':
+        out_ += "&#13;";
+        break;
+      case '\t':
+        out_ += "&#9;";
+        break;
+      default:
+        out_ += c;
+    }
+  }
+  out_ += '\'';
+}
+
+std::string Writer::attributeText(const FieldValue& v, FieldType type, Scope& scope) {
+  if (auto* s = std::get_if<std::string>(&v)) return *s;
+  std::string text;
+  std::swap(text, out_);
+  value(v, type, scope);
+  std::swap(text, out_);
+  return text;
+}
+
+void Writer::xmlNodes(const FieldValue& v, Scope& scope, std::string_view field) {
+  auto one = [&](const Node* n) {
+    if (!n) return;
+    statementsBefore(n->location(), scope);
+    line();
+    node(n, scope, field);
+  };
+  if (auto* n = std::get_if<Node*>(&v)) one(*n);
+  if (auto* list = std::get_if<std::vector<Node*>>(&v))
+    for (const Node* n : *list) one(n);
+}
+
+void Writer::xmlNode(const Node& n, Scope& scope, std::string_view field, const std::string& name,
+                     bool use) {
+  const NodeType& type = n.type();
+  const bool instance = type.origin == NodeOrigin::proto;
+  const std::string element = instance ? "ProtoInstance" : type.name;
+  out_ += '<' + element;
+  if (instance) attribute("name", type.name);
+  if (!name.empty()) attribute(use ? "USE" : "DEF", name);
+  if (!field.empty() && field != defaultContainerField(type, xmlVersion()))
+    attribute("containerField", field);
+  if (use) {
+    out_ += "/>";
+    return;
+  }
+  // Attributes first: the values that are text, of fields the type itself declares.
+  auto differs = [&](size_t i) {
+    const FieldDecl& d = type.fields[i];
+    return (d.access == FieldAccess::field || d.access == FieldAccess::exposedField) &&
+           !isDefault(n.value(i), d.defaultValue);
+  };
+  auto isNodeType = [](FieldType t) { return t == FieldType::SFNode || t == FieldType::MFNode; };
+  for (size_t i = 0; i < type.fields.size(); ++i)
+    if (!instance && !declaredField(n, i) && !isNodeType(type.fields[i].type) && differs(i))
+      attribute(type.fields[i].name, attributeText(n.value(i), type.fields[i].type, scope));
+  out_ += '>';
+  const size_t empty = out_.size();
+  ++depth_;
+  if (auto found = scope.bindings.find(&n); found != scope.bindings.end()) {
+    line();
+    out_ += "<IS>";
+    ++depth_;
+    for (const auto& [fieldIndex, protoField] : found->second) {
+      line();
+      out_ += "<connect";
+      attribute("nodeField", type.fields[static_cast<size_t>(fieldIndex)].name);
+      attribute("protoField", scope.proto->type->fields[static_cast<size_t>(protoField)].name);
+      out_ += "/>";
+    }
+    --depth_;
+    line();
+    out_ += "</IS>";
+  }
+  // A field element (a declaration) or fieldValue element (an instance's value).
+  auto fieldElement = [&](size_t i, bool declaration) {
+    const FieldDecl& d = type.fields[i];
+    line();
+    out_ += declaration ? "<field" : "<fieldValue";
+    attribute("name", d.name);
+    if (declaration) {
+      attribute("type", fieldTypeName(d.type));
+      attribute("accessType", accessName(d.access));
+    }
+    const bool hasValue = d.access == FieldAccess::field || d.access == FieldAccess::exposedField;
+    if (hasValue && !isNodeType(d.type))
+      attribute("value", attributeText(n.value(i), d.type, scope));
+    out_ += '>';
+    const size_t inside = out_.size();
+    if (hasValue && isNodeType(d.type)) {
+      ++depth_;
+      xmlNodes(n.value(i), scope, {});
+      --depth_;
+    }
+    if (out_.size() == inside) {
+      out_.back() = '/';
+      out_ += '>';
+    } else {
+      line();
+      out_ += declaration ? "</field>" : "</fieldValue>";
+    }
+  };
+  for (size_t i = 0; i < type.fields.size(); ++i) {
+    if (declaredField(n, i))
+      fieldElement(i, true);
+    else if (instance && differs(i))
+      fieldElement(i, false);
+  }
+  for (size_t i = 0; i < type.fields.size(); ++i)
+    if (!instance && !declaredField(n, i) && isNodeType(type.fields[i].type) && differs(i))
+      xmlNodes(n.value(i), scope, type.fields[i].name);
+  --depth_;
+  if (out_.size() == empty) {
+    out_.back() = '/';
+    out_ += '>';
+    return;
+  }
+  line();
+  out_ += "</" + element + ">";
+}
+
 void Writer::route(const Route& r, const Scope& scope) {
   const std::string* from = routeName(r.fromNode, scope);
   const std::string* to = routeName(r.toNode, scope);
@@ -340,6 +560,15 @@ void Writer::route(const Route& r, const Scope& scope) {
   // make them again when the text is read.
   if (!from || !to) return;
   line();
+  if (xml_) {
+    out_ += "<ROUTE";
+    attribute("fromNode", *from);
+    attribute("fromField", r.fromNode->type().fields[static_cast<size_t>(r.fromField)].name);
+    attribute("toNode", *to);
+    attribute("toField", r.toNode->type().fields[static_cast<size_t>(r.toField)].name);
+    out_ += "/>";
+    return;
+  }
   out_ += "ROUTE " + *from + "." +
           r.fromNode->type().fields[static_cast<size_t>(r.fromField)].name + " TO " + *to + "." +
           r.toNode->type().fields[static_cast<size_t>(r.toField)].name;
@@ -347,6 +576,7 @@ void Writer::route(const Route& r, const Scope& scope) {
 
 void Writer::proto(const ProtoDefinition& def, Scope& scope) {
   line();
+  if (xml_) return xmlProto(def, scope);
   out_ += (def.external ? "EXTERNPROTO " : "PROTO ") + def.type->name + " [";
   ++depth_;
   for (const FieldDecl& d : def.type->fields) {
@@ -370,6 +600,12 @@ void Writer::proto(const ProtoDefinition& def, Scope& scope) {
     return;
   }
   out_ += " {";
+  protoBody(def, scope);
+  line();
+  out_ += '}';
+}
+
+void Writer::protoBody(const ProtoDefinition& def, Scope&) {
   Scope body;
   body.proto = &def;
   for (const IsBinding& b : def.bindings) body.bindings[b.node].emplace_back(b.field, b.protoField);
@@ -387,8 +623,60 @@ void Writer::proto(const ProtoDefinition& def, Scope& scope) {
   ++depth_;
   statements(std::move(items), body);
   --depth_;
+}
+
+void Writer::xmlProto(const ProtoDefinition& def, Scope& scope) {
+  out_ += def.external ? "<ExternProtoDeclare" : "<ProtoDeclare";
+  attribute("name", def.type->name);
+  if (def.external) attribute("url", attributeText(def.urls, FieldType::MFString, scope));
+  out_ += '>';
+  ++depth_;
+  if (!def.external) {
+    line();
+    out_ += "<ProtoInterface>";
+    ++depth_;
+  }
+  for (const FieldDecl& d : def.type->fields) {
+    line();
+    out_ += "<field";
+    attribute("name", d.name);
+    attribute("type", fieldTypeName(d.type));
+    attribute("accessType", accessName(d.access));
+    const bool hasValue =
+        !def.external && (d.access == FieldAccess::field || d.access == FieldAccess::exposedField);
+    Scope defaults;
+    defaults.outer = &scope;
+    defaults.pending = scope.pending;
+    const bool nodes = d.type == FieldType::SFNode || d.type == FieldType::MFNode;
+    if (hasValue && !nodes) attribute("value", attributeText(d.defaultValue, d.type, defaults));
+    out_ += '>';
+    const size_t inside = out_.size();
+    if (hasValue && nodes) {
+      ++depth_;
+      xmlNodes(d.defaultValue, defaults, {});
+      --depth_;
+    }
+    if (out_.size() == inside) {
+      out_.back() = '/';
+      out_ += '>';
+    } else {
+      line();
+      out_ += "</field>";
+    }
+  }
+  if (!def.external) {
+    --depth_;
+    line();
+    out_ += "</ProtoInterface>";
+    line();
+    out_ += "<ProtoBody>";
+    protoBody(def, scope);
+    line();
+    out_ += "</ProtoBody>";
+  }
+  --depth_;
   line();
-  out_ += '}';
+  out_ += def.external ? "</ExternProtoDeclare>" : "</ProtoDeclare>";
 }
 
 void Writer::statementsBefore(const SourceLocation& where, Scope& scope) {
@@ -413,6 +701,14 @@ void Writer::statement(const Item& item, Scope& scope) {
     case importItem: {
       const auto& i = *static_cast<const ImportStatement*>(item.what);
       line();
+      if (xml_) {
+        out_ += "<IMPORT";
+        attribute("inlineDEF", i.inlineName);
+        attribute("importedDEF", i.exportedName);
+        attribute("AS", i.localName);
+        out_ += "/>";
+        break;
+      }
       out_ += "IMPORT " + i.inlineName + "." + i.exportedName + " AS " + i.localName;
       break;
     }
@@ -422,6 +718,13 @@ void Writer::statement(const Item& item, Scope& scope) {
     case exportItem: {
       const auto& e = *static_cast<const ExportStatement*>(item.what);
       line();
+      if (xml_) {
+        out_ += "<EXPORT";
+        attribute("localDEF", e.localName);
+        attribute("AS", e.exportedName);
+        out_ += "/>";
+        break;
+      }
       out_ += "EXPORT " + e.localName + " AS " + e.exportedName;
       break;
     }
@@ -444,7 +747,10 @@ void Writer::statements(std::vector<Item> items, Scope& scope) {
 }
 
 std::string Writer::write() {
-  header();
+  if (xml_)
+    xmlHeader();
+  else
+    header();
   std::unordered_set<const ProtoDefinition*> nested;
   for (const auto& def : scene_.protos()) {
     nested.insert(def->declarations.begin(), def->declarations.end());
@@ -467,7 +773,9 @@ std::string Writer::write() {
     items.push_back({e.location.line, e.location.column, exportItem, 0, &e});
   Scope top;
   top.pending = &pending;
+  if (xml_) ++depth_;
   statements(std::move(items), top);
+  if (xml_) out_ += "\n  </Scene>\n</X3D>";
   out_ += '\n';
   return std::move(out_);
 }
@@ -475,7 +783,11 @@ std::string Writer::write() {
 }  // namespace
 
 std::string writeWorld(const Scene& scene) {
-  return Writer(scene).write();
+  return Writer(scene, false).write();
+}
+
+std::string writeWorldXml(const Scene& scene) {
+  return Writer(scene, true).write();
 }
 
 }  // namespace volscene

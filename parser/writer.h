@@ -15,4 +15,10 @@ namespace volscene {
 /// gives the same graph.
 std::string writeWorld(const Scene& scene);
 
+/// Prints a scene in the X3D XML encoding (ISO/IEC 19776-1), by the same rules: a VRML97
+/// world becomes X3D 3.3, PROTOs become ProtoDeclare/ExternProtoDeclare, instances
+/// ProtoInstance with fieldValue, IS connect elements, and containerField is written only
+/// where it is not the node's default.
+std::string writeWorldXml(const Scene& scene);
+
 }  // namespace volscene

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan+UBSan) in build-fuzz/ and runs each for a while,
-# seeded with the shared corpus: the world files for the parser, the volume files for the
-# volume readers. A crash, a leak, a timeout or an out-of-memory input fails the run and leaves
-# the input in build-fuzz/findings/.
+# seeded with the shared corpus: the classic world files for the parser, the X3D XML files
+# for the XML reader, the volume files for the volume readers. A crash, a leak, a timeout or
+# an out-of-memory input fails the run and leaves the input in build-fuzz/findings/.
 #   scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +12,7 @@ dir=build-fuzz
 CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DVOLSCENE_FUZZERS=ON -DVOLSCENE_SANITIZE=ON -DVOLSCENE_TESTS=OFF -DVOLSCENE_BENCHMARKS=OFF \
   >/dev/null
-cmake --build "$dir" -j "$(nproc)" --target fuzz_parse_world fuzz_volume_headers
+cmake --build "$dir" -j "$(nproc)" --target fuzz_parse_world fuzz_parse_xml fuzz_volume_headers
 
 # Seeds: the corpus files a target reads, each copied into a fresh working folder so the
 # fuzzer's additions never touch the shared corpus.
@@ -30,11 +30,12 @@ seed() {
   done < <(find "$corpus" -type f \( "$@" \) -size -256k -print0)
 }
 seed parse_world -name '*.wrl' -o -name '*.x3dv' -o -name '*.wrz'
+seed parse_xml -name '*.x3d'
 seed volume_headers -name '*.nrrd' -o -name '*.nhdr' -o -name '*.mh[ad]' -o -name '*.hdr' \
   -o -name '*.nii' -o -name '*.nii.gz'
 
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-for target in parse_world volume_headers; do
+for target in parse_world parse_xml volume_headers; do
   echo "fuzz_$target: $seconds s"
   status=0
   "$dir/fuzz/fuzz_$target" "$dir/seeds/$target" -max_total_time="$seconds" -max_len=65536 \

@@ -5,6 +5,7 @@ namespace volscene {
 
 int runBenchCommand(int argc, char** argv);
 int runCheck(int argc, char** argv);
+int runConvert(int argc, char** argv);
 int runGenerate(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runView(int argc, char** argv);

@@ -14,6 +14,8 @@ struct Command {
 
 constexpr Command commands[] = {
     {"check", volscene::runCheck, "[--print] WORLD... parse and validate; exit 1 on errors"},
+    {"convert", volscene::runConvert,
+     "IN OUT   rewrite a world as .x3d (XML), .x3dv or .wrl (z or .gz: gzip)"},
     {"render", volscene::runRender,
      "WORLD -o OUT [--size WxH] [--viewpoint NAME|N] [--method M] [--step S] [--preintegrated] "
      "[--frames N [--orbit DEG]] [--depth OUT.exr] [--threads N]"},
