@@ -5,18 +5,23 @@
 
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "parser/parser.h"
 #include "parser/writer.h"
-#include "tools/commands.h"
+#include "tools/cli.h"
 
 namespace volscene {
 namespace {
 
 enum class Target { classic, x3dClassic, xml };
 
-// "world.x3d.gz" -> (xml, gzip).
+struct ConvertOptions {
+  std::string in, out;
+};
+
+// "world.x3d.gz" -> (xml, gzip); false for an extension no encoding has.
 bool targetOf(std::string path, Target& target, bool& gzip) {
   gzip = false;
   if (path.ends_with(".gz")) {
@@ -51,23 +56,17 @@ bool writeFile(const std::string& path, const std::string& text, bool gzip) {
   return gzclose(file) == Z_OK && ok;
 }
 
-}  // namespace
-
-/// Runs `volscene convert IN OUT`; returns 1 when IN has errors (nothing is written) or OUT
-/// cannot be written, 2 on bad usage.
-int runConvert(int argc, char** argv) {
+// Returns 1 when IN has errors (nothing is written) or OUT cannot be written.
+int convert(const ConvertOptions& options, const CLI::App& command) {
   Target target{};
   bool gzip = false;
-  if (argc != 2 || !targetOf(argv[1], target, gzip)) {
-    std::fprintf(stderr,
-                 "usage: volscene convert IN OUT   (OUT: .x3d, .x3dv or .wrl, with z or .gz "
-                 "for gzip)\n");
-    return 2;
-  }
-  ParseResult result = loadWorld(argv[0]);
+  if (!targetOf(options.out, target, gzip))
+    return usageError(
+        command, "OUT " + options.out + ": wants .x3d, .x3dv or .wrl (with z or .gz for gzip)");
+  ParseResult result = loadWorld(options.in);
   std::fputs(result.diagnostics.str().c_str(), stderr);
   if (!result.ok()) {
-    std::fprintf(stderr, "%s: not converted: the world has errors\n", argv[0]);
+    std::fprintf(stderr, "%s: not converted: the world has errors\n", options.in.c_str());
     return 1;
   }
   Scene& scene = *result.scene;
@@ -77,11 +76,24 @@ int runConvert(int argc, char** argv) {
     scene.header.version = "3.3";
   }
   const std::string text = target == Target::xml ? writeWorldXml(scene) : writeWorld(scene);
-  if (!writeFile(argv[1], text, gzip)) {
-    std::fprintf(stderr, "cannot write %s\n", argv[1]);
+  if (!writeFile(options.out, text, gzip)) {
+    std::fprintf(stderr, "cannot write %s\n", options.out.c_str());
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+Subcommand addConvertCommand(CLI::App& top) {
+  auto options = std::make_shared<ConvertOptions>();
+  CLI::App* app = top.add_subcommand(
+      "convert", "rewrite a world in another encoding; exit 1 when it has errors");
+  app->add_option("IN", options->in, "world file (.wrl, .x3dv, .x3d, gzipped or not)")->required();
+  app->add_option("OUT", options->out,
+                  "file to write: .x3d (X3D XML), .x3dv (X3D classic) or .wrl; z or .gz: gzip")
+      ->required();
+  return {app, [options, app] { return convert(*options, *app); }};
 }
 
 }  // namespace volscene
