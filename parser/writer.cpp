@@ -95,6 +95,9 @@ class Writer {
   void fields(const Node& n, Scope& scope);
   void xmlNode(const Node& n, Scope& scope, std::string_view field, const std::string& name,
                bool use);
+  /// XML: a field element (a declaration: name, type, accessType) or a fieldValue element,
+  /// with `value` as its value attribute or node children (none when null).
+  void xmlField(const FieldDecl& d, const FieldValue* value, bool declaration, Scope& scope);
   /// XML: `key='text'` with the text escaped.
   void attribute(std::string_view key, std::string_view text);
   /// XML: a non-node value as attribute text (SFString as is, MF without brackets).
@@ -464,6 +467,32 @@ void Writer::xmlNodes(const FieldValue& v, Scope& scope, std::string_view field)
     for (const Node* n : *list) one(n);
 }
 
+void Writer::xmlField(const FieldDecl& d, const FieldValue* value, bool declaration, Scope& scope) {
+  const bool nodes = d.type == FieldType::SFNode || d.type == FieldType::MFNode;
+  line();
+  out_ += declaration ? "<field" : "<fieldValue";
+  attribute("name", d.name);
+  if (declaration) {
+    attribute("type", fieldTypeName(d.type));
+    attribute("accessType", accessName(d.access));
+  }
+  if (value && !nodes) attribute("value", attributeText(*value, d.type, scope));
+  out_ += '>';
+  const size_t inside = out_.size();
+  if (value && nodes) {
+    ++depth_;
+    xmlNodes(*value, scope, {});
+    --depth_;
+  }
+  if (out_.size() == inside) {
+    out_.back() = '/';
+    out_ += '>';
+  } else {
+    line();
+    out_ += declaration ? "</field>" : "</fieldValue>";
+  }
+}
+
 void Writer::xmlNode(const Node& n, Scope& scope, std::string_view field, const std::string& name,
                      bool use) {
   const NodeType& type = n.type();
@@ -506,39 +535,13 @@ void Writer::xmlNode(const Node& n, Scope& scope, std::string_view field, const 
     line();
     out_ += "</IS>";
   }
-  // A field element (a declaration) or fieldValue element (an instance's value).
-  auto fieldElement = [&](size_t i, bool declaration) {
-    const FieldDecl& d = type.fields[i];
-    line();
-    out_ += declaration ? "<field" : "<fieldValue";
-    attribute("name", d.name);
-    if (declaration) {
-      attribute("type", fieldTypeName(d.type));
-      attribute("accessType", accessName(d.access));
-    }
-    const bool hasValue = d.access == FieldAccess::field || d.access == FieldAccess::exposedField;
-    if (hasValue && !isNodeType(d.type))
-      attribute("value", attributeText(n.value(i), d.type, scope));
-    out_ += '>';
-    const size_t inside = out_.size();
-    if (hasValue && isNodeType(d.type)) {
-      ++depth_;
-      xmlNodes(n.value(i), scope, {});
-      --depth_;
-    }
-    if (out_.size() == inside) {
-      out_.back() = '/';
-      out_ += '>';
-    } else {
-      line();
-      out_ += declaration ? "</field>" : "</fieldValue>";
-    }
-  };
   for (size_t i = 0; i < type.fields.size(); ++i) {
+    const FieldDecl& d = type.fields[i];
+    const bool hasValue = d.access == FieldAccess::field || d.access == FieldAccess::exposedField;
     if (declaredField(n, i))
-      fieldElement(i, true);
+      xmlField(d, hasValue ? &n.value(i) : nullptr, true, scope);
     else if (instance && differs(i))
-      fieldElement(i, false);
+      xmlField(d, &n.value(i), false, scope);
   }
   for (size_t i = 0; i < type.fields.size(); ++i)
     if (!instance && !declaredField(n, i) && isNodeType(type.fields[i].type) && differs(i))
@@ -637,32 +640,12 @@ void Writer::xmlProto(const ProtoDefinition& def, Scope& scope) {
     ++depth_;
   }
   for (const FieldDecl& d : def.type->fields) {
-    line();
-    out_ += "<field";
-    attribute("name", d.name);
-    attribute("type", fieldTypeName(d.type));
-    attribute("accessType", accessName(d.access));
     const bool hasValue =
         !def.external && (d.access == FieldAccess::field || d.access == FieldAccess::exposedField);
     Scope defaults;
     defaults.outer = &scope;
     defaults.pending = scope.pending;
-    const bool nodes = d.type == FieldType::SFNode || d.type == FieldType::MFNode;
-    if (hasValue && !nodes) attribute("value", attributeText(d.defaultValue, d.type, defaults));
-    out_ += '>';
-    const size_t inside = out_.size();
-    if (hasValue && nodes) {
-      ++depth_;
-      xmlNodes(d.defaultValue, defaults, {});
-      --depth_;
-    }
-    if (out_.size() == inside) {
-      out_.back() = '/';
-      out_ += '>';
-    } else {
-      line();
-      out_ += "</field>";
-    }
+    xmlField(d, hasValue ? &d.defaultValue : nullptr, true, defaults);
   }
   if (!def.external) {
     --depth_;

@@ -168,6 +168,8 @@ class XmlReader : public SceneBuilder {
   bool readDeclaration(const Element& e);
   void readProtoDeclare(const Element& e);
   void readExternProtoDeclare(const Element& e);
+  /// A `field` element's name, type and accessType; nothing after a located error.
+  std::optional<FieldDecl> readFieldDeclaration(const Element& e, const std::string& owner);
   /// The `field` children of an interface (ProtoInterface, ExternProtoDeclare).
   void readInterface(ProtoDefinition& def, const Element& parent, bool external);
   void readRoute(const Element& e);
@@ -361,33 +363,39 @@ void XmlReader::readInterface(ProtoDefinition& def, const Element& parent, bool 
       error(at(e), owner + ": expected a field element, got " + inQuotes(e.name));
       continue;
     }
-    const std::string* name = required(e, "name");
-    const std::string* typeName = required(e, "type");
-    const std::string* accessName = required(e, "accessType");
-    if (!name || !typeName || !accessName) continue;
-    auto fieldType = fieldTypeFromName(*typeName);
-    if (!fieldType) {
-      error(attributeAt(e, "type"), owner + ": unknown field type " + inQuotes(*typeName));
-      continue;
-    }
-    auto access = fieldAccessFromName(*accessName);
-    if (!access) {
-      error(attributeAt(e, "accessType"), owner + ": unknown accessType " + inQuotes(*accessName));
-      continue;
-    }
-    FieldDecl decl{*name, *fieldType, *access, defaultValueOf(*fieldType)};
-    const bool hasValue =
-        !external && (*access == FieldAccess::field || *access == FieldAccess::exposedField);
+    std::optional<FieldDecl> decl = readFieldDeclaration(e, owner);
+    if (!decl) continue;
+    const bool hasValue = !external && (decl->access == FieldAccess::field ||
+                                        decl->access == FieldAccess::exposedField);
     if (hasValue) {
       DefaultGuard guard(*this, def);
-      const std::string where = type.name + "." + decl.name;
+      const std::string where = type.name + "." + decl->name;
       if (e.attribute("value"))
-        readText(decl.defaultValue, decl.type, attribute(e, "value"), where);
-      if (*fieldType == SFNode || *fieldType == MFNode)
-        readNodeChildren(decl.defaultValue, decl.type, NodeRole::none, e, where);
+        readText(decl->defaultValue, decl->type, attribute(e, "value"), where);
+      if (decl->type == SFNode || decl->type == MFNode)
+        readNodeChildren(decl->defaultValue, decl->type, NodeRole::none, e, where);
     }
-    addDeclaration(type, std::move(decl), attributeAt(e, "name"), owner);
+    addDeclaration(type, std::move(*decl), attributeAt(e, "name"), owner);
   }
+}
+
+std::optional<FieldDecl> XmlReader::readFieldDeclaration(const Element& e,
+                                                         const std::string& owner) {
+  const std::string* name = required(e, "name");
+  const std::string* typeName = required(e, "type");
+  const std::string* accessName = required(e, "accessType");
+  if (!name || !typeName || !accessName) return std::nullopt;
+  auto type = fieldTypeFromName(*typeName);
+  if (!type) {
+    error(attributeAt(e, "type"), owner + ": unknown field type " + inQuotes(*typeName));
+    return std::nullopt;
+  }
+  auto access = fieldAccessFromName(*accessName);
+  if (!access) {
+    error(attributeAt(e, "accessType"), owner + ": unknown accessType " + inQuotes(*accessName));
+    return std::nullopt;
+  }
+  return FieldDecl{*name, *type, *access, defaultValueOf(*type)};
 }
 
 void XmlReader::readProtoDeclare(const Element& e) {
@@ -541,28 +549,17 @@ void XmlReader::readFields(Node* node, const Element& e,
 
 void XmlReader::readUserField(Node* node, const std::shared_ptr<NodeType>& userType,
                               const Element& e) {
-  const std::string& owner = userType->name;
-  const std::string* name = required(e, "name");
-  const std::string* typeName = required(e, "type");
-  const std::string* accessName = required(e, "accessType");
-  if (!name || !typeName || !accessName) return;
-  auto type = fieldTypeFromName(*typeName);
-  if (!type) {
-    error(attributeAt(e, "type"), owner + ": unknown field type " + inQuotes(*typeName));
-    return;
-  }
-  auto access = fieldAccessFromName(*accessName);
-  if (!access) {
-    error(attributeAt(e, "accessType"), owner + ": unknown accessType " + inQuotes(*accessName));
-    return;
-  }
-  const int index = declareUserField(node, userType, {*name, *type, *access, defaultValueOf(*type)},
-                                     attribute(e, "accessType"), attribute(e, "name"));
-  if (index < 0 || (*access != FieldAccess::field && *access != FieldAccess::exposedField)) return;
-  const std::string where = owner + "." + *name;
+  std::optional<FieldDecl> decl = readFieldDeclaration(e, userType->name);
+  if (!decl) return;
+  const FieldType type = decl->type;
+  const FieldAccess access = decl->access;
+  const std::string where = userType->name + "." + decl->name;
+  const int index = declareUserField(node, userType, std::move(*decl), attribute(e, "accessType"),
+                                     attribute(e, "name"));
+  if (index < 0 || (access != FieldAccess::field && access != FieldAccess::exposedField)) return;
   FieldValue& value = node->value(static_cast<size_t>(index));
-  if (e.attribute("value")) readText(value, *type, attribute(e, "value"), where);
-  if (*type == SFNode || *type == MFNode) readNodeChildren(value, *type, NodeRole::none, e, where);
+  if (e.attribute("value")) readText(value, type, attribute(e, "value"), where);
+  if (type == SFNode || type == MFNode) readNodeChildren(value, type, NodeRole::none, e, where);
 }
 
 void XmlReader::readFieldValue(Node* node, const Element& e) {
