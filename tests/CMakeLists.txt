@@ -4,6 +4,8 @@ include(GoogleTest)
 file(GLOB VOLSCENE_TEST_SOURCES CONFIGURE_DEPENDS *.cpp)
 add_executable(volscene_tests ${VOLSCENE_TEST_SOURCES})
 target_link_libraries(volscene_tests PRIVATE volscene volscene_warnings GTest::gtest_main)
+# The DICOM tests write their own series through GDCM.
+target_link_libraries(volscene_tests PRIVATE gdcmMSFF)
 if(TARGET volscene_viewer)
   target_link_libraries(volscene_tests PRIVATE volscene_viewer)
 endif()
@@ -50,11 +52,18 @@ set_tests_properties(Check.ReportsTheVolumesAWorldNames PROPERTIES
 if(VOLSCENE_EGL AND EGL_FOUND)
   add_test(NAME Render.SaysWhyEglGivesNoContext
     COMMAND volscene_cli render ${PROJECT_BINARY_DIR}/worlds/example.wrl
-            -o ${CMAKE_CURRENT_BINARY_DIR}/no-egl.png --platform egl)
+            -o ${CMAKE_CURRENT_BINARY_DIR}/no-egl.png --platform egl --method raycast)
   set_tests_properties(Render.SaysWhyEglGivesNoContext PROPERTIES
     PASS_REGULAR_EXPRESSION "error: EGL: no OpenGL 4.5 core context could be created"
     ENVIRONMENT "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endif()
+
+# `--method auto`, the default, says what it chose and why: on OSMesa's llvmpipe, cpuraycast.
+add_test(NAME Render.AutoSaysItChoseCpuraycastOnLlvmpipe
+  COMMAND volscene_cli render ${PROJECT_BINARY_DIR}/worlds/example.wrl
+          -o ${CMAKE_CURRENT_BINARY_DIR}/auto.png --size 32x32)
+set_tests_properties(Render.AutoSaysItChoseCpuraycastOnLlvmpipe PROPERTIES
+  PASS_REGULAR_EXPRESSION "method auto: cpuraycast \\(GL_RENDERER is llvmpipe[^\n]*a software rasteriser\\)")
 
 # `volscene view` says what it needs when it was built without GLFW or imgui.
 if(NOT TARGET volscene_viewer)
@@ -88,9 +97,9 @@ file(MAKE_DIRECTORY ${cli_out})
 set(cli_small --method reference --size 8x6)
 
 add_cli_test(Cli.HelpAtTheTop EXIT 0 ARGS --help
-  OUTPUT "Usage: volscene .*Subcommands:.*check.*render.*view.*bench.*generate.*convert")
+  OUTPUT "Usage: volscene .*Subcommands:.*check.*render.*view.*bench.*generate.*world.*convert")
 add_cli_test(Cli.ShortHelpAtTheTop EXIT 0 ARGS -h OUTPUT "Subcommands:")
-foreach(command check render view bench generate convert)
+foreach(command check render view bench generate world convert)
   add_cli_test(Cli.HelpOn.${command} EXIT 0 ARGS ${command} --help
     OUTPUT "Usage: volscene ${command} .*--help")
   add_cli_test(Cli.ShortHelpOn.${command} EXIT 0 ARGS ${command} -h
@@ -99,8 +108,17 @@ endforeach()
 add_cli_test(Cli.PrintsTheVersion EXIT 0 ARGS --version OUTPUT "^volscene ${PROJECT_VERSION}\n$")
 add_cli_test(Cli.WantsASubcommand EXIT 2 OUTPUT "subcommand is required")
 add_cli_test(Cli.RefusesAnUnknownSubcommand EXIT 2 ARGS frobnicate
-  OUTPUT "\"frobnicate\" is not a subcommand \\(check, render, view, bench, generate, convert\\)")
+  OUTPUT "\"frobnicate\" is not a subcommand \\(check, render, view, bench, generate, world, convert\\)")
 add_cli_test(Cli.CheckWantsAWorld EXIT 2 ARGS check OUTPUT "WORLD is required")
+# A volume file opened directly: written out as its world ("#VRML"), and rendered framed.
+set(cli_volume ${PROJECT_BINARY_DIR}/worlds/data/engine-block.nrrd)
+add_cli_test(Cli.WorldWritesTheWorldOfAVolume EXIT 0 WRITES ${cli_out}/engine.wrl MAGIC 2356524d4c
+  ARGS world ${cli_volume} -o ${cli_out}/engine.wrl)
+add_cli_test(Cli.WorldWantsAnOutput EXIT 2 ARGS world ${cli_volume} OUTPUT "--output is required")
+add_cli_test(Cli.RendersAVolumeFileDirectly EXIT 0 WRITES ${cli_out}/volume.png MAGIC 89504e47
+  ARGS render ${cli_volume} -o ${cli_out}/volume.png ${cli_small} --view-all)
+add_cli_test(Cli.ChecksAVolumeFileAsItsWorld EXIT 0 ARGS check ${cli_volume}
+  OUTPUT "volume engine-block.nrrd: NRRD 128x128x128 uint8")
 add_cli_test(Cli.ViewWantsAWorld EXIT 2 ARGS view OUTPUT "WORLD is required")
 add_cli_test(Cli.RenderWantsAnOutput EXIT 2 ARGS render ${cli_world} OUTPUT "--output is required")
 
@@ -109,13 +127,13 @@ add_cli_test(Cli.RefusesAnUnknownOption EXIT 2 WRITES_NOTHING ${cli_out}/unknown
 add_cli_test(Cli.RefusesDepthFromAMethodWithoutDepth EXIT 2
   WRITES_NOTHING ${cli_out}/gl-depth.png
   ARGS render ${cli_world} -o ${cli_out}/gl-depth.png --method raycast --depth ${cli_out}/d.exr
-  OUTPUT "volscene render: --depth: raycast writes no depth image \\(reference, shearwarp, cpuraycast do\\)")
+  OUTPUT "volscene render: --depth: raycast writes no depth image \\(reference, shearwarp, cpuraycast, auto do\\)")
 add_cli_test(Cli.RefusesOrbitWithoutFrames EXIT 2 WRITES_NOTHING ${cli_out}/orbit.png
   ARGS render ${cli_world} -o ${cli_out}/orbit.png --orbit 10 OUTPUT "--orbit requires --frames")
 add_cli_test(Cli.RefusesPreintegratedWithoutPreIntegration EXIT 2
   WRITES_NOTHING ${cli_out}/pre.png
   ARGS render ${cli_world} -o ${cli_out}/pre.png ${cli_small} --preintegrated
-  OUTPUT "--preintegrated: reference has no pre-integration \\(raycast, slices3d, slices2d have\\)")
+  OUTPUT "--preintegrated: reference has no pre-integration \\(raycast, slices3d, slices2d, auto have\\)")
 add_cli_test(Cli.RefusesAnOutputThatIsADirectory EXIT 2
   ARGS render ${cli_world} -o ${cli_out} ${cli_small} OUTPUT "cli: is a directory")
 add_cli_test(Cli.RefusesAnExtensionNoFormatWrites EXIT 2 WRITES_NOTHING ${cli_out}/image.nope

@@ -25,6 +25,7 @@ Subcommand addRenderCommand(CLI::App& top);
 Subcommand addViewCommand(CLI::App& top);
 Subcommand addBenchCommand(CLI::App& top);
 Subcommand addGenerateCommand(CLI::App& top);
+Subcommand addWorldCommand(CLI::App& top);
 Subcommand addConvertCommand(CLI::App& top);
 
 /// Refuses a command line that parsed but cannot be used: prints "volscene NAME: message"

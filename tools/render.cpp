@@ -92,8 +92,15 @@ int render(const CLI::App& command, RenderCommandOptions& o) {
       std::fprintf(stderr, "volscene render: %s\n", result.error.c_str());
       return 1;
     }
+    if (frame == 0 && settings.method == RenderMethod::automatic)
+      std::fprintf(stderr, "volscene render: method auto: %s (%s)\n",
+                   std::string(renderMethodName(result.method)).c_str(),
+                   result.methodReason.c_str());
     // Which GL it ran on, so that a user on a GPU machine sees whether they got the GPU.
-    if (frame == 0 && !world->glDescription().empty())
+    bool drewWithGl = result.method == RenderMethod::raycast ||
+                      result.method == RenderMethod::slices3d ||
+                      result.method == RenderMethod::slices2d;
+    if (frame == 0 && drewWithGl && !world->glDescription().empty())
       std::fprintf(stderr, "volscene render: GL %s\n", world->glDescription().c_str());
     frameMs.push_back(std::chrono::duration<double, std::milli>(Clock::now() - frameStart).count());
     bool every = o.out.find("%d") != std::string::npos;
@@ -132,7 +139,9 @@ Subcommand addRenderCommand(CLI::App& top) {
   auto o = std::make_shared<RenderCommandOptions>();
   RenderSettings& s = o->settings;
   CLI::App* app = top.add_subcommand("render", "render frames of a world to image files");
-  app->add_option("WORLD", o->world, "the world file")->required();
+  app->add_option("WORLD", o->world,
+                  "the world file, or a volume file or DICOM folder opened as a world")
+      ->required();
   app->add_option("-o,--output", o->out,
                   "image file, any format OpenImageIO writes (.png, .jpg, .tif, .exr...); "
                   "%d is replaced by the frame number and writes every frame")
@@ -177,6 +186,9 @@ Subcommand addRenderCommand(CLI::App& top) {
                   "GL methods: voxel texture bytes per volume before it is paged (0: none)")
       ->type_name("BYTES");
   app->add_flag("--stats", o->stats, "print the GL renderer's upload counters");
+  app->add_flag("--view-all", s.viewAll,
+                "frame the scene's bounds along the default view direction instead of the "
+                "bound Viewpoint");
   return {app, [app, o] { return render(*app, *o); }};
 }
 
