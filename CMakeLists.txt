@@ -27,6 +27,7 @@ find_package(glm REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(BZip2 REQUIRED)
+# The X3D XML encoding (Debian libexpat1-dev).
 find_package(EXPAT REQUIRED)
 # DICOM through GDCM (Debian libgdcm-dev): gdcmMSFF reads, decodes and writes images.
 find_package(GDCM REQUIRED)

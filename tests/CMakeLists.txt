@@ -97,9 +97,9 @@ file(MAKE_DIRECTORY ${cli_out})
 set(cli_small --method reference --size 8x6)
 
 add_cli_test(Cli.HelpAtTheTop EXIT 0 ARGS --help
-  OUTPUT "Usage: volscene .*Subcommands:.*check.*render.*view.*bench.*generate")
+  OUTPUT "Usage: volscene .*Subcommands:.*check.*render.*view.*bench.*generate.*world.*convert")
 add_cli_test(Cli.ShortHelpAtTheTop EXIT 0 ARGS -h OUTPUT "Subcommands:")
-foreach(command check render view bench generate world)
+foreach(command check render view bench generate world convert)
   add_cli_test(Cli.HelpOn.${command} EXIT 0 ARGS ${command} --help
     OUTPUT "Usage: volscene ${command} .*--help")
   add_cli_test(Cli.ShortHelpOn.${command} EXIT 0 ARGS ${command} -h
@@ -108,7 +108,7 @@ endforeach()
 add_cli_test(Cli.PrintsTheVersion EXIT 0 ARGS --version OUTPUT "^volscene ${PROJECT_VERSION}\n$")
 add_cli_test(Cli.WantsASubcommand EXIT 2 OUTPUT "subcommand is required")
 add_cli_test(Cli.RefusesAnUnknownSubcommand EXIT 2 ARGS frobnicate
-  OUTPUT "\"frobnicate\" is not a subcommand \\(check, render, view, bench, generate, world\\)")
+  OUTPUT "\"frobnicate\" is not a subcommand \\(check, render, view, bench, generate, world, convert\\)")
 add_cli_test(Cli.CheckWantsAWorld EXIT 2 ARGS check OUTPUT "WORLD is required")
 # A volume file opened directly: written out as its world ("#VRML"), and rendered framed.
 set(cli_volume ${PROJECT_BINARY_DIR}/worlds/data/engine-block.nrrd)
@@ -162,6 +162,16 @@ add_cli_test(Cli.GenerateRefusesBadDims EXIT 2
 add_cli_test(Cli.GenerateTakesOptionsFirst EXIT 0
   ARGS generate --dims=4x5x6 --gzip blobs ${cli_out}/blobs-first.nrrd
   WRITES ${cli_out}/blobs-first.nrrd MAGIC 4e52524430)
+# `volscene convert` writes the encoding OUT's extension names, gzipped for z / .gz.
+add_cli_test(Cli.ConvertWritesXml EXIT 0 WRITES ${cli_out}/example.x3d MAGIC 3c3f786d6c
+  ARGS convert ${cli_world} ${cli_out}/example.x3d)
+add_cli_test(Cli.ConvertWritesGzippedXml EXIT 0 WRITES ${cli_out}/example.x3dz MAGIC 1f8b
+  ARGS convert ${cli_world} ${cli_out}/example.x3dz)
+add_cli_test(Cli.ConvertWritesX3dClassic EXIT 0 WRITES ${cli_out}/example.x3dv MAGIC 23583344
+  ARGS convert ${cli_world} ${cli_out}/example.x3dv)
+add_cli_test(Cli.ConvertRefusesAnUnknownExtension EXIT 2 WRITES_NOTHING ${cli_out}/example.obj
+  ARGS convert ${cli_world} ${cli_out}/example.obj OUTPUT "wants .x3d, .x3dv or .wrl")
+add_cli_test(Cli.ConvertWantsTwoFiles EXIT 2 ARGS convert ${cli_world} OUTPUT "OUT is required")
 add_cli_test(Cli.BenchWantsSomethingToMeasure EXIT 2
   ARGS bench --out ${cli_out}/bench --no-scaling OUTPUT "nothing to measure")
 

@@ -64,7 +64,7 @@ Subcommand addCheckCommand(CLI::App& top) {
   auto options = std::make_shared<CheckOptions>();
   CLI::App* app = top.add_subcommand(
       "check", "parse and validate worlds, report their volumes; exit 1 on errors");
-  app->add_option("WORLD", options->worlds, "world files (.wrl, .x3dv)")->required();
+  app->add_option("WORLD", options->worlds, "world files (.wrl, .x3dv, .x3d)")->required();
   app->add_flag("--print", options->print,
                 "print the normalised world on stdout (diagnostics on stderr)");
   return {app, [options] { return check(*options); }};

@@ -27,6 +27,7 @@ Subcommand addViewCommand(CLI::App& top);
 Subcommand addBenchCommand(CLI::App& top);
 Subcommand addGenerateCommand(CLI::App& top);
 Subcommand addWorldCommand(CLI::App& top);
+Subcommand addConvertCommand(CLI::App& top);
 
 /// Refuses a command line that parsed but cannot be used: prints "volscene NAME: message"
 /// and the pointer to --help on stderr; returns the usage exit status, 2.
