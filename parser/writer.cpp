@@ -112,7 +112,9 @@ class Writer {
   std::string_view accessName(FieldAccess access) const;
   /// The X3D version an XML document of this scene says.
   std::string_view xmlVersion() const {
-    return scene_.header.encoding == WorldHeader::Encoding::vrml97 ? "3.3" : scene_.header.version;
+    // Two returns, not `?:`: its common type is std::string, a temporary the view outlives.
+    if (scene_.header.encoding == WorldHeader::Encoding::vrml97) return "3.3";
+    return scene_.header.version;
   }
   const std::string* writtenName(const Node* n, const Scope& scope) const;
   /// The name a ROUTE can reach `n` by here, or null.
