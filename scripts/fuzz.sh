@@ -32,7 +32,7 @@ seed() {
 seed parse_world -name '*.wrl' -o -name '*.x3dv' -o -name '*.wrz'
 seed parse_xml -name '*.x3d'
 seed volume_headers -name '*.nrrd' -o -name '*.nhdr' -o -name '*.mh[ad]' -o -name '*.hdr' \
-  -o -name '*.nii' -o -name '*.nii.gz' -o -name '*.vti' -o -name '*.vtk' -o -name '*.dcm'
+  -o -name '*.nii' -o -name '*.nii.gz' -o -name '*.vti' -o -name '*.vtk'
 
 export ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 for target in parse_world parse_xml volume_headers; do
