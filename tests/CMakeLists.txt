@@ -63,7 +63,8 @@ add_test(NAME Render.AutoSaysItChoseCpuraycastOnLlvmpipe
   COMMAND volscene_cli render ${PROJECT_BINARY_DIR}/worlds/example.wrl
           -o ${CMAKE_CURRENT_BINARY_DIR}/auto.png --size 32x32)
 set_tests_properties(Render.AutoSaysItChoseCpuraycastOnLlvmpipe PROPERTIES
-  PASS_REGULAR_EXPRESSION "method auto: cpuraycast \\(GL_RENDERER is llvmpipe[^\n]*a software rasteriser\\)")
+  PASS_REGULAR_EXPRESSION "method auto: cpuraycast \\(GL_RENDERER is llvmpipe[^\n]*a software rasteriser\\)"
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 
 # `volscene view` says what it needs when it was built without GLFW or imgui.
 if(NOT TARGET volscene_viewer)
