@@ -123,9 +123,8 @@ double peakMiB() {
   return 0.0;
 }
 
-void readBench(benchmark::State& state, std::string Files::*which) {
-  const int n = static_cast<int>(state.range(0));
-  const std::string path = corpus.get(n).*which;
+// Reads the volume at `path` once per iteration: bytes per second and the peak memory.
+void readPathBench(benchmark::State& state, const std::string& path) {
   resetPeak();
   int64_t bytes = 0;
   for (auto _ : state) {
@@ -139,6 +138,11 @@ void readBench(benchmark::State& state, std::string Files::*which) {
   }
   state.SetBytesProcessed(bytes);
   state.counters["peak_MiB"] = peakMiB();
+}
+
+void readBench(benchmark::State& state, std::string Files::*which) {
+  const int n = static_cast<int>(state.range(0));
+  readPathBench(state, corpus.get(n).*which);
   state.counters["voxel_MiB"] = static_cast<double>(n) * n * n * 2 / (1 << 20);
 }
 
@@ -218,27 +222,11 @@ class CtSeries {
 
 CtSeries ctSeries;
 
-void readCtBench(benchmark::State& state, const std::string& path) {
-  resetPeak();
-  int64_t bytes = 0;
-  for (auto _ : state) {
-    volscene::VolumeReadResult r = volscene::readVolume(path);
-    if (!r) {
-      state.SkipWithError(r.error->str().c_str());
-      return;
-    }
-    benchmark::DoNotOptimize(r.volume->valueRange);
-    bytes += static_cast<int64_t>(r.volume->voxels->size());
-  }
-  state.SetBytesProcessed(bytes);
-  state.counters["peak_MiB"] = peakMiB();
-}
-
 void BM_ReadDicomSeries(benchmark::State& state) {
-  readCtBench(state, ctSeries.folder(state.range(0) != 0));
+  readPathBench(state, ctSeries.folder(state.range(0) != 0));
 }
 void BM_ReadNiftiOfTheSeries(benchmark::State& state) {
-  readCtBench(state, ctSeries.nifti());
+  readPathBench(state, ctSeries.nifti());
 }
 
 // GDCM's own loop: each file decoded into its place in one buffer, in file order (no
